@@ -1,0 +1,150 @@
+//! Closed polylines and arc-length sampling.
+//!
+//! The sampling rule is fixed by `DESIGN.md` so that two implementations of Analyze-Config
+//! enumerate the same arrangements: a closed boundary of length L gets
+//! n = max(1, ⌊L / res⌋) samples at arc lengths i·L/n, i = 0..n−1, walking counter-clockwise
+//! from the boundary vertex of smallest y (ties within 1e-9 m: smallest x).
+
+use crate::{DVec2, GeomError};
+
+/// A closed polyline, counter-clockwise, starting at its lowest vertex, with cumulative arc
+/// lengths.
+#[derive(Debug, Clone, Default)]
+pub struct ClosedBoundary {
+    points: Vec<DVec2>,
+    /// `cumulative[i]` = arc length (m) from `points[0]` to `points[i]`; one more entry than
+    /// points, the last being the total length.
+    cumulative: Vec<f64>,
+}
+
+impl ClosedBoundary {
+    /// A boundary through `points` (closed implicitly), re-started at its lowest vertex.
+    pub fn new(points: &[DVec2]) -> Result<Self, GeomError> {
+        let mut b = Self::default();
+        b.set(points)?;
+        Ok(b)
+    }
+
+    /// Re-initialises in place (allocation-free once grown).
+    pub fn set(&mut self, points: &[DVec2]) -> Result<(), GeomError> {
+        if points.len() < 2 {
+            return Err(GeomError::Degenerate(format!(
+                "boundary of {} points",
+                points.len()
+            )));
+        }
+        if points.iter().any(|p| !p.is_finite()) {
+            return Err(GeomError::NonFinite);
+        }
+        let start = crate::lowest_point_index(points).unwrap_or(0);
+        self.points.clear();
+        self.points.extend_from_slice(&points[start..]);
+        self.points.extend_from_slice(&points[..start]);
+        self.cumulative.clear();
+        let mut s = 0.0;
+        self.cumulative.push(0.0);
+        let n = self.points.len();
+        for i in 0..n {
+            s += self.points[i].distance(self.points[(i + 1) % n]);
+            self.cumulative.push(s);
+        }
+        Ok(())
+    }
+
+    /// The vertices, counter-clockwise from the lowest.
+    pub fn points(&self) -> &[DVec2] {
+        &self.points
+    }
+
+    /// Total length, metres.
+    pub fn length(&self) -> f64 {
+        *self.cumulative.last().unwrap_or(&0.0)
+    }
+
+    /// Number of samples at resolution `res` (m): max(1, ⌊L / res⌋).
+    pub fn sample_count(&self, res: f64) -> usize {
+        sample_count(self.length(), res)
+    }
+
+    /// The point at arc length `s` (m) from the start, wrapping around.
+    pub fn point_at(&self, s: f64) -> DVec2 {
+        let total = self.length();
+        let s = s.rem_euclid(total.max(f64::MIN_POSITIVE));
+        let seg = self.cumulative.partition_point(|&c| c <= s).saturating_sub(1);
+        let seg = seg.min(self.points.len() - 1);
+        self.point_on_segment(seg, s)
+    }
+
+    fn point_on_segment(&self, seg: usize, s: f64) -> DVec2 {
+        let n = self.points.len();
+        let (a, b) = (self.points[seg], self.points[(seg + 1) % n]);
+        let (c0, c1) = (self.cumulative[seg], self.cumulative[seg + 1]);
+        let t = if c1 > c0 { (s - c0) / (c1 - c0) } else { 0.0 };
+        a.lerp(b, t)
+    }
+
+    /// The sample points of the DESIGN.md rule at resolution `res` (m), in order.
+    pub fn samples(&self, res: f64) -> Samples<'_> {
+        let n = self.sample_count(res);
+        Samples {
+            boundary: self,
+            n,
+            i: 0,
+            seg: 0,
+        }
+    }
+
+    /// The arc length (m) of the boundary point nearest to `p`, and that distance (m).
+    pub fn project(&self, p: DVec2) -> (f64, f64) {
+        let n = self.points.len();
+        let mut best = (0.0, f64::INFINITY);
+        for i in 0..n {
+            let (a, b) = (self.points[i], self.points[(i + 1) % n]);
+            let ab = b - a;
+            let t = ((p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
+            let d = p.distance(a + ab * t);
+            if d < best.1 {
+                best = (self.cumulative[i] + t * ab.length(), d);
+            }
+        }
+        best
+    }
+}
+
+/// Number of samples on a closed boundary of length `length` (m) at resolution `res` (m).
+#[inline]
+pub fn sample_count(length: f64, res: f64) -> usize {
+    ((length / res).floor() as usize).max(1)
+}
+
+/// Iterator over the sample points of a [`ClosedBoundary`], walking its segments once.
+#[derive(Debug, Clone)]
+pub struct Samples<'a> {
+    boundary: &'a ClosedBoundary,
+    n: usize,
+    i: usize,
+    seg: usize,
+}
+
+impl Iterator for Samples<'_> {
+    type Item = DVec2;
+
+    fn next(&mut self) -> Option<DVec2> {
+        if self.i >= self.n {
+            return None;
+        }
+        let b = self.boundary;
+        let s = self.i as f64 * b.length() / self.n as f64;
+        while self.seg + 1 < b.points.len() && b.cumulative[self.seg + 1] <= s {
+            self.seg += 1;
+        }
+        self.i += 1;
+        Some(b.point_on_segment(self.seg, s))
+    }
+
+    fn size_hint(&self) -> (usize, Option<usize>) {
+        (self.n - self.i, Some(self.n - self.i))
+    }
+}
+
+impl ExactSizeIterator for Samples<'_> {}
