@@ -70,7 +70,10 @@ impl ClosedBoundary {
     pub fn point_at(&self, s: f64) -> DVec2 {
         let total = self.length();
         let s = s.rem_euclid(total.max(f64::MIN_POSITIVE));
-        let seg = self.cumulative.partition_point(|&c| c <= s).saturating_sub(1);
+        let seg = self
+            .cumulative
+            .partition_point(|&c| c <= s)
+            .saturating_sub(1);
         let seg = seg.min(self.points.len() - 1);
         self.point_on_segment(seg, s)
     }

@@ -36,7 +36,11 @@ pub fn convex_hull_indices_into(points: &[DVec2], order: &mut Vec<usize>, out: &
     // Lower hull, then upper hull; `<= 0` pops collinear points.
     for &i in order.iter() {
         while out.len() >= 2
-            && orient(points[out[out.len() - 2]], points[out[out.len() - 1]], points[i]) <= 0.0
+            && orient(
+                points[out[out.len() - 2]],
+                points[out[out.len() - 1]],
+                points[i],
+            ) <= 0.0
         {
             out.pop();
         }
@@ -45,14 +49,18 @@ pub fn convex_hull_indices_into(points: &[DVec2], order: &mut Vec<usize>, out: &
     let lower_len = out.len() + 1;
     for &i in order.iter().rev().skip(1) {
         while out.len() >= lower_len
-            && orient(points[out[out.len() - 2]], points[out[out.len() - 1]], points[i]) <= 0.0
+            && orient(
+                points[out[out.len() - 2]],
+                points[out[out.len() - 1]],
+                points[i],
+            ) <= 0.0
         {
             out.pop();
         }
         out.push(i);
     }
     out.pop(); // the first point again
-    // Rotate so the hull starts at its lowest point.
+               // Rotate so the hull starts at its lowest point.
     if let Some(k) = crate::lowest_index_by(out.len(), |k| points[out[k]]) {
         out.rotate_left(k);
     }

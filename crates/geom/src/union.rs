@@ -189,7 +189,9 @@ fn chain_outer_loop(
             }
         }
     }
-    Err(GeomError::OpenBoundary("chain did not return to its start".into()))
+    Err(GeomError::OpenBoundary(
+        "chain did not return to its start".into(),
+    ))
 }
 
 /// Removes vertices that are on the straight line between their neighbours (cyclically),
@@ -199,7 +201,11 @@ fn drop_collinear(out: &mut Vec<DVec2>, scale: f64) {
     for r in 1..out.len() {
         let p = out[w - 1];
         let q = out[r];
-        let next = if r + 1 < out.len() { out[r + 1] } else { out[0] };
+        let next = if r + 1 < out.len() {
+            out[r + 1]
+        } else {
+            out[0]
+        };
         let keep = crate::orient(p, q, next).abs() > 1e-12 * scale * (next - p).length();
         if keep {
             out[w] = q;

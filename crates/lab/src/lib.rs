@@ -1,1 +1,1 @@
-
+//! cordon laboratory: figures.

@@ -1,0 +1,11 @@
+//! Placeholder until this command is built.
+use crate::error::{CliError, CliResult};
+
+/// Flags of this command.
+#[derive(clap::Args, Debug)]
+pub struct DemoArgs {}
+
+/// Runs the command.
+pub fn run(_args: DemoArgs) -> CliResult<()> {
+    Err(CliError::Failed("not built yet".into()))
+}

@@ -1,0 +1,7 @@
+//! One module per command: its flags (clap) and its `run`.
+
+pub mod demo;
+pub mod enumerate;
+pub mod settle;
+pub mod slice;
+pub mod two_box;

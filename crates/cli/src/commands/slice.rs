@@ -1,0 +1,11 @@
+//! Placeholder until this command is built.
+use crate::error::{CliError, CliResult};
+
+/// Flags of this command.
+#[derive(clap::Args, Debug)]
+pub struct SliceArgs {}
+
+/// Runs the command.
+pub fn run(_args: SliceArgs) -> CliResult<()> {
+    Err(CliError::Failed("not built yet".into()))
+}
