@@ -1,0 +1,209 @@
+//! Perimeter of the convex hull of a fixed convex polygon H and a translated convex polygon
+//! K + c, for many c in a row: the innermost loop of Analyze-Config.
+//!
+//! When neither contains the other, conv(H ∪ (K + c)) is a chain of H, a bridge to K + c, a
+//! chain of K + c and a bridge back. A bridge is a common supporting line, which can be
+//! checked locally (the four neighbours of its two ends lie on its left), so the bridges of
+//! the previous sample are walked to the new ones in a few steps. Chains are read from prefix
+//! sums of edge lengths. When the walk fails (K + c inside H, or degenerate contact), the hull
+//! is computed in full and the bridges found there seed the next sample.
+
+use geom::{orient, DVec2};
+
+/// Incremental hull perimeter of H ∪ (K + c). Buffers are reused: no allocation once grown.
+#[derive(Debug, Default, Clone)]
+pub struct BridgeHull {
+    h: Vec<DVec2>,
+    /// `h_cum[i]`: arc length (m) along H from `h[0]` to `h[i]`, counter-clockwise.
+    h_cum: Vec<f64>,
+    h_len: f64,
+    k: Vec<DVec2>,
+    k_cum: Vec<f64>,
+    k_len: f64,
+    /// Bridges of the last sample: H[ia] → K[ja] and K[jb] → H[ib].
+    warm: Option<[usize; 4]>,
+    /// Orientation tolerance (m²) below which a point counts as on a line.
+    eps: f64,
+    points: Vec<DVec2>,
+    order: Vec<usize>,
+    hull: Vec<usize>,
+    /// How many samples needed the full hull (for profiling and tests).
+    pub fallbacks: u64,
+}
+
+fn prefix(poly: &[DVec2], cum: &mut Vec<f64>) -> f64 {
+    cum.clear();
+    let mut s = 0.0;
+    for i in 0..poly.len() {
+        cum.push(s);
+        s += poly[i].distance(poly[(i + 1) % poly.len()]);
+    }
+    s
+}
+
+impl BridgeHull {
+    /// Sets the fixed polygon H (convex, counter-clockwise, strictly convex).
+    pub fn set_fixed(&mut self, h: &[DVec2]) {
+        self.h.clear();
+        self.h.extend_from_slice(h);
+        self.h_len = prefix(&self.h, &mut self.h_cum);
+        self.warm = None;
+        let scale = h.iter().fold(1.0f64, |m, v| m.max(v.abs().max_element()));
+        self.eps = 1e-12 * scale * scale;
+    }
+
+    /// Sets the moving polygon K about its reference point (convex, counter-clockwise).
+    pub fn set_moving(&mut self, k: &[DVec2]) {
+        self.k.clear();
+        self.k.extend_from_slice(k);
+        self.k_len = prefix(&self.k, &mut self.k_cum);
+        self.warm = None;
+    }
+
+    /// Perimeter (m) of conv(H ∪ (K + c)).
+    #[inline]
+    pub fn perimeter(&mut self, c: DVec2) -> f64 {
+        if let Some([ia, ja, jb, ib]) = self.warm {
+            if let (Some((ia, ja)), Some((jb, ib))) = (self.walk_in(c, ia, ja), self.walk_out(c, jb, ib))
+            {
+                self.warm = Some([ia, ja, jb, ib]);
+                return self.from_bridges(c, ia, ja, jb, ib);
+            }
+        }
+        self.full(c)
+    }
+
+    #[inline]
+    fn from_bridges(&self, c: DVec2, ia: usize, ja: usize, jb: usize, ib: usize) -> f64 {
+        let mut h_chain = self.h_cum[ia] - self.h_cum[ib];
+        if h_chain < 0.0 {
+            h_chain += self.h_len;
+        }
+        let mut k_chain = self.k_cum[jb] - self.k_cum[ja];
+        if k_chain < 0.0 {
+            k_chain += self.k_len;
+        }
+        h_chain
+            + k_chain
+            + self.h[ia].distance(self.k[ja] + c)
+            + (self.k[jb] + c).distance(self.h[ib])
+    }
+
+    /// Walks the bridge H[i] → K[j] + c until both polygons lie on its left.
+    #[inline]
+    fn walk_in(&self, c: DVec2, mut i: usize, mut j: usize) -> Option<(usize, usize)> {
+        let (n, m) = (self.h.len(), self.k.len());
+        for _ in 0..2 * (n + m) {
+            let p = self.h[i];
+            let q = self.k[j] + c;
+            let (jn, jp) = ((j + 1) % m, (j + m - 1) % m);
+            let (inx, ip) = ((i + 1) % n, (i + n - 1) % n);
+            if (q - p).length_squared() <= self.eps {
+                return None;
+            }
+            if orient(p, q, self.k[jn] + c) < -self.eps {
+                j = jn;
+            } else if orient(p, q, self.k[jp] + c) < -self.eps {
+                j = jp;
+            } else if orient(p, q, self.h[inx]) < -self.eps {
+                i = inx;
+            } else if orient(p, q, self.h[ip]) < -self.eps {
+                i = ip;
+            } else {
+                return Some((i, j));
+            }
+        }
+        None
+    }
+
+    /// Walks the bridge K[j] + c → H[i] until both polygons lie on its left.
+    #[inline]
+    fn walk_out(&self, c: DVec2, mut j: usize, mut i: usize) -> Option<(usize, usize)> {
+        let (n, m) = (self.h.len(), self.k.len());
+        for _ in 0..2 * (n + m) {
+            let q = self.k[j] + c;
+            let p = self.h[i];
+            let (jn, jp) = ((j + 1) % m, (j + m - 1) % m);
+            let (inx, ip) = ((i + 1) % n, (i + n - 1) % n);
+            if (q - p).length_squared() <= self.eps {
+                return None;
+            }
+            if orient(q, p, self.h[inx]) < -self.eps {
+                i = inx;
+            } else if orient(q, p, self.h[ip]) < -self.eps {
+                i = ip;
+            } else if orient(q, p, self.k[jn] + c) < -self.eps {
+                j = jn;
+            } else if orient(q, p, self.k[jp] + c) < -self.eps {
+                j = jp;
+            } else {
+                return Some((j, i));
+            }
+        }
+        None
+    }
+
+    /// The full hull of H ∪ (K + c); also seeds the bridges for the next sample.
+    fn full(&mut self, c: DVec2) -> f64 {
+        self.fallbacks += 1;
+        let n = self.h.len();
+        self.points.clear();
+        self.points.extend_from_slice(&self.h);
+        self.points.extend(self.k.iter().map(|&v| v + c));
+        geom::hull::convex_hull_indices_into(&self.points, &mut self.order, &mut self.hull);
+        let len = self.hull.len();
+        let mut perimeter = 0.0;
+        let (mut bridge_in, mut bridge_out, mut count) = (None, None, 0);
+        for s in 0..len {
+            let (a, b) = (self.hull[s], self.hull[(s + 1) % len]);
+            perimeter += self.points[a].distance(self.points[b]);
+            match (a < n, b < n) {
+                (true, false) => {
+                    bridge_in = Some((a, b - n));
+                    count += 1;
+                }
+                (false, true) => {
+                    bridge_out = Some((a - n, b));
+                    count += 1;
+                }
+                _ => {}
+            }
+        }
+        self.warm = match (bridge_in, bridge_out, count) {
+            (Some((ia, ja)), Some((jb, ib)), 2) => Some([ia, ja, jb, ib]),
+            // K + c inside H (or touching it at a point): keep the last seed.
+            _ => self.warm.or(Some([0, 0, 0, 0])),
+        };
+        perimeter
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use geom::{hull_perimeter, ConvexPolygon, Pose};
+
+    #[test]
+    fn agrees_with_the_full_hull_along_a_path() {
+        let h = ConvexPolygon::rectangle(2.0, 1.0)
+            .unwrap()
+            .transformed(&Pose::new(0.1, -0.2, 0.3));
+        let k = ConvexPolygon::rectangle(0.7, 0.3)
+            .unwrap()
+            .transformed(&Pose::new(0.0, 0.0, 1.1));
+        let mut bh = BridgeHull::default();
+        bh.set_fixed(h.vertices());
+        bh.set_moving(k.vertices());
+        // A circle through, around and inside H.
+        for s in 0..2000 {
+            let t = s as f64 * 0.01;
+            let c = DVec2::new(1.6 * t.cos(), 1.2 * (1.3 * t).sin());
+            let mut pts = h.vertices().to_vec();
+            pts.extend(k.vertices().iter().map(|&v| v + c));
+            let expect = hull_perimeter(&pts);
+            let got = bh.perimeter(c);
+            assert!((got - expect).abs() < 1e-10, "at {c:?}: {got} vs {expect}");
+        }
+        assert!(bh.fallbacks < 400, "{} fallbacks", bh.fallbacks);
+    }
+}
