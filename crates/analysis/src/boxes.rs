@@ -86,7 +86,9 @@ impl BoxDims {
 pub fn parse_boxes(text: &str) -> Result<Vec<BoxDims>, BoxError> {
     let text = text.trim();
     if text.is_empty() {
-        return Err(BoxError::Syntax("no boxes given; expected LxW,LxW,...".into()));
+        return Err(BoxError::Syntax(
+            "no boxes given; expected LxW,LxW,...".into(),
+        ));
     }
     text.split(',')
         .enumerate()
@@ -100,7 +102,11 @@ pub fn parse_boxes(text: &str) -> Result<Vec<BoxDims>, BoxError> {
             })?;
             let num = |s: &str, what: &str| {
                 s.trim().parse::<f64>().map_err(|_| {
-                    BoxError::Syntax(format!("box {}: {what} `{}` is not a number", i + 1, s.trim()))
+                    BoxError::Syntax(format!(
+                        "box {}: {what} `{}` is not a number",
+                        i + 1,
+                        s.trim()
+                    ))
                 })
             };
             let (l, w) = (num(l, "length")?, num(w, "width")?);

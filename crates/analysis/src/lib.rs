@@ -12,7 +12,9 @@
 //!
 //! Units: metres and radians inside; degrees only in the `_deg` fields of reports.
 
-pub mod two_box;
 pub mod boxes;
 pub mod contact;
 pub mod enumerate;
+pub mod settle;
+pub mod slice;
+pub mod two_box;

@@ -57,11 +57,13 @@ impl ClosedBoundary {
     }
 
     /// Total length, metres.
+    #[inline]
     pub fn length(&self) -> f64 {
         *self.cumulative.last().unwrap_or(&0.0)
     }
 
     /// Number of samples at resolution `res` (m): max(1, ⌊L / res⌋).
+    #[inline]
     pub fn sample_count(&self, res: f64) -> usize {
         sample_count(self.length(), res)
     }
@@ -78,6 +80,7 @@ impl ClosedBoundary {
         self.point_on_segment(seg, s)
     }
 
+    #[inline]
     fn point_on_segment(&self, seg: usize, s: f64) -> DVec2 {
         let n = self.points.len();
         let (a, b) = (self.points[seg], self.points[(seg + 1) % n]);
@@ -132,6 +135,7 @@ pub struct Samples<'a> {
 impl Iterator for Samples<'_> {
     type Item = DVec2;
 
+    #[inline]
     fn next(&mut self) -> Option<DVec2> {
         if self.i >= self.n {
             return None;

@@ -31,6 +31,26 @@ pub struct BridgeHull {
     pub fallbacks: u64,
 }
 
+/// Cyclic successor without an integer division (this is the innermost loop).
+#[inline(always)]
+fn next(i: usize, n: usize) -> usize {
+    if i + 1 == n {
+        0
+    } else {
+        i + 1
+    }
+}
+
+/// Cyclic predecessor.
+#[inline(always)]
+fn prev(i: usize, n: usize) -> usize {
+    if i == 0 {
+        n - 1
+    } else {
+        i - 1
+    }
+}
+
 fn prefix(poly: &[DVec2], cum: &mut Vec<f64>) -> f64 {
     cum.clear();
     let mut s = 0.0;
@@ -64,7 +84,8 @@ impl BridgeHull {
     #[inline]
     pub fn perimeter(&mut self, c: DVec2) -> f64 {
         if let Some([ia, ja, jb, ib]) = self.warm {
-            if let (Some((ia, ja)), Some((jb, ib))) = (self.walk_in(c, ia, ja), self.walk_out(c, jb, ib))
+            if let (Some((ia, ja)), Some((jb, ib))) =
+                (self.walk_in(c, ia, ja), self.walk_out(c, jb, ib))
             {
                 self.warm = Some([ia, ja, jb, ib]);
                 return self.from_bridges(c, ia, ja, jb, ib);
@@ -96,8 +117,8 @@ impl BridgeHull {
         for _ in 0..2 * (n + m) {
             let p = self.h[i];
             let q = self.k[j] + c;
-            let (jn, jp) = ((j + 1) % m, (j + m - 1) % m);
-            let (inx, ip) = ((i + 1) % n, (i + n - 1) % n);
+            let (jn, jp) = (next(j, m), prev(j, m));
+            let (inx, ip) = (next(i, n), prev(i, n));
             if (q - p).length_squared() <= self.eps {
                 return None;
             }
@@ -123,8 +144,8 @@ impl BridgeHull {
         for _ in 0..2 * (n + m) {
             let q = self.k[j] + c;
             let p = self.h[i];
-            let (jn, jp) = ((j + 1) % m, (j + m - 1) % m);
-            let (inx, ip) = ((i + 1) % n, (i + n - 1) % n);
+            let (jn, jp) = (next(j, m), prev(j, m));
+            let (inx, ip) = (next(i, n), prev(i, n));
             if (q - p).length_squared() <= self.eps {
                 return None;
             }

@@ -159,7 +159,14 @@ fn neighbour_poses(
         let (jk, ik) = (2 * (k - 1), 2 * (k - 1) + 1);
         let j = if jk == slot { value } else { idx[jk] } as usize;
         let theta = spec.orientations[j];
-        super::boundary_for(ws, &spec.boxes()[..k], &out, &spec.boxes()[k], theta, &mut b)?;
+        super::boundary_for(
+            ws,
+            &spec.boxes()[..k],
+            &out,
+            &spec.boxes()[k],
+            theta,
+            &mut b,
+        )?;
         let i = if ik == slot {
             value as usize % b.sample_count(spec.res)
         } else {

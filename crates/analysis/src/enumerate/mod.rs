@@ -88,9 +88,14 @@ impl Spec {
                 format!("must be in (0°, 180°], got {}°", dtheta.to_degrees()),
             ));
         }
-        let largest = boxes.iter().fold(0.0f64, |m, b| m.max(b.length).max(b.width));
+        let largest = boxes
+            .iter()
+            .fold(0.0f64, |m, b| m.max(b.length).max(b.width));
         if !res.is_finite() || res <= 0.0 {
-            return Err(invalid("res", format!("must be a positive number of metres, got {res}")));
+            return Err(invalid(
+                "res",
+                format!("must be a positive number of metres, got {res}"),
+            ));
         }
         if res < 1e-6 * largest {
             return Err(invalid(
@@ -350,14 +355,22 @@ impl Run<'_> {
         bridge.set_fixed(&ws.hull);
         let n_theta = spec.orientations.len();
         if ws.last_boundaries.len() < n_theta {
-            ws.last_boundaries.resize(n_theta, ClosedBoundary::default());
+            ws.last_boundaries
+                .resize(n_theta, ClosedBoundary::default());
         }
         ws.values.clear();
         ws.offsets.clear();
         for j in 0..n_theta {
             let theta = spec.orientations[j];
             let mut boundary = std::mem::take(&mut ws.last_boundaries[j]);
-            boundary_for(ws, &spec.boxes[..last], poses, &spec.boxes[last], theta, &mut boundary)?;
+            boundary_for(
+                ws,
+                &spec.boxes[..last],
+                poses,
+                &spec.boxes[last],
+                theta,
+                &mut boundary,
+            )?;
             bridge.set_moving(&spec.boxes[last].corners(&Pose::new(0.0, 0.0, theta)));
             ws.offsets.push(ws.values.len());
             let mut best_here = f64::INFINITY;
@@ -396,9 +409,19 @@ impl Run<'_> {
         let mut poses = vec![Pose::default()];
         let mut b = ClosedBoundary::default();
         for level in 1..self.n() {
-            let (j, i) = (idx[2 * (level - 1)] as usize, idx[2 * (level - 1) + 1] as usize);
+            let (j, i) = (
+                idx[2 * (level - 1)] as usize,
+                idx[2 * (level - 1) + 1] as usize,
+            );
             let theta = spec.orientations[j];
-            boundary_for(ws, &spec.boxes[..level], &poses, &spec.boxes[level], theta, &mut b)?;
+            boundary_for(
+                ws,
+                &spec.boxes[..level],
+                &poses,
+                &spec.boxes[level],
+                theta,
+                &mut b,
+            )?;
             if i >= b.sample_count(spec.res) {
                 return Ok(None);
             }
@@ -424,7 +447,14 @@ pub fn estimate_arrangements(spec: &Spec, probes: usize, seed: u64) -> Result<f6
         let mut product = 1.0;
         for level in 1..spec.boxes.len() {
             let theta = spec.orientations[rng.gen_range(0..n_theta)];
-            boundary_for(&mut ws, &spec.boxes[..level], &poses, &spec.boxes[level], theta, &mut b)?;
+            boundary_for(
+                &mut ws,
+                &spec.boxes[..level],
+                &poses,
+                &spec.boxes[level],
+                theta,
+                &mut b,
+            )?;
             let n = b.sample_count(spec.res);
             product *= (n_theta * n) as f64;
             let i = rng.gen_range(0..n);
@@ -489,8 +519,12 @@ pub fn enumerate(spec: &Spec, options: Options) -> Result<Enumeration, Enumerate
     let seconds_enumerating = started.elapsed().as_secs_f64();
     let (min_perimeter, _, best_poses) = tally.best.clone().expect("at least one arrangement");
     let candidates = tally.candidates.len();
-    let (local_minima, truncated) =
-        minima::confirm(&run, std::mem::take(&mut tally.candidates), options.max_minima, &mut new_workspace())?;
+    let (local_minima, truncated) = minima::confirm(
+        &run,
+        std::mem::take(&mut tally.candidates),
+        options.max_minima,
+        &mut new_workspace(),
+    )?;
     let seconds = started.elapsed().as_secs_f64();
     Ok(Enumeration {
         min_perimeter,

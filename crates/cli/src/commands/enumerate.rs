@@ -86,7 +86,9 @@ pub fn run(args: EnumerateArgs) -> CliResult<()> {
     let pool = pool
         .build()
         .map_err(|e| CliError::Failed(format!("cannot start worker threads: {e}")))?;
-    let result = pool.install(|| enumerate(&spec, options)).map_err(spec_error)?;
+    let result = pool
+        .install(|| enumerate(&spec, options))
+        .map_err(spec_error)?;
     let report = Report {
         boxes: spec.boxes(),
         dtheta_deg: dtheta,
@@ -103,12 +105,22 @@ pub fn run(args: EnumerateArgs) -> CliResult<()> {
     );
     println!("min perimeter {:.6} m at:", result.min_perimeter);
     for (k, p) in result.argmin.poses.iter().enumerate() {
-        println!("  box {}: x {:.4} m, y {:.4} m, heading {:.2}°", k + 1, p.x, p.y, p.heading_deg);
+        println!(
+            "  box {}: x {:.4} m, y {:.4} m, heading {:.2}°",
+            k + 1,
+            p.x,
+            p.y,
+            p.heading_deg
+        );
     }
     println!(
         "{} distinct local minima{}:",
         result.local_minima.len(),
-        if result.local_minima_truncated { " (more exist; raise --max-minima)" } else { "" }
+        if result.local_minima_truncated {
+            " (more exist; raise --max-minima)"
+        } else {
+            ""
+        }
     );
     for m in &result.local_minima {
         println!("  {:.6} m  {:?}", m.perimeter, m.kind);
