@@ -3,7 +3,9 @@
 //! The sampling rule is fixed by `DESIGN.md` so that two implementations of Analyze-Config
 //! enumerate the same arrangements: a closed boundary of length L gets
 //! n = max(1, ⌊L / res⌋) samples at arc lengths i·L/n, i = 0..n−1, walking counter-clockwise
-//! from the boundary vertex of smallest y (ties within 1e-9 m: smallest x).
+//! from the boundary vertex of smallest y (ties within 1e-9 m: smallest x). cordon adds one
+//! tie rule the design left open: L / res within 1e-9 below an integer counts as that
+//! integer ([`sample_count`]).
 
 use crate::{DVec2, GeomError};
 
@@ -117,11 +119,18 @@ impl ClosedBoundary {
     }
 }
 
-/// Number of samples on a closed boundary of length `length` (m) at resolution `res` (m).
+/// Number of samples on a closed boundary of length `length` (m) at resolution `res` (m):
+/// max(1, ⌊L / res⌋), where a ratio within [`COUNT_TIE`] below an integer counts as that
+/// integer. Boxes of round dimensions give boundaries whose length is an exact multiple of
+/// `res`; without the tie rule, rounding in the last bit of L decides the count, and two
+/// implementations of the same loop disagree.
 #[inline]
 pub fn sample_count(length: f64, res: f64) -> usize {
-    ((length / res).floor() as usize).max(1)
+    ((length / res + COUNT_TIE).floor() as usize).max(1)
 }
+
+/// Tolerance of [`sample_count`] on L / res (dimensionless).
+pub const COUNT_TIE: f64 = 1e-9;
 
 /// Iterator over the sample points of a [`ClosedBoundary`], walking its segments once.
 #[derive(Debug, Clone)]

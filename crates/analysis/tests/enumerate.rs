@@ -1,0 +1,178 @@
+//! Analyze-Config against a second, deliberately naive implementation of the same loop, and
+//! the properties its results must have.
+
+use analysis::boxes::{hull_perimeter, parse_boxes, BoxDims};
+use analysis::contact::sat_gap;
+use analysis::enumerate::{enumerate, estimate_arrangements, EnumerateError, Options, Spec};
+use geom::{cspace_obstacle, outer_boundary, ClosedBoundary, ConvexPolygon, Pose};
+
+fn boxes(text: &str) -> Vec<BoxDims> {
+    parse_boxes(text).unwrap()
+}
+
+/// The naive loop: general-purpose geometry calls for every arrangement, no incremental hull.
+fn naive(boxes: &[BoxDims], dtheta_deg: f64, res: f64) -> (u64, f64) {
+    let thetas: Vec<f64> = (0..)
+        .map(|j| (j as f64 * dtheta_deg).to_radians())
+        .take_while(|&t| t < std::f64::consts::PI - 1e-12)
+        .collect();
+    let rect = |b: &BoxDims, p: &Pose| b.polygon().transformed(p);
+    let mut count = 0u64;
+    let mut best = f64::INFINITY;
+    for &t2 in &thetas {
+        let m2 = rect(&boxes[1], &Pose::new(0.0, 0.0, t2));
+        let o12 = cspace_obstacle(&boxes[0].polygon(), &m2);
+        let b2 = ClosedBoundary::new(o12.vertices()).unwrap();
+        for c2 in b2.samples(res) {
+            let p2 = Pose {
+                position: c2,
+                heading: t2,
+            };
+            for &t3 in &thetas {
+                let m3 = rect(&boxes[2], &Pose::new(0.0, 0.0, t3));
+                let o1: ConvexPolygon = cspace_obstacle(&boxes[0].polygon(), &m3);
+                let o2 = cspace_obstacle(&rect(&boxes[1], &p2), &m3);
+                let ring = outer_boundary(&[o1.vertices(), o2.vertices()]).unwrap();
+                let b3 = ClosedBoundary::new(&ring).unwrap();
+                for c3 in b3.samples(res) {
+                    let poses = [
+                        Pose::default(),
+                        p2,
+                        Pose {
+                            position: c3,
+                            heading: t3,
+                        },
+                    ];
+                    best = best.min(hull_perimeter(boxes, &poses));
+                    count += 1;
+                }
+            }
+        }
+    }
+    (count, best)
+}
+
+fn in_pool<T: Send>(threads: usize, f: impl FnOnce() -> T + Send) -> T {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .unwrap()
+        .install(f)
+}
+
+#[test]
+fn agrees_with_the_naive_loop() {
+    for (set, dtheta, res) in [
+        ("1.0x0.5,0.8x0.4,0.6x0.6", 30.0, 0.1),
+        ("1.2x0.3,0.5x0.5,0.9x0.2", 20.0, 0.08),
+        ("1.0x1.0,0.3x0.2,2.0x0.1", 45.0, 0.05),
+    ] {
+        let b = boxes(set);
+        let spec = Spec::new(b.clone(), f64::to_radians(dtheta), res).unwrap();
+        let fast = enumerate(&spec, Options::default()).unwrap();
+        let (count, best) = naive(&b, dtheta, res);
+        assert_eq!(fast.arrangements, count, "{set}: arrangement count");
+        assert!(
+            (fast.min_perimeter - best).abs() < 1e-9,
+            "{set}: min {} vs naive {best}",
+            fast.min_perimeter
+        );
+    }
+}
+
+#[test]
+fn results_do_not_depend_on_the_thread_count() {
+    let spec = Spec::new(boxes("1.0x0.5,0.8x0.4,0.6x0.3"), 12f64.to_radians(), 0.05).unwrap();
+    let one = in_pool(1, || enumerate(&spec, Options::default()).unwrap());
+    let two = in_pool(2, || enumerate(&spec, Options::default()).unwrap());
+    assert_eq!(one.arrangements, two.arrangements);
+    assert_eq!(one.min_perimeter.to_bits(), two.min_perimeter.to_bits());
+    let json = |e: &analysis::enumerate::Enumeration| {
+        serde_json::to_string(&(&e.argmin, &e.local_minima)).unwrap()
+    };
+    assert_eq!(json(&one), json(&two));
+}
+
+#[test]
+fn local_minima_are_touching_non_overlapping_and_sorted() {
+    let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6");
+    let spec = Spec::new(b.clone(), 10f64.to_radians(), 0.04).unwrap();
+    let r = enumerate(&spec, Options::default()).unwrap();
+    assert!(!r.local_minima.is_empty());
+    assert!(
+        (r.local_minima[0].perimeter - r.min_perimeter).abs() < 1e-9,
+        "best minimum is the global one"
+    );
+    for w in r.local_minima.windows(2) {
+        assert!(w[0].perimeter <= w[1].perimeter);
+    }
+    for m in &r.local_minima {
+        let poses: Vec<Pose> = m
+            .poses
+            .iter()
+            .map(|p| Pose::new(p.x, p.y, p.heading_deg.to_radians()))
+            .collect();
+        let corners: Vec<_> = b.iter().zip(&poses).map(|(d, p)| d.corners(p)).collect();
+        for i in 0..3 {
+            for j in i + 1..3 {
+                assert!(
+                    sat_gap(&corners[i], &corners[j]) > -1e-9,
+                    "boxes {i} and {j} overlap"
+                );
+            }
+        }
+        // Every box after the first touches an earlier one.
+        for k in 1..3 {
+            let touching = (0..k).any(|j| sat_gap(&corners[j], &corners[k]).abs() < 1e-9);
+            assert!(touching, "box {k} touches nothing before it");
+        }
+        assert!((hull_perimeter(&b, &poses) - m.perimeter).abs() < 1e-9);
+    }
+}
+
+#[test]
+fn the_estimate_is_close_to_the_count_and_the_limit_refuses_before_starting() {
+    let spec = Spec::new(boxes("1.0x0.5,0.8x0.4,0.6x0.6"), 15f64.to_radians(), 0.05).unwrap();
+    let estimate = estimate_arrangements(&spec, 256, 1).unwrap();
+    let actual = enumerate(&spec, Options::default()).unwrap().arrangements as f64;
+    assert!(
+        (estimate / actual - 1.0).abs() < 0.1,
+        "estimate {estimate} vs {actual}"
+    );
+    let small = Options {
+        max_arrangements: 1e3,
+        ..Options::default()
+    };
+    assert!(matches!(
+        enumerate(&spec, small),
+        Err(EnumerateError::TooMany { .. })
+    ));
+}
+
+#[test]
+fn four_boxes_enumerate() {
+    let spec = Spec::new(
+        boxes("1.0x0.5,0.8x0.4,0.6x0.6,0.5x0.3"),
+        60f64.to_radians(),
+        0.25,
+    )
+    .unwrap();
+    let r = enumerate(&spec, Options::default()).unwrap();
+    assert!(r.arrangements > 1000);
+    let corners: f64 = [1.5, 1.2, 1.2, 0.8].iter().sum::<f64>() * 2.0;
+    assert!(r.min_perimeter > 0.0 && r.min_perimeter < corners);
+}
+
+#[test]
+fn bad_specs_are_refused_with_the_field() {
+    let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6");
+    let field = |r: Result<Spec, EnumerateError>| match r {
+        Err(EnumerateError::Invalid { field, .. }) => field,
+        other => panic!("expected a refusal, got {other:?}"),
+    };
+    assert_eq!(field(Spec::new(b.clone(), 0.0, 0.1)), "dtheta");
+    assert_eq!(field(Spec::new(b.clone(), f64::NAN, 0.1)), "dtheta");
+    assert_eq!(field(Spec::new(b.clone(), 0.1, 0.0)), "res");
+    assert_eq!(field(Spec::new(b.clone(), 0.1, -1.0)), "res");
+    assert_eq!(field(Spec::new(b[..1].to_vec(), 0.1, 0.1)), "boxes");
+}
