@@ -1,0 +1,223 @@
+//! The `cordon analyze enumerate | settle | slice` commands as a user runs them: JSON fields,
+//! exit codes, and that bad input is refused with the flag named and nothing on stdout.
+
+use std::process::{Command, Output};
+
+fn cordon(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cordon"))
+        .args(args)
+        .output()
+        .expect("cordon runs")
+}
+
+fn json(out: &Output) -> serde_json::Value {
+    assert!(
+        out.status.success(),
+        "stderr: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).expect("stdout is JSON")
+}
+
+/// Asserts exit code 2, empty stdout, and that stderr names `flag`.
+fn refused(args: &[&str], flag: &str) {
+    let out = cordon(args);
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{args:?}: stderr {err}");
+    assert!(out.stdout.is_empty(), "{args:?} wrote to stdout");
+    assert!(
+        err.contains(flag),
+        "{args:?}: stderr `{err}` does not name {flag}"
+    );
+}
+
+#[test]
+fn enumerate_prints_the_documented_fields() {
+    let v = json(&cordon(&[
+        "analyze",
+        "enumerate",
+        "--boxes",
+        "1.0x0.5,0.8x0.4,0.6x0.6",
+        "--dtheta-deg",
+        "30",
+        "--res",
+        "0.1",
+        "--json",
+    ]));
+    for field in [
+        "min_perimeter",
+        "argmin",
+        "arrangements",
+        "seconds",
+        "arrangements_per_second",
+        "local_minima",
+    ] {
+        assert!(v.get(field).is_some(), "missing {field}");
+    }
+    assert_eq!(v["argmin"]["poses"].as_array().unwrap().len(), 3);
+    let m = &v["local_minima"][0];
+    assert!(m["kind"] == "flush" || m["kind"] == "jammed");
+    assert!(v["arrangements"].as_u64().unwrap() > 1000);
+}
+
+#[test]
+fn enumerate_refuses_bad_input() {
+    let base = ["analyze", "enumerate", "--boxes"];
+    let run = |boxes: &str, d: &str, r: &str, flag: &str| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend([boxes, "--dtheta-deg", d, "--res", r]);
+        refused(&a, flag);
+    };
+    run("1.0x0.5,0.8", "15", "0.1", "--boxes");
+    run("1.0x0.5,0.8x-1", "15", "0.1", "--boxes");
+    run("1.0x0.5,0.8xnan", "15", "0.1", "--boxes");
+    run("1.0x0.5,0.8x1e9", "15", "0.1", "--boxes");
+    run("1.0x0.5", "15", "0.1", "--boxes");
+    run("1.0x0.5,0.8x0.4", "0", "0.1", "--dtheta-deg");
+    run("1.0x0.5,0.8x0.4", "15", "0", "--res");
+    run("1.0x0.5,0.8x0.4", "15", "-0.1", "--res");
+    run(
+        "1.0x0.5,0.8x0.4,0.6x0.6",
+        "1",
+        "0.001",
+        "--max-arrangements",
+    );
+    refused(
+        &[
+            "analyze",
+            "enumerate",
+            "--boxes",
+            "1x1,1x1",
+            "--dtheta-deg",
+            "15",
+        ],
+        "--res",
+    );
+}
+
+#[test]
+fn settle_descends_and_refuses_overlap() {
+    let v = json(&cordon(&[
+        "analyze",
+        "settle",
+        "--boxes",
+        "1.0x0.5,0.8x0.4",
+        "--poses",
+        "0,0,0;0.2,0.8,30",
+        "--json",
+    ]));
+    let path = v["path"].as_array().unwrap();
+    let per: Vec<f64> = path
+        .iter()
+        .map(|p| p["perimeter"].as_f64().unwrap())
+        .collect();
+    assert!(
+        per.windows(2).all(|w| w[1] <= w[0]),
+        "perimeter never increases"
+    );
+    assert!(v["final"]["perimeter"].as_f64().unwrap() < per[0]);
+    assert!(v["kind"] == "flush" || v["kind"] == "jammed");
+    refused(
+        &[
+            "analyze",
+            "settle",
+            "--boxes",
+            "1x1,1x1",
+            "--poses",
+            "0,0,0;0.5,0,0",
+        ],
+        "--poses",
+    );
+    refused(
+        &[
+            "analyze",
+            "settle",
+            "--boxes",
+            "1x1,1x1",
+            "--poses",
+            "0,0,0;3,0",
+        ],
+        "--poses",
+    );
+    refused(
+        &[
+            "analyze", "settle", "--boxes", "1x1,1x1", "--poses", "0,0,0",
+        ],
+        "--poses",
+    );
+    refused(
+        &[
+            "analyze",
+            "settle",
+            "--boxes",
+            "1x1,1x1",
+            "--poses",
+            "0,0,0;3,0,0",
+            "--fixed",
+            "3",
+        ],
+        "--fixed",
+    );
+    refused(
+        &[
+            "analyze",
+            "settle",
+            "--boxes",
+            "1x1,1x1",
+            "--poses",
+            "0,0,0;3,0,0",
+            "--svg",
+            "/tmp/x.gif",
+        ],
+        "--svg",
+    );
+}
+
+#[test]
+fn slice_writes_its_figures_and_refuses_bad_input() {
+    let dir = std::env::temp_dir().join(format!("cordon-slice-test-{}", std::process::id()));
+    let d = dir.to_str().unwrap();
+    let v = json(&cordon(&[
+        "analyze",
+        "slice",
+        "--dtheta-deg",
+        "10",
+        "--res",
+        "0.05",
+        "--out",
+        d,
+        "--json",
+    ]));
+    let files = v["files"].as_array().unwrap();
+    assert_eq!(files.len(), 8);
+    for f in files {
+        let p = std::path::Path::new(f.as_str().unwrap());
+        let bytes = std::fs::read(p).unwrap();
+        if p.extension().unwrap() == "png" {
+            assert_eq!(&bytes[..8], b"\x89PNG\r\n\x1a\n");
+        } else {
+            assert!(String::from_utf8_lossy(&bytes).contains("<svg"));
+        }
+    }
+    assert!(
+        v["path"]["final_perimeter"].as_f64().unwrap()
+            <= v["path"]["start_perimeter"].as_f64().unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+    let bad = dir.join("bad");
+    let b = bad.to_str().unwrap();
+    refused(&["analyze", "slice", "--res", "0", "--out", b], "--res");
+    refused(
+        &["analyze", "slice", "--boxes", "1x1,1x1", "--out", b],
+        "--boxes",
+    );
+    refused(
+        &["analyze", "slice", "--start", "1,2", "--out", b],
+        "--start",
+    );
+    refused(
+        &["analyze", "slice", "--theta2-deg", "inf", "--out", b],
+        "--theta2-deg",
+    );
+    assert!(!bad.exists(), "a refused command wrote its output folder");
+}
