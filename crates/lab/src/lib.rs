@@ -4,4 +4,6 @@
 //! scenes of box arrangements) as SVG or PNG, with an embedded font so PNG text renders on a
 //! machine without any system font.
 
+#![warn(missing_docs)]
+
 pub mod figures;

@@ -95,7 +95,10 @@ impl Grid {
     /// # Panics
     /// If the cell is outside the grid.
     pub fn get(&self, ix: usize, iy: usize) -> f64 {
-        assert!(ix < self.nx && iy < self.ny, "cell ({ix}, {iy}) outside the grid");
+        assert!(
+            ix < self.nx && iy < self.ny,
+            "cell ({ix}, {iy}) outside the grid"
+        );
         self.z[iy * self.nx + ix]
     }
 
@@ -114,7 +117,10 @@ impl Grid {
     fn validate(&self) -> Result<(), FigureError> {
         let bad = |msg: String| Err(FigureError::InvalidData(msg));
         if self.nx == 0 || self.ny == 0 {
-            return bad(format!("grid is {} × {} cells; need at least 1 × 1", self.nx, self.ny));
+            return bad(format!(
+                "grid is {} × {} cells; need at least 1 × 1",
+                self.nx, self.ny
+            ));
         }
         if self.z.len() != self.nx * self.ny {
             return bad(format!(
@@ -187,9 +193,7 @@ impl Format {
             Some("png") => Ok(Format::Png),
             _ => Err(FigureError::UnsupportedExtension {
                 path: path.to_path_buf(),
-                extension: path
-                    .extension()
-                    .map(|e| e.to_string_lossy().into_owned()),
+                extension: path.extension().map(|e| e.to_string_lossy().into_owned()),
             }),
         }
     }

@@ -19,10 +19,11 @@ impl Ticks {
         let raw = span / target.max(1) as f64;
         let mag = 10f64.powf(raw.log10().floor());
         let norm = raw / mag;
+        // The nice multiplier nearest to the raw step (on a log scale).
         let mult = [1.0, 2.0, 5.0, 10.0]
             .into_iter()
-            .find(|&m| m >= norm * 0.999)
-            .unwrap_or(10.0);
+            .min_by(|a: &f64, b: &f64| (a / norm).ln().abs().total_cmp(&(b / norm).ln().abs()))
+            .unwrap_or(1.0);
         let step = mult * mag;
         let first = (lo / step - 1e-9).ceil() as i64;
         let last = (hi / step + 1e-9).floor() as i64;
@@ -50,9 +51,9 @@ fn format_with_step(v: f64, step: f64, max_abs: f64) -> String {
             "0".to_owned()
         } else {
             let s = format!("{:.*e}", decimals, v);
-            // 1.50e5 -> 1.5e5; keep the exponent.
+            // 1.50e5 -> 1.5×10⁵
             match s.split_once('e') {
-                Some((m, e)) => format!("{}e{}", trim_zeros(m), e),
+                Some((m, e)) => format!("{}×10{}", trim_zeros(m), superscript(e)),
                 None => s,
             }
         }
@@ -62,7 +63,27 @@ fn format_with_step(v: f64, step: f64, max_abs: f64) -> String {
         trim_zeros(&s).to_owned()
     };
     let s = if s == "-0" { "0".to_owned() } else { s };
-    s.replacen('-', "\u{2212}", 1)
+    s.replace('-', "\u{2212}")
+}
+
+fn superscript(digits: &str) -> String {
+    digits
+        .chars()
+        .map(|c| match c {
+            '-' => '⁻',
+            '0' => '⁰',
+            '1' => '¹',
+            '2' => '²',
+            '3' => '³',
+            '4' => '⁴',
+            '5' => '⁵',
+            '6' => '⁶',
+            '7' => '⁷',
+            '8' => '⁸',
+            '9' => '⁹',
+            c => c,
+        })
+        .collect()
 }
 
 fn trim_zeros(s: &str) -> &str {
@@ -89,8 +110,13 @@ mod tests {
         let t = Ticks::new(-1e-9, 0.5, 5);
         assert_eq!(t.label(t.values[0]), "0");
         let t = Ticks::new(0.0, 3e6, 4);
-        assert_eq!(t.label(1e6), "1e6");
-        let t = Ticks::new(0.0, 3.141_592_653_589_793, 6);
+        assert_eq!(t.label(1e6), "1×10⁶");
+        let t = Ticks::new(-2e-4, 3e-4, 5);
+        assert_eq!(t.label(-1e-4), "\u{2212}1×10⁻⁴");
+        assert_eq!(t.label(3e-4), "3×10⁻⁴");
+        let t = Ticks::new(1e6, 4e6, 6);
+        assert_eq!(t.label(1.5e6), "1.5×10⁶");
+        let t = Ticks::new(0.0, std::f64::consts::PI, 6);
         assert_eq!(t.label(t.values[1]), "0.5");
     }
 }
