@@ -87,7 +87,19 @@ pub fn slice(boxes: &[BoxDims], box2: &Pose, dtheta: f64, res: f64) -> Result<Sl
         hull.set_moving(&boxes[2].corners(&Pose::new(0.0, 0.0, theta)));
         let n = b.sample_count(res);
         let step = b.length() / n as f64;
-        let row: Vec<f64> = b.samples(res).map(|c| hull.perimeter(c)).collect();
+        let mut row = Vec::with_capacity(n);
+        for run in b.segment_runs(res) {
+            hull.perimeters_on_segment(
+                run.start,
+                run.dir,
+                run.s0,
+                run.first,
+                run.end,
+                b.length(),
+                n,
+                &mut row,
+            );
+        }
         for (i, &v) in row.iter().enumerate() {
             if v < out.min.0 {
                 out.min = (v, theta.to_degrees(), i as f64 * step);

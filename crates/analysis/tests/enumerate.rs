@@ -176,3 +176,32 @@ fn bad_specs_are_refused_with_the_field() {
     assert_eq!(field(Spec::new(b.clone(), 0.1, -1.0)), "res");
     assert_eq!(field(Spec::new(b[..1].to_vec(), 0.1, 0.1)), "boxes");
 }
+
+mod slices {
+    use analysis::boxes::BoxDims;
+    use analysis::slice::{box2_pose, profile, slice};
+    use proptest::prelude::*;
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(24))]
+
+        /// Every value of the incremental slice equals the full hull of that arrangement.
+        #[test]
+        fn incremental_slices_equal_full_hulls(
+            dims in prop::collection::vec((0.1f64..2.0, 0.05f64..1.0), 3),
+            theta2 in 0.0f64..3.1416, p2 in 0.0f64..1.0,
+        ) {
+            let boxes: Vec<BoxDims> = dims.iter().map(|&(l, w)| BoxDims::new(l, w).unwrap()).collect();
+            let perimeter_of_obstacle = boxes[0].perimeter() + boxes[1].perimeter();
+            let box2 = box2_pose(&boxes, theta2, p2 * perimeter_of_obstacle).unwrap();
+            let s = slice(&boxes, &box2, 15f64.to_radians(), 0.03).unwrap();
+            for (row, theta_deg) in s.perimeter.iter().zip(&s.theta3_deg) {
+                let direct = profile(&boxes, &box2, theta_deg.to_radians(), 0.03).unwrap();
+                prop_assert_eq!(row.len(), direct.len());
+                for (a, (_, b)) in row.iter().zip(&direct) {
+                    prop_assert!((a - b).abs() < 1e-9, "θ3 {}: {} vs {}", theta_deg, a, b);
+                }
+            }
+        }
+    }
+}

@@ -102,6 +102,34 @@ impl ClosedBoundary {
         }
     }
 
+    /// The samples of [`ClosedBoundary::samples`] grouped by the straight segment they lie on,
+    /// for loops that exploit straightness (each run's points are `start + (s_i − s0)·dir`).
+    pub fn segment_runs(&self, res: f64) -> impl Iterator<Item = SegmentRun> + '_ {
+        let n = self.sample_count(res);
+        let step = self.length() / n as f64;
+        let last = self.points.len() - 1;
+        let mut i = 0usize;
+        (0..self.points.len()).filter_map(move |seg| {
+            let first = i;
+            let end_arc = self.cumulative[seg + 1];
+            while i < n && (seg == last || (i as f64 * step) < end_arc) {
+                i += 1;
+            }
+            if i == first {
+                return None;
+            }
+            let a = self.points[seg];
+            let b = self.points[(seg + 1) % self.points.len()];
+            Some(SegmentRun {
+                start: a,
+                dir: (b - a).normalize_or_zero(),
+                s0: self.cumulative[seg],
+                first,
+                end: i,
+            })
+        })
+    }
+
     /// The arc length (m) of the boundary point nearest to `p`, and that distance (m).
     pub fn project(&self, p: DVec2) -> (f64, f64) {
         let n = self.points.len();
@@ -117,6 +145,21 @@ impl ClosedBoundary {
         }
         best
     }
+}
+
+/// The samples `first..end` of a boundary that lie on one straight segment.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SegmentRun {
+    /// The segment's first point, metres.
+    pub start: DVec2,
+    /// Unit direction of the segment.
+    pub dir: DVec2,
+    /// Arc length (m) of `start` from the boundary's start.
+    pub s0: f64,
+    /// First sample index on this segment.
+    pub first: usize,
+    /// One past the last sample index on this segment.
+    pub end: usize,
 }
 
 /// Number of samples on a closed boundary of length `length` (m) at resolution `res` (m):

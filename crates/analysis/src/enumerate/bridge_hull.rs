@@ -7,8 +7,14 @@
 //! the previous sample are walked to the new ones in a few steps. Chains are read from prefix
 //! sums of edge lengths. When the walk fails (K + c inside H, or degenerate contact), the hull
 //! is computed in full and the bridges found there seed the next sample.
+//!
+//! Precondition: the hull has at most two bridges. Two convex polygons that overlap can have
+//! four (a thin K across a corner of H), and then the walk may stop at one pair of the four.
+//! In Analyze-Config this cannot happen: K + c touches but never overlaps the boxes whose hull
+//! H is, so it can cross H's boundary only through H's bridge edges, and the touching boxes
+//! separate the two pockets behind those edges.
 
-use geom::{orient, DVec2};
+use geom::{cross, orient, DVec2};
 
 /// Incremental hull perimeter of H ∪ (K + c). Buffers are reused: no allocation once grown.
 #[derive(Debug, Default, Clone)]
@@ -92,6 +98,100 @@ impl BridgeHull {
             }
         }
         self.full(c)
+    }
+
+    /// Perimeters at the samples of one straight boundary segment: for sample indices
+    /// `i_begin..i_end`, arc length s_i = i·length/n and point c = a + (s_i − s0)·u (u a unit
+    /// vector), pushed onto `out`.
+    ///
+    /// Along a straight segment every bridge test is linear in the arc length, so after one
+    /// walk the stretch over which both bridges stay valid is known in closed form, and the
+    /// samples inside it cost two distances each.
+    #[allow(clippy::too_many_arguments)]
+    pub fn perimeters_on_segment(
+        &mut self,
+        a: DVec2,
+        u: DVec2,
+        s0: f64,
+        i_begin: usize,
+        i_end: usize,
+        length: f64,
+        n: usize,
+        out: &mut Vec<f64>,
+    ) {
+        let step = length / n as f64;
+        let mut i = i_begin;
+        while i < i_end {
+            let s = i as f64 * step;
+            let c = a + (s - s0) * u;
+            let bridges = self.warm.and_then(|[ia, ja, jb, ib]| {
+                let inb = self.walk_in(c, ia, ja)?;
+                let outb = self.walk_out(c, jb, ib)?;
+                Some([inb.0, inb.1, outb.0, outb.1])
+            });
+            let Some([ia, ja, jb, ib]) = bridges else {
+                out.push(self.full(c));
+                i += 1;
+                continue;
+            };
+            self.warm = Some([ia, ja, jb, ib]);
+            // How far (in arc length past s) all eight bridge tests stay satisfied.
+            let reach = self.valid_reach(c, u, ia, ja, jb, ib);
+            let s_end = s + reach;
+            let mut h_chain = self.h_cum[ia] - self.h_cum[ib];
+            if h_chain < 0.0 {
+                h_chain += self.h_len;
+            }
+            let mut k_chain = self.k_cum[jb] - self.k_cum[ja];
+            if k_chain < 0.0 {
+                k_chain += self.k_len;
+            }
+            let chains = h_chain + k_chain;
+            let (pa, ka, kb, pb) = (self.h[ia], self.k[ja], self.k[jb], self.h[ib]);
+            loop {
+                let s = i as f64 * step;
+                let c = a + (s - s0) * u;
+                out.push(chains + pa.distance(ka + c) + (kb + c).distance(pb));
+                i += 1;
+                if i >= i_end || (i as f64 * step) > s_end {
+                    break;
+                }
+            }
+        }
+    }
+
+    /// The arc length over which bridges (ia, ja) and (jb, ib), valid at `c`, stay valid as
+    /// c moves along unit direction `u`: each test is f(t) = f(0) + β·t ≥ −eps with constant β.
+    #[inline]
+    fn valid_reach(&self, c: DVec2, u: DVec2, ia: usize, ja: usize, jb: usize, ib: usize) -> f64 {
+        let (n, m) = (self.h.len(), self.k.len());
+        let mut reach = f64::INFINITY;
+        let mut limit = |f: f64, beta: f64| {
+            if beta < 0.0 {
+                reach = reach.min((f + self.eps) / -beta);
+            }
+        };
+        // Bridge in: P = H[ia] fixed, Q = K[ja] + c.
+        let p = self.h[ia];
+        let q = self.k[ja] + c;
+        for x in [self.k[next(ja, m)], self.k[prev(ja, m)]] {
+            let e = x - self.k[ja];
+            limit(cross(q - p, e), cross(u, e));
+        }
+        for x in [self.h[next(ia, n)], self.h[prev(ia, n)]] {
+            limit(orient(p, q, x), cross(u, x - p));
+        }
+        // Bridge out: Q = K[jb] + c, P = H[ib] fixed.
+        let q = self.k[jb] + c;
+        let p = self.h[ib];
+        for x in [self.h[next(ib, n)], self.h[prev(ib, n)]] {
+            limit(orient(q, p, x), cross(u, p - x));
+        }
+        for x in [self.k[next(jb, m)], self.k[prev(jb, m)]] {
+            let e = x - self.k[jb];
+            limit(cross(p - q, e), -cross(u, e));
+        }
+        reach
     }
 
     #[inline]
@@ -215,16 +315,73 @@ mod tests {
         let mut bh = BridgeHull::default();
         bh.set_fixed(h.vertices());
         bh.set_moving(k.vertices());
-        // A circle through, around and inside H.
+        // A loop around H, close enough that the bridges change often but never overlapping it.
         for s in 0..2000 {
             let t = s as f64 * 0.01;
-            let c = DVec2::new(1.6 * t.cos(), 1.2 * (1.3 * t).sin());
+            let c = DVec2::new(1.55 * t.cos(), 1.0 * t.sin()) * (1.0 + 0.1 * (3.0 * t).sin());
             let mut pts = h.vertices().to_vec();
             pts.extend(k.vertices().iter().map(|&v| v + c));
             let expect = hull_perimeter(&pts);
             let got = bh.perimeter(c);
             assert!((got - expect).abs() < 1e-10, "at {c:?}: {got} vs {expect}");
         }
-        assert!(bh.fallbacks < 400, "{} fallbacks", bh.fallbacks);
+        assert!(bh.fallbacks < 20, "{} fallbacks", bh.fallbacks);
+    }
+
+    #[test]
+    fn segment_runs_agree_with_the_full_hull() {
+        let h = geom::convex_hull(&[
+            DVec2::new(-1.0, -0.4),
+            DVec2::new(0.9, -0.5),
+            DVec2::new(1.2, 0.3),
+            DVec2::new(0.2, 0.8),
+            DVec2::new(-0.8, 0.5),
+        ]);
+        let mut bh = BridgeHull::default();
+        bh.set_fixed(&h);
+        for (k, heading) in [0.0, 0.7, 1.9, 3.0].into_iter().enumerate() {
+            let moving = ConvexPolygon::rectangle(0.5 + 0.3 * k as f64, 0.2)
+                .unwrap()
+                .transformed(&Pose::new(0.0, 0.0, heading));
+            bh.set_moving(moving.vertices());
+            // A closed path around H, clear of it (H lies within 1.3 m of the origin, K within 0.6 m
+            // of its centre).
+            let square = [
+                DVec2::new(-2.0, -1.9),
+                DVec2::new(2.1, -2.0),
+                DVec2::new(2.2, 1.9),
+                DVec2::new(-1.9, 2.0),
+            ];
+            let boundary = geom::ClosedBoundary::new(&square).unwrap();
+            let (length, n) = (boundary.length(), boundary.sample_count(0.013));
+            let mut values = Vec::new();
+            for run in boundary.segment_runs(0.013) {
+                bh.perimeters_on_segment(
+                    run.start,
+                    run.dir,
+                    run.s0,
+                    run.first,
+                    run.end,
+                    length,
+                    n,
+                    &mut values,
+                );
+            }
+            let expected: Vec<f64> = boundary
+                .samples(0.013)
+                .map(|c| {
+                    let mut pts = h.clone();
+                    pts.extend(moving.vertices().iter().map(|&v| v + c));
+                    hull_perimeter(&pts)
+                })
+                .collect();
+            assert_eq!(values.len(), expected.len());
+            for (i, (a, b)) in values.iter().zip(&expected).enumerate() {
+                assert!(
+                    (a - b).abs() < 1e-9,
+                    "heading {heading}, sample {i}: {a} vs {b}"
+                );
+            }
+        }
     }
 }

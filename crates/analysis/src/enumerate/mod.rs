@@ -373,11 +373,22 @@ impl Run<'_> {
             )?;
             bridge.set_moving(&spec.boxes[last].corners(&Pose::new(0.0, 0.0, theta)));
             ws.offsets.push(ws.values.len());
-            let mut best_here = f64::INFINITY;
-            let mut best_i = 0;
-            for (i, c) in boundary.samples(spec.res).enumerate() {
-                let v = bridge.perimeter(c);
-                ws.values.push(v);
+            let (length, n) = (boundary.length(), boundary.sample_count(spec.res));
+            for run in boundary.segment_runs(spec.res) {
+                bridge.perimeters_on_segment(
+                    run.start,
+                    run.dir,
+                    run.s0,
+                    run.first,
+                    run.end,
+                    length,
+                    n,
+                    &mut ws.values,
+                );
+            }
+            let row = &ws.values[ws.offsets[j]..];
+            let (mut best_here, mut best_i) = (f64::INFINITY, 0);
+            for (i, &v) in row.iter().enumerate() {
                 if v < best_here {
                     best_here = v;
                     best_i = i;

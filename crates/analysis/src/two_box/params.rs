@@ -182,9 +182,7 @@ impl TwoBoxDims {
             if !(MIN_DIM..=MAX_DIM).contains(&value) {
                 return Err(TwoBoxError::invalid(
                     field,
-                    format!(
-                        "must be within [{MIN_DIM}, {MAX_DIM}] (units of l1 = 1), got {value}"
-                    ),
+                    format!("must be within [{MIN_DIM}, {MAX_DIM}] (units of l1 = 1), got {value}"),
                 ));
             }
         }
@@ -372,8 +370,9 @@ impl Vertices {
     /// Names of the convex-hull vertices, counter-clockwise, starting at the lowest point
     /// (smallest y, then smallest x; this is always a1). The hull is strictly convex:
     /// corners lying on a hull edge are left out. When corners coincide (b1 = a3 at p = 0,
-    /// b1 = a2 at p = 1, or b2 = a2 at θ = π/2, p = 1 − w2) the first name in a1..b4 order is
-    /// reported.
+    /// b1 = a2 at p = 1, b2 = a2 at θ = π/2 with p = 1 − w2, b4 = a3 at θ = 0 with p = l2)
+    /// the first name in a1..b4 order is the one kept; in this chart such a shared point
+    /// always lies inside the hull or on a straight hull edge, so neither name is reported.
     pub fn hull_names(&self) -> Vec<Name> {
         let mut scratch = HullScratch::default();
         self.hull_with(&mut scratch);
