@@ -205,3 +205,25 @@ mod slices {
         }
     }
 }
+
+/// The naive comparison at a finer sampling (about 1.5·10^7 arrangements; a minute or more):
+/// `cargo test --release -p analysis --test enumerate -- --ignored`.
+#[test]
+#[ignore]
+fn agrees_with_the_naive_loop_finely() {
+    let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6");
+    // CORDON_NAIVE_RES overrides the resolution (m) for a longer check.
+    let res = std::env::var("CORDON_NAIVE_RES")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(0.05);
+    let spec = Spec::new(b.clone(), 5f64.to_radians(), res).unwrap();
+    let fast = enumerate(&spec, Options::default()).unwrap();
+    let (count, best) = naive(&b, 5.0, res);
+    assert_eq!(fast.arrangements, count);
+    assert!(
+        (fast.min_perimeter - best).abs() < 1e-9,
+        "min {} vs naive {best}",
+        fast.min_perimeter
+    );
+}

@@ -44,11 +44,18 @@ proptest! {
 
 #[test]
 fn documented_refusals() {
-    for bad in ["", "1x", "x1", "1x1,", "1x0", "0x1", "-1x1", "1xinf", "1xnan", "1x1e9", "1x1x1", "a x b"] {
+    for bad in [
+        "", "1x", "x1", "1x1,", "1x0", "0x1", "-1x1", "1xinf", "1xnan", "1x1e9", "1x1x1", "a x b",
+    ] {
         assert!(parse_boxes(bad).is_err(), "`{bad}` was accepted");
     }
-    for bad in ["", "1,2", "1,2,3,4", "1,2,3;", "a,b,c", "1,2,inf", "1e9,0,0"] {
+    for bad in [
+        "", "1,2", "1,2,3,4", "1,2,3;", "a,b,c", "1,2,inf", "1e9,0,0",
+    ] {
         assert!(parse_poses(bad).is_err(), "`{bad}` was accepted");
     }
-    assert_eq!(parse_poses("0,0,90").unwrap()[0].heading, std::f64::consts::FRAC_PI_2);
+    assert_eq!(
+        parse_poses("0,0,90").unwrap()[0].heading,
+        std::f64::consts::FRAC_PI_2
+    );
 }

@@ -15,7 +15,16 @@ use clap::{Parser, Subcommand};
 /// Lengths are in metres, angles in degrees on the command line (`_deg` flags), perimeters in
 /// metres. Every command takes `--json` for machine-readable output on stdout.
 #[derive(Parser, Debug)]
-#[command(name = "cordon", version, about, long_about = None, propagate_version = true)]
+#[command(
+    name = "cordon",
+    version,
+    about = "cordon: rope-based multi-robot manipulation (Donald, Gariepy, Rus), simulated and analysed",
+    long_about = "cordon: rope-based multi-robot manipulation (Donald, Gariepy, Rus), simulated and analysed.\n\n\
+        Lengths are in metres, angles in degrees on the command line (flags ending -deg), perimeters in metres. \
+        Every command takes --json for one JSON object on stdout. Exit codes: 0 success, 1 failure, 2 bad input \
+        (the message names the flag).",
+    propagate_version = true
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,

@@ -90,10 +90,38 @@ pub(super) fn confirm(
             perimeter: cand.value,
             poses: poses.iter().map(PoseReport::from).collect(),
             kind: classify(spec.boxes(), &poses, tol),
+            settled: settle_from(spec, &poses),
         };
         found.push((poses, minimum));
     }
     Ok((found.into_iter().map(|(_, m)| m).collect(), false))
+}
+
+/// Runs the continuous descent from a discrete minimum.
+fn settle_from(spec: &Spec, poses: &[Pose]) -> super::SettledMinimum {
+    use crate::settle::{settle, SettleOptions};
+    let options = SettleOptions {
+        max_path_points: 2,
+        ..SettleOptions::default()
+    };
+    // Sampled arrangements touch without overlap, so the start is always accepted; should
+    // rounding say otherwise, report the arrangement as it is.
+    match settle(spec.boxes(), poses, &options) {
+        Ok(s) => super::SettledMinimum {
+            perimeter: s.final_state.perimeter,
+            kind: s.kind,
+            moved: poses
+                .iter()
+                .zip(&s.final_poses)
+                .map(|(a, b)| a.position.distance(b.position))
+                .fold(0.0, f64::max),
+        },
+        Err(_) => super::SettledMinimum {
+            perimeter: hull_perimeter(spec.boxes(), poses),
+            kind: crate::contact::classify(spec.boxes(), poses, crate::settle::settle_tolerance()),
+            moved: 0.0,
+        },
+    }
 }
 
 /// Compares the candidate with every neighbour in every loop.

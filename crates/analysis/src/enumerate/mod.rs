@@ -143,8 +143,22 @@ pub struct LocalMinimum {
     pub perimeter: f64,
     /// Poses of all boxes, box 1 first.
     pub poses: Vec<PoseReport>,
-    /// Flush or jammed.
+    /// Flush or jammed, at the enumeration's resolution (edges within Δθ/2, gaps within res/2).
     pub kind: MinimumKind,
+    /// The continuous descent ([`crate::settle`]) from this arrangement: where it ends. A
+    /// discrete minimum that is an artefact of the sampling moves on to a lower perimeter.
+    pub settled: SettledMinimum,
+}
+
+/// Where [`crate::settle::settle`] takes a discrete minimum.
+#[derive(Debug, Clone, Serialize)]
+pub struct SettledMinimum {
+    /// Hull perimeter at the end of the descent, metres.
+    pub perimeter: f64,
+    /// Flush or jammed at the settle tolerance (1 mm, 2 mrad).
+    pub kind: MinimumKind,
+    /// Largest distance (m) any box centre moved.
+    pub moved: f64,
 }
 
 /// The result of an enumeration.

@@ -42,12 +42,13 @@
 //!
 //! Since l2 cos θ ≥ p implies l2 ≥ p cos θ, a3 and b4 are never both off the hull, and
 //! likewise a2 and b2. That leaves 3 × 3 = 9 classes, the hull being
-//! a1, a4, [a3], [b4], b3, [b2], [a2] ([`ArrangementClass::predict`]). Eight of them are
-//! the paper's A1–A3 and A5–A9; the ninth, a1, a4, a3, b3, b2 (the paper would print it
-//! a3, a4, a1, b2, b3; l2 < p cos θ and w2 sin θ > 1 − p: a narrow B leaning left past a2),
-//! is missing from the paper's list. The paper's A4 = a4, a1, a2, b2, b3 has both a3 and b4
-//! off the hull, which needs p = l2 cos θ and l2 = p cos θ, i.e. θ = 0 and p = l2: B flush on
-//! A with their right sides aligned, where a3 = b4 lies on the hull edge a4b3. It is empty
+//! a1, a4, (a3), (b4), b3, (b2), (a2), the corners in parentheses being optional
+//! ([`ArrangementClass::predict`]). Eight of them are the paper's A1–A3 and A5–A9. The
+//! ninth, a1, a4, a3, b3, b2 (the paper would print it a3, a4, a1, b2, b3), is missing from
+//! the paper's list; it needs l2 < p cos θ and w2 sin θ > 1 − p: a narrow B (l2 < 1)
+//! leaning left past a2. The paper's A4 = a4, a1, a2, b2, b3 has both a3 and b4 off the
+//! hull, which needs p = l2 cos θ and l2 = p cos θ, i.e. θ = 0 and p = l2: B flush on A
+//! with their right sides aligned, where a3 = b4 lies on the hull edge a4b3. It is empty
 //! for every generic (p, θ).
 
 use super::params::{sin_cos, TwoBoxDims, TwoBoxError, Vertices};

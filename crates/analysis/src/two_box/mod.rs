@@ -30,7 +30,7 @@
 //! # Modules
 //! - [`params`]: validated dimensions and contacts, corner names and coordinates;
 //! - [`classes`]: arrangement classes, the paper's nine, closed forms and gradients;
-//! - [`census`]: which classes occur over random dimensions;
+//! - [`census`](mod@census): which classes occur over random dimensions;
 //! - [`minima`]: local minima of the perimeter over the (p, θ) rectangle, and a sweep;
 //! - [`rigid`]: the rigid-perturbation test that tells a true two-box minimum from an
 //!   artefact of the chart's edge.
