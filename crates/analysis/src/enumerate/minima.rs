@@ -37,7 +37,9 @@ pub(super) fn slice_candidates(
         let n = values.len();
         for i in 0..n {
             let v = values[i];
-            if n > 1 && (v > values[(i + 1) % n] + TIE || v > values[(i + n - 1) % n] + TIE) {
+            // No worse than the previous sample and strictly better than the next: of a
+            // plateau only its last sample is examined (the rest share its value and its fate).
+            if n > 1 && (v > values[(i + n - 1) % n] + TIE || v >= values[(i + 1) % n] - TIE) {
                 continue;
             }
             if n_theta > 1 {

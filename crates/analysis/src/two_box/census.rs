@@ -2,7 +2,8 @@
 //! contacts, how often, and which of the paper's nine never do.
 //!
 //! Sampling: w1, l2, w2 log-uniform in [[`CENSUS_DIM_MIN`], [`CENSUS_DIM_MAX`]] (units of
-//! l1), p uniform in [0, 1], θ uniform in [0, θmax). The samples are drawn in fixed chunks of
+//! l1) unless fixed ([`CensusOptions::with_fixed_dims`]), p uniform in [0, 1], θ uniform in
+//! [0, θmax). The samples are drawn in fixed chunks of
 //! [`CENSUS_CHUNK`], chunk k from a `ChaCha8Rng` seeded with the census seed on stream k, and
 //! the chunks are merged in order, so the result depends only on (samples, seed, θmax), not
 //! on the number of threads.
@@ -29,6 +30,7 @@ pub struct CensusOptions {
     samples: u64,
     seed: u64,
     theta_max: f64,
+    dims: Option<TwoBoxDims>,
 }
 
 impl CensusOptions {
@@ -48,7 +50,19 @@ impl CensusOptions {
             samples,
             seed,
             theta_max,
+            dims: None,
         })
+    }
+
+    /// The same census for one fixed pair of boxes: only (p, θ) is sampled.
+    pub fn with_fixed_dims(mut self, dims: TwoBoxDims) -> Self {
+        self.dims = Some(dims);
+        self
+    }
+
+    /// The fixed box dimensions, if the census samples only (p, θ).
+    pub fn fixed_dims(&self) -> Option<TwoBoxDims> {
+        self.dims
     }
 
     /// Number of sampled arrangements.
@@ -163,6 +177,8 @@ pub struct Census {
     pub seed: u64,
     /// Largest sampled θ, degrees (exclusive).
     pub theta_max_deg: f64,
+    /// The fixed box dimensions, or `None` when they were sampled too.
+    pub dims: Option<TwoBoxDims>,
     /// The classes found, most frequent first (ties: by sequence).
     pub classes: Vec<ClassCount>,
     /// The paper's classes that no sample fell in.
@@ -190,7 +206,10 @@ fn run_chunk(opts: &CensusOptions, chunk: u64) -> Tally {
     let mut scratch = HullScratch::default();
     let mut names = Vec::with_capacity(8);
     for _ in 0..n {
-        let dims = draw_dims(&mut rng);
+        let dims = match opts.dims {
+            Some(d) => d,
+            None => draw_dims(&mut rng),
+        };
         let p = rng.gen_range(0.0..=1.0);
         let theta = rng.gen_range(0.0..opts.theta_max);
         dims.vertices(p, theta).hull_with(&mut scratch);
@@ -259,6 +278,7 @@ pub fn census(opts: &CensusOptions) -> Census {
         samples: opts.samples,
         seed: opts.seed,
         theta_max_deg: opts.theta_max.to_degrees(),
+        dims: opts.dims,
         classes,
         paper_classes_not_found,
     }

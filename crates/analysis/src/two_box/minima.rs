@@ -4,8 +4,10 @@
 //! Method: a grid scan (default 201 × 181) marks every grid point no higher than its
 //! neighbours; each is refined by a bounded descent (projected gradient steps using the
 //! class's closed-form gradient, then an eight-direction pattern search whose mesh is halved
-//! down to [`MinimaOptions::mesh_tolerance`]), checked to be a local minimum on the closed
-//! rectangle, and de-duplicated. Each minimum is then classified by its contact and tested
+//! down to [`MinimaOptions::mesh_tolerance`], then a Newton polish on the closed-form
+//! gradient), checked to be a local minimum on the closed rectangle, and de-duplicated. The
+//! four edges of the chart are also scanned in one dimension (2001 points each) for minima
+//! certified by a positive inward derivative, whose basins can be narrower than the grid. Each minimum is then classified by its contact and tested
 //! by [`rigid_check`], since a minimum on the chart's edge may be an artefact of the chart
 //! (see [`super::rigid`]).
 
@@ -310,6 +312,115 @@ fn lower_neighbour(obj: &mut Objective, p: f64, t: f64, f: f64) -> Option<(f64, 
     best
 }
 
+/// Points along each chart edge for [`edge_minima`].
+const EDGE_SAMPLES: usize = 2001;
+
+/// Minima on the four edges of the chart, found in one dimension and certified to first
+/// order: a local minimum along the edge (the closed-form derivative along the edge changes
+/// sign there, located by bisection) whose inward derivative is strictly positive. Such a
+/// minimum can have a basin far narrower than the grid (a tall thin box standing on A: the
+/// inward slope is tiny and the perimeter falls after a micro-radian of tilt), so the 2-D
+/// grid alone would miss it.
+fn edge_minima(obj: &mut Objective) -> Vec<(f64, f64, f64)> {
+    let n = EDGE_SAMPLES;
+    let mut out = Vec::new();
+    // (the edge varies p, the fixed coordinate's value)
+    for (vary_p, fixed) in [(true, 0.0), (true, FRAC_PI_2), (false, 0.0), (false, 1.0)] {
+        let hi = if vary_p { 1.0 } else { FRAC_PI_2 };
+        let at = |k: usize| {
+            if k == n - 1 {
+                hi
+            } else {
+                hi * k as f64 / (n - 1) as f64
+            }
+        };
+        let point = |x: f64| if vary_p { (x, fixed) } else { (fixed, x) };
+        let along = |obj: &mut Objective, x: f64| {
+            let (p, t) = point(x);
+            let g = obj.gradient(p, t);
+            if vary_p {
+                g.p
+            } else {
+                g.theta
+            }
+        };
+        let vals: Vec<f64> = (0..n)
+            .map(|k| {
+                let (p, t) = point(at(k));
+                obj.value(p, t)
+            })
+            .collect();
+        for k in 0..n {
+            let left_ok = k == 0 || vals[k - 1] >= vals[k];
+            let right_ok = k == n - 1 || vals[k + 1] >= vals[k];
+            if !(left_ok && right_ok) {
+                continue;
+            }
+            let x = if k == 0 || k == n - 1 {
+                at(k)
+            } else {
+                let (mut a, mut b) = (at(k - 1), at(k + 1));
+                if along(obj, a) < 0.0 && along(obj, b) > 0.0 {
+                    for _ in 0..60 {
+                        let m = 0.5 * (a + b);
+                        if along(obj, m) < 0.0 {
+                            a = m;
+                        } else {
+                            b = m;
+                        }
+                    }
+                    let (pa, ta) = point(a);
+                    let (pb, tb) = point(b);
+                    if obj.value(pa, ta) <= obj.value(pb, tb) {
+                        a
+                    } else {
+                        b
+                    }
+                } else {
+                    at(k)
+                }
+            };
+            let (p, t) = point(x);
+            let g = obj.gradient(p, t);
+            // Derivatives into the chart, across and (at a corner) along the edge.
+            let inward = match (vary_p, fixed == 0.0) {
+                (true, true) => g.theta,
+                (true, false) => -g.theta,
+                (false, true) => g.p,
+                (false, false) => -g.p,
+            };
+            let along_ok = match k {
+                0 => along(obj, x) >= 0.0,
+                _ if k == n - 1 => along(obj, x) <= 0.0,
+                _ => true,
+            };
+            if inward > 0.0 && along_ok {
+                let f = obj.value(p, t);
+                if f <= vals[k] {
+                    out.push((p, t, f));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Adds `point` to `found` unless one closer than 1e-6 (in p and in θ) is there; of two
+/// such, the lower is kept.
+fn merge(found: &mut Vec<(f64, f64, f64)>, point: (f64, f64, f64)) {
+    match found
+        .iter_mut()
+        .find(|q| (q.0 - point.0).abs() < 1e-6 && (q.1 - point.1).abs() < 1e-6)
+    {
+        Some(q) => {
+            if point.2 < q.2 {
+                *q = point;
+            }
+        }
+        None => found.push(point),
+    }
+}
+
 /// All local minima of the perimeter s(p, θ) for box dimensions `dims` on the closed chart
 /// p ∈ [0, 1], θ ∈ [0, π/2], lowest perimeter first. Points closer than 1e-6 (in p and in
 /// θ) are reported once. Each minimum carries its contact kind, whether it lies on the
@@ -366,18 +477,11 @@ pub fn find_minima(dims: TwoBoxDims, opts: &MinimaOptions) -> Vec<LocalMinimum> 
                 continue;
             }
             let point = polish(&mut obj, point);
-            match found
-                .iter_mut()
-                .find(|q| (q.0 - point.0).abs() < 1e-6 && (q.1 - point.1).abs() < 1e-6)
-            {
-                Some(q) => {
-                    if point.2 < q.2 {
-                        *q = point;
-                    }
-                }
-                None => found.push(point),
-            }
+            merge(&mut found, point);
         }
+    }
+    for point in edge_minima(&mut obj) {
+        merge(&mut found, point);
     }
     found.sort_by(|a, b| a.2.total_cmp(&b.2).then(a.0.total_cmp(&b.0)));
     found

@@ -55,6 +55,16 @@ pub struct ClassesArgs {
         allow_negative_numbers = true
     )]
     pub theta_max_deg: f64,
+    /// Fix box A's width w1 (units of l1) and sample only (p, θ); needs --l2 and --w2 too.
+    /// Range [0.001, 1000].
+    #[arg(long, allow_negative_numbers = true, requires_all = ["l2", "w2"])]
+    pub w1: Option<f64>,
+    /// Fix box B's length l2 (units of l1); needs --w1 and --w2 too. Range [0.001, 1000].
+    #[arg(long, allow_negative_numbers = true, requires_all = ["w1", "w2"])]
+    pub l2: Option<f64>,
+    /// Fix box B's width w2 (units of l1); needs --w1 and --l2 too. Range [0.001, 1000].
+    #[arg(long, allow_negative_numbers = true, requires_all = ["w1", "l2"])]
+    pub w2: Option<f64>,
     /// Print JSON on stdout instead of a table.
     #[arg(long)]
     pub json: bool,
@@ -185,13 +195,20 @@ pub fn run_classes(args: ClassesArgs) -> CliResult<()> {
     } else {
         std::f64::consts::FRAC_PI_4
     };
-    let opts = CensusOptions::new(args.samples, args.seed, theta_max).map_err(flag_error)?;
+    let mut opts = CensusOptions::new(args.samples, args.seed, theta_max).map_err(flag_error)?;
+    if let (Some(w1), Some(l2), Some(w2)) = (args.w1, args.l2, args.w2) {
+        opts = opts.with_fixed_dims(dims(w1, l2, w2)?);
+    }
     let result = census(&opts);
     if args.json {
         return print_json(&result);
     }
+    let boxes = match result.dims {
+        Some(d) => format!("A = 1 x {}, B = {} x {}", d.w1(), d.l2(), d.w2()),
+        None => "random boxes".to_string(),
+    };
     println!(
-        "{} samples, seed {}, theta in [0, {}) deg: {} classes",
+        "{} samples ({boxes}), seed {}, theta in [0, {}) deg: {} classes",
         result.samples,
         result.seed,
         result.theta_max_deg,
