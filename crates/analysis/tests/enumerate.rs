@@ -227,3 +227,73 @@ fn agrees_with_the_naive_loop_finely() {
         fast.min_perimeter
     );
 }
+
+/// The naive loop for any number of boxes, recursively.
+fn naive_n(boxes: &[BoxDims], dtheta_deg: f64, res: f64) -> (u64, f64) {
+    fn level(
+        boxes: &[BoxDims],
+        thetas: &[f64],
+        res: f64,
+        poses: &mut Vec<Pose>,
+        out: &mut (u64, f64),
+    ) {
+        let k = poses.len();
+        if k == boxes.len() {
+            out.0 += 1;
+            out.1 = out.1.min(hull_perimeter(boxes, poses));
+            return;
+        }
+        for &t in thetas {
+            let m = boxes[k].polygon().transformed(&Pose::new(0.0, 0.0, t));
+            let obstacles: Vec<ConvexPolygon> = (0..k)
+                .map(|j| cspace_obstacle(&boxes[j].polygon().transformed(&poses[j]), &m))
+                .collect();
+            let rings: Vec<&[geom::DVec2]> = obstacles.iter().map(|o| o.vertices()).collect();
+            let ring = if k == 1 {
+                rings[0].to_vec()
+            } else {
+                outer_boundary(&rings).unwrap()
+            };
+            for c in ClosedBoundary::new(&ring).unwrap().samples(res) {
+                poses.push(Pose {
+                    position: c,
+                    heading: t,
+                });
+                level(boxes, thetas, res, poses, out);
+                poses.pop();
+            }
+        }
+    }
+    let thetas: Vec<f64> = (0..)
+        .map(|j| (j as f64 * dtheta_deg).to_radians())
+        .take_while(|&t| t < std::f64::consts::PI - 1e-12)
+        .collect();
+    let mut out = (0, f64::INFINITY);
+    level(boxes, &thetas, res, &mut vec![Pose::default()], &mut out);
+    out
+}
+
+/// Regression: with four boxes, corners of two placed boxes that touch corner to corner gave
+/// hull vertices 1e-16 m apart; the bridge walk could not tell them apart, stopped at a wrong
+/// pair, and the enumeration reported a minimum of 2.71 m, less than box 1's own perimeter
+/// (the true minimum is 4.5857 m). Fixed by dropping such vertices from the fixed hull.
+#[test]
+fn issue_near_duplicate_hull_vertices_four_boxes() {
+    let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6,0.5x0.3");
+    let spec = Spec::new(b.clone(), 30f64.to_radians(), 0.2).unwrap();
+    let fast = enumerate(
+        &spec,
+        Options {
+            max_minima: 1,
+            ..Options::default()
+        },
+    )
+    .unwrap();
+    let (count, best) = naive_n(&b, 30.0, 0.2);
+    assert_eq!(fast.arrangements, count);
+    assert!(
+        (fast.min_perimeter - best).abs() < 1e-9,
+        "min {} vs naive {best}",
+        fast.min_perimeter
+    );
+}

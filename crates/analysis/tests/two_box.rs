@@ -323,6 +323,29 @@ fn census_is_deterministic_across_thread_counts() {
 }
 
 #[test]
+fn census_of_fixed_boxes_shows_where_the_45_degree_restriction_matters() {
+    // A long B (l2 = 3): a3 is on the hull only when l2 cos θ < p, i.e. θ > 70.5°, so
+    // classes with a3 need θ > 45° for this labelling.
+    let dims = TwoBoxDims::new(0.3, 3.0, 0.4).unwrap();
+    let run = |theta_max| {
+        census(
+            &CensusOptions::new(20_000, 9, theta_max)
+                .unwrap()
+                .with_fixed_dims(dims),
+        )
+    };
+    let (narrow, full) = (run(FRAC_PI_4), run(FRAC_PI_2));
+    assert_eq!(narrow.dims, Some(dims));
+    for c in narrow.classes.iter().chain(&full.classes) {
+        assert_eq!((c.example.w1, c.example.l2, c.example.w2), (0.3, 3.0, 0.4));
+    }
+    let has_a3 = |c: &analysis::two_box::ClassCount| c.hull.names().contains(&Name::A3);
+    assert!(!narrow.classes.iter().any(has_a3));
+    assert!(full.classes.iter().any(has_a3));
+    assert!(full.classes.len() > narrow.classes.len());
+}
+
+#[test]
 fn census_options_are_validated() {
     assert_eq!(
         CensusOptions::new(0, 1, FRAC_PI_4).unwrap_err().field(),
@@ -459,6 +482,21 @@ fn chart_edge_minimum_of_a_long_box_is_not_a_rigid_minimum() {
     assert!(flat.chart_edge);
     assert!(!flat.rigid_minimum);
     assert!(flat.gradient.p < 0.0, "the chart's slope points past p = 1");
+}
+
+#[test]
+fn narrow_basin_on_the_chart_edge_is_found() {
+    // A tall thin B (0.01 × 100) standing centred on a tall A: ∂s/∂θ = 0.01 at θ = 0 and the
+    // basin is a small fraction of a grid cell wide in p, so only the 1-D edge scan finds it.
+    let dims = TwoBoxDims::new(100.0, 0.01, 100.0).unwrap();
+    let minima = find_minima(dims, &MinimaOptions::default());
+    let standing = minima
+        .iter()
+        .find(|m| m.theta == 0.0)
+        .expect("the standing minimum");
+    assert!((standing.p - 0.505).abs() < 1e-9);
+    assert_eq!(standing.contact, ContactKind::EdgeEdge);
+    assert!(standing.rigid_minimum);
 }
 
 #[test]

@@ -171,6 +171,27 @@ fn classes_json_reports_the_census() {
 }
 
 #[test]
+fn classes_of_one_box_pair() {
+    let v = json(&[
+        "analyze",
+        "classes",
+        "--samples",
+        "5000",
+        "--w1",
+        "0.3",
+        "--l2",
+        "3",
+        "--w2",
+        "0.4",
+        "--json",
+    ]);
+    assert_eq!(v["dims"]["l2"].as_f64(), Some(3.0));
+    for c in v["classes"].as_array().unwrap() {
+        assert_eq!(c["example"]["l2"].as_f64(), Some(3.0));
+    }
+}
+
+#[test]
 fn classes_refuses_bad_input() {
     refused(&["analyze", "classes", "--samples", "0"], "--samples");
     refused(
@@ -182,6 +203,11 @@ fn classes_refuses_bad_input() {
         "--theta-max-deg",
     );
     refused(&["analyze", "classes", "--samples", "-3"], "--samples");
+    refused(&["analyze", "classes", "--w1", "0.5"], "--l2");
+    refused(
+        &["analyze", "classes", "--w1", "0", "--l2", "1", "--w2", "1"],
+        "--w1",
+    );
 }
 
 #[test]

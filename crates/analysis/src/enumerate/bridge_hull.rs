@@ -57,6 +57,31 @@ fn prev(i: usize, n: usize) -> usize {
     }
 }
 
+/// Removes, until none is left, vertices within `tol` (m) of the segment joining their
+/// neighbours (duplicates and near-collinear points), keeping at least three.
+fn drop_flat_vertices(poly: &mut Vec<DVec2>, tol: f64) {
+    let mut k = 0;
+    let mut since_removal = 0;
+    while poly.len() > 3 && since_removal < poly.len() {
+        let n = poly.len();
+        let (a, v, b) = (poly[(k + n - 1) % n], poly[k % n], poly[(k + 1) % n]);
+        let ab = b - a;
+        let len = ab.length();
+        let d = if len > 0.0 {
+            cross(ab, v - a).abs() / len
+        } else {
+            v.distance(a)
+        };
+        if d <= tol || v.distance(a) <= tol {
+            poly.remove(k % n);
+            since_removal = 0;
+        } else {
+            k = (k + 1) % n;
+            since_removal += 1;
+        }
+    }
+}
+
 fn prefix(poly: &[DVec2], cum: &mut Vec<f64>) -> f64 {
     cum.clear();
     let mut s = 0.0;
@@ -69,12 +94,19 @@ fn prefix(poly: &[DVec2], cum: &mut Vec<f64>) -> f64 {
 
 impl BridgeHull {
     /// Sets the fixed polygon H (convex, counter-clockwise, strictly convex).
+    ///
+    /// Vertices closer than 1e-10 of the scene's size to the chord of their neighbours are
+    /// dropped: corners of two boxes that touch corner to corner give hull vertices 1e-16 m
+    /// apart, and the local bridge tests cannot tell such a pair apart (this was a bug: the
+    /// walk then stopped at a wrong pair and reported perimeters far too small). Dropping
+    /// them changes the perimeter by at most twice that distance.
     pub fn set_fixed(&mut self, h: &[DVec2]) {
         self.h.clear();
         self.h.extend_from_slice(h);
+        let scale = h.iter().fold(1.0f64, |m, v| m.max(v.abs().max_element()));
+        drop_flat_vertices(&mut self.h, 1e-10 * scale);
         self.h_len = prefix(&self.h, &mut self.h_cum);
         self.warm = None;
-        let scale = h.iter().fold(1.0f64, |m, v| m.max(v.abs().max_element()));
         self.eps = 1e-12 * scale * scale;
     }
 

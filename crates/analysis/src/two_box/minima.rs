@@ -546,8 +546,9 @@ pub struct SweepOptions {
 }
 
 impl SweepOptions {
-    /// `dims` ≥ 1 random dimension triples (w1, l2, w2 log-uniform in [0.02, 20], as the
-    /// census) from `seed`, keeping up to `max_examples` examples. The error names `sweep`.
+    /// `dims` ≥ 1 random dimension triples (w1, l2, w2 log-uniform in [0.02, 20] units of
+    /// l1, as the census) from `seed`, keeping up to `max_examples` examples in each example
+    /// list of [`Sweep`]. The error names `sweep`.
     pub fn new(
         dims: u64,
         seed: u64,
@@ -614,6 +615,9 @@ pub struct Sweep {
     /// Examples of non-edge-edge minima (those passing the rigid test first), in sweep
     /// order.
     pub examples: Vec<SweepExample>,
+    /// Examples of minima that fail the rigid test (artefacts of the chart's edge), in
+    /// sweep order.
+    pub not_rigid_examples: Vec<SweepExample>,
 }
 
 /// Finds the minima for `opts`' random dimension triples (in parallel; deterministic in the
@@ -631,14 +635,21 @@ pub fn sweep_minima(opts: &SweepOptions) -> Sweep {
     let not_ee = |m: &LocalMinimum| m.contact != ContactKind::EdgeEdge;
     let mut rigid_examples = Vec::new();
     let mut other_examples = Vec::new();
+    let mut not_rigid_examples = Vec::new();
     for (d, mins) in all_dims.iter().zip(&results) {
-        for m in mins.iter().filter(|m| not_ee(m)) {
+        for m in mins {
             let ex = SweepExample {
                 w1: d.w1(),
                 l2: d.l2(),
                 w2: d.w2(),
                 minimum: m.clone(),
             };
+            if !m.rigid_minimum && not_rigid_examples.len() < opts.max_examples {
+                not_rigid_examples.push(ex.clone());
+            }
+            if !not_ee(m) {
+                continue;
+            }
             if m.rigid_minimum {
                 rigid_examples.push(ex);
             } else {
@@ -668,5 +679,6 @@ pub fn sweep_minima(opts: &SweepOptions) -> Sweep {
             .filter(|mins| mins.iter().any(|m| not_ee(m) && m.rigid_minimum))
             .count() as u64,
         examples,
+        not_rigid_examples,
     }
 }

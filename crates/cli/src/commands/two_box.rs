@@ -40,8 +40,9 @@ pub struct TwoBoxArgs {
 /// Flags of `analyze classes`.
 #[derive(clap::Args, Debug)]
 pub struct ClassesArgs {
-    /// Number of random arrangements (w1, l2, w2 log-uniform in [0.02, 20] units of l1;
-    /// p uniform in [0, 1]; θ uniform in [0°, θmax)). At least 1.
+    /// Number of random arrangements (w1, l2, w2 log-uniform in [0.02, 20] units of l1
+    /// unless fixed by --w1 --l2 --w2; p uniform in [0, 1]; θ uniform in [0°, θmax)).
+    /// At least 1.
     #[arg(long, default_value_t = 100_000, allow_negative_numbers = true)]
     pub samples: u64,
     /// Seed of the sampling (the census is deterministic in samples, seed and θmax).
@@ -110,7 +111,8 @@ pub struct MinimaArgs {
         allow_negative_numbers = true
     )]
     pub seed: u64,
-    /// Number of non-edge-edge example minima listed by a sweep.
+    /// Number of example minima a sweep lists in each of its two lists: minima that are not
+    /// edge-edge, and minima that fail the rigid test (chart-edge artefacts).
     #[arg(
         long,
         default_value_t = 10,
@@ -276,7 +278,19 @@ pub fn run_minima(args: MinimaArgs) -> CliResult<()> {
             result.not_edge_edge_rigid,
             result.dims_with_not_edge_edge_rigid
         );
+        if !result.examples.is_empty() {
+            println!("examples of minima that are not edge-edge:");
+        }
         for ex in &result.examples {
+            print_minimum(
+                &format!("  w1 {:.4} l2 {:.4} w2 {:.4}:", ex.w1, ex.l2, ex.w2),
+                &ex.minimum,
+            );
+        }
+        if !result.not_rigid_examples.is_empty() {
+            println!("examples of minima that fail the rigid test (chart-edge artefacts):");
+        }
+        for ex in &result.not_rigid_examples {
             print_minimum(
                 &format!("  w1 {:.4} l2 {:.4} w2 {:.4}:", ex.w1, ex.l2, ex.w2),
                 &ex.minimum,
