@@ -221,3 +221,34 @@ fn slice_writes_its_figures_and_refuses_bad_input() {
     );
     assert!(!bad.exists(), "a refused command wrote its output folder");
 }
+
+#[test]
+fn demo_writes_its_summary_and_figures() {
+    let dir = std::env::temp_dir().join(format!("cordon-demo-test-{}", std::process::id()));
+    let d = dir.to_str().unwrap();
+    let out = cordon(&["demo", "--out", d, "--dtheta-deg", "30", "--res", "0.1"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let summary: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("summary.json")).unwrap()).unwrap();
+    for key in ["boxes", "two_box", "enumeration", "slice"] {
+        assert!(summary.get(key).is_some(), "summary lacks {key}");
+    }
+    assert_eq!(
+        summary["two_box"]["census"]["paper_classes_not_found"][0],
+        "A4"
+    );
+    for f in [
+        "figure6-slice.png",
+        "figure7-profile.svg",
+        "figure8-path.png",
+        "figure8-scene.svg",
+    ] {
+        assert!(dir.join("figures").join(f).exists(), "{f} missing");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    refused(&["demo", "--res", "-1", "--out", d], "--res");
+}

@@ -14,16 +14,21 @@ pub struct EnumerateArgs {
     #[arg(long, value_name = "LxW,...")]
     pub boxes: String,
     /// Orientation step for boxes 2..N, degrees (orientations j·Δθ < 180°).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
     pub dtheta_deg: f64,
     /// Position resolution along each boundary, metres (n = max(1, ⌊L/res⌋) samples).
-    #[arg(long, value_name = "M")]
+    #[arg(long, allow_negative_numbers = true, value_name = "M")]
     pub res: f64,
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "J")]
     pub jobs: Option<usize>,
     /// Refuse, before starting, when the estimated number of arrangements exceeds this.
-    #[arg(long, value_name = "N", default_value_t = 2e10)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "N",
+        default_value_t = 2e10
+    )]
     pub max_arrangements: f64,
     /// Report at most this many distinct local minima (best first).
     #[arg(long, value_name = "K", default_value_t = 20)]

@@ -17,20 +17,40 @@ pub struct SliceArgs {
     #[arg(long, value_name = "LxW,...", default_value = DEFAULT_BOXES)]
     pub boxes: String,
     /// Heading of box 2, degrees.
-    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "DEG",
+        default_value_t = 0.0
+    )]
     pub theta2_deg: f64,
     /// Position of box 2: arc length (m) along box 1's obstacle boundary for box 2 at θ2,
     /// counter-clockwise from its lowest vertex.
-    #[arg(long, value_name = "M", default_value_t = 0.5)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "M",
+        default_value_t = 0.5
+    )]
     pub p2: f64,
     /// Orientation step of box 3 in the slice, degrees.
-    #[arg(long, value_name = "DEG", default_value_t = 1.0)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "DEG",
+        default_value_t = 1.0
+    )]
     pub dtheta_deg: f64,
     /// Position resolution along the boundary, metres.
-    #[arg(long, value_name = "M", default_value_t = 0.01)]
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        value_name = "M",
+        default_value_t = 0.01
+    )]
     pub res: f64,
     /// θ3 of the Figure 7 profile, degrees (default: the θ3 of the slice's minimum).
-    #[arg(long, value_name = "DEG")]
+    #[arg(long, allow_negative_numbers = true, value_name = "DEG")]
     pub theta3_deg: Option<f64>,
     /// Start pose of box 3 for the Figure 8 settling path, "x,y,deg" (m, m, degrees); boxes 1
     /// and 2 are held still (default: a start 40° off and 0.15 m away from the slice's minimum).
