@@ -189,7 +189,7 @@ mod slices {
         #[test]
         fn incremental_slices_equal_full_hulls(
             dims in prop::collection::vec((0.1f64..2.0, 0.05f64..1.0), 3),
-            theta2 in 0.0f64..3.1416, p2 in 0.0f64..1.0,
+            theta2 in 0.0f64..std::f64::consts::PI, p2 in 0.0f64..1.0,
         ) {
             let boxes: Vec<BoxDims> = dims.iter().map(|&(l, w)| BoxDims::new(l, w).unwrap()).collect();
             let perimeter_of_obstacle = boxes[0].perimeter() + boxes[1].perimeter();

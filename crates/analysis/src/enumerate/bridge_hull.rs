@@ -126,7 +126,7 @@ impl BridgeHull {
                 (self.walk_in(c, ia, ja), self.walk_out(c, jb, ib))
             {
                 self.warm = Some([ia, ja, jb, ib]);
-                return self.from_bridges(c, ia, ja, jb, ib);
+                return self.perimeter_from_bridges(c, ia, ja, jb, ib);
             }
         }
         self.full(c)
@@ -227,7 +227,7 @@ impl BridgeHull {
     }
 
     #[inline]
-    fn from_bridges(&self, c: DVec2, ia: usize, ja: usize, jb: usize, ib: usize) -> f64 {
+    fn perimeter_from_bridges(&self, c: DVec2, ia: usize, ja: usize, jb: usize, ib: usize) -> f64 {
         let mut h_chain = self.h_cum[ia] - self.h_cum[ib];
         if h_chain < 0.0 {
             h_chain += self.h_len;

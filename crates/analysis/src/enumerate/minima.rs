@@ -185,6 +185,8 @@ fn neighbour_poses(
     let spec = run.spec;
     let mut out: Vec<Pose> = poses[..level].to_vec();
     let mut b = geom::ClosedBoundary::default();
+    // `k` is a level: it indexes the boxes, the old poses and the loop slots alike.
+    #[allow(clippy::needless_range_loop)]
     for k in level..spec.boxes().len() {
         let (jk, ik) = (2 * (k - 1), 2 * (k - 1) + 1);
         let j = if jk == slot { value } else { idx[jk] } as usize;
@@ -210,11 +212,14 @@ fn neighbour_poses(
     Ok(out)
 }
 
+/// A linear map of the plane and the map of headings it induces.
+type Symmetry = (fn(DVec2) -> DVec2, fn(f64) -> f64);
+
 /// The symmetries under which two arrangements are the same: box 1's own (rotations by π,
 /// and π/2 for a square; reflections in its axes) and permutations of equal later boxes.
 struct Symmetries {
     /// Linear maps of the plane, each with the map of headings it induces.
-    maps: Vec<(fn(DVec2) -> DVec2, fn(f64) -> f64)>,
+    maps: Vec<Symmetry>,
     /// Permutations of box indices 1..n that map each box to an equal one.
     permutations: Vec<Vec<usize>>,
     /// Heading period (rad) of each box: π for a rectangle, π/2 for a square.
@@ -226,7 +231,7 @@ struct Symmetries {
 impl Symmetries {
     fn new(spec: &Spec) -> Self {
         let b0 = spec.boxes()[0];
-        let mut maps: Vec<(fn(DVec2) -> DVec2, fn(f64) -> f64)> = vec![
+        let mut maps: Vec<Symmetry> = vec![
             (|p| p, |h| h),
             (|p| -p, |h| h + PI),
             (|p| DVec2::new(p.x, -p.y), |h| -h),

@@ -351,8 +351,8 @@ impl Run<'_> {
     /// slice's local-minimum candidates.
     fn last_level(
         &self,
-        poses: &mut Vec<Pose>,
-        idx: &mut Vec<u32>,
+        poses: &[Pose],
+        idx: &[u32],
         ws: &mut Workspace,
         tally: &mut Tally,
     ) -> Result<(), GeomError> {
@@ -410,12 +410,12 @@ impl Run<'_> {
             }
             tally.count += (ws.values.len() - ws.offsets[j]) as u64;
             if tally.best.as_ref().is_none_or(|b| best_here < b.0) {
-                let mut at = poses.clone();
+                let mut at = poses.to_vec();
                 at.push(Pose {
                     position: sample_point(&boundary, spec.res, best_i),
                     heading: theta,
                 });
-                let mut id = idx.clone();
+                let mut id = idx.to_vec();
                 id.extend([j as u32, best_i as u32]);
                 tally.best = Some((best_here, id, at));
             }
