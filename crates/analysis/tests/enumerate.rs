@@ -297,3 +297,22 @@ fn issue_near_duplicate_hull_vertices_four_boxes() {
         fast.min_perimeter
     );
 }
+
+/// Regression: two boxes indexed past the end of the box list (box 2 is already the last box,
+/// but the parallel split assumed a level below it) and panicked.
+#[test]
+fn issue_two_boxes_panicked() {
+    let b = boxes("1.0x0.5,0.8x0.4");
+    let spec = Spec::new(b.clone(), 15f64.to_radians(), 0.1).unwrap();
+    let fast = enumerate(&spec, Options::default()).unwrap();
+    let (count, best) = naive_n(&b, 15.0, 0.1);
+    // 12 orientations × 54 samples (5.4 m / 0.1 m is an exact multiple: the tie rule);
+    // bench/python/analyze_config.py --count-tie 1e-9 counts the same.
+    assert_eq!((fast.arrangements, count), (648, 648));
+    assert!((fast.min_perimeter - best).abs() < 1e-9);
+    assert!(
+        (best - 3.6246211251235314).abs() < 1e-9,
+        "Python reference minimum"
+    );
+    assert!(!fast.local_minima.is_empty());
+}

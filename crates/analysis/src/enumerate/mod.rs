@@ -527,16 +527,29 @@ pub fn enumerate(spec: &Spec, options: Options) -> Result<Enumeration, Enumerate
         boundaries: vec![ClosedBoundary::default(); n],
         ..Workspace::default()
     };
-    let parts: Vec<Result<Tally, GeomError>> = (0..spec.orientations.len())
-        .into_par_iter()
-        .map_init(new_workspace, |ws, j| {
-            let mut tally = Tally::default();
-            let mut poses = vec![Pose::default()];
-            let mut idx = Vec::with_capacity(2 * n);
-            run.place_orientation(1, j, &mut poses, &mut idx, ws, &mut tally)?;
-            Ok(tally)
-        })
-        .collect();
+    let parts: Vec<Result<Tally, GeomError>> = if n == 2 {
+        // Box 2 is already the last box: its whole (θ, p) slice is one piece of work.
+        let mut tally = Tally::default();
+        let result = run.descend(
+            1,
+            &mut vec![Pose::default()],
+            &mut Vec::new(),
+            &mut new_workspace(),
+            &mut tally,
+        );
+        vec![result.map(|()| tally)]
+    } else {
+        (0..spec.orientations.len())
+            .into_par_iter()
+            .map_init(new_workspace, |ws, j| {
+                let mut tally = Tally::default();
+                let mut poses = vec![Pose::default()];
+                let mut idx = Vec::with_capacity(2 * n);
+                run.place_orientation(1, j, &mut poses, &mut idx, ws, &mut tally)?;
+                Ok(tally)
+            })
+            .collect()
+    };
     let mut tally = Tally::default();
     for part in parts {
         tally.merge(part?);
