@@ -1,0 +1,252 @@
+//! Contacts: body–body and rope particle–body, each a non-penetration projection in the
+//! position solve (XPBD, zero compliance) followed by a Coulomb friction solve on velocities.
+//!
+//! Friction is bounded by μ·λₙ/h, the normal impulse the projection just applied: a rope
+//! pressed against a body by its own tension (normal load per particle ≈ T·Δφ) can resist
+//! sliding by at most μ·T·Δφ, which, node after node around the wrap, is the capstan law
+//! T_high/T_low = e^(μφ). Static and kinetic friction share one coefficient for the rope
+//! (μ_rope) and for body pairs (the geometric mean of the two bodies' coefficients).
+//!
+//! Body pairs use a single contact point per pair per substep (parry's deepest point).
+//! After a projection the pair is exactly touching. Target tolerance 0.1 mm; measured 0.3 mm
+//! for a box pushed flat into a wall at 100 N, which also rocks (one point per pair lets a
+//! face contact see-saw): a two-point manifold is the known fix (ignored test in laws.rs).
+
+use crate::model::{Model, RopeEnd};
+use crate::state::State;
+use crate::world::{body_kick, body_mobility, body_point_velocity, body_shift, perp, Scratch};
+use crate::DVec2;
+use parry2d_f64::math::Pose;
+
+/// A rope particle against a body, found in the position solve.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct ParticleContact {
+    particle: usize,
+    pub body: usize,
+    /// Contact point on the body, body frame, m.
+    pub local: DVec2,
+    /// Outward normal of the body at the contact, world frame.
+    normal: DVec2,
+    /// Normal positional impulse, kg·m (force × h²): the projection's plus the chain's.
+    pub lambda: f64,
+    /// Friction coefficient.
+    mu: f64,
+}
+
+/// Two bodies in contact, found in the position solve.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct BodyContact {
+    a: usize,
+    b: usize,
+    /// Contact points, each in its own body's frame, m.
+    local_a: DVec2,
+    local_b: DVec2,
+    /// Normal from a to b, world frame.
+    normal: DVec2,
+    /// Normal positional impulse, kg·m.
+    lambda: f64,
+    mu: f64,
+}
+
+/// Projects overlapping bodies apart along the contact normal.
+pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mut Scratch) {
+    scratch.body_contacts.clear();
+    let nb = model.bodies.len();
+    for i in 0..nb {
+        for j in i + 1..nb {
+            let (bi, bj) = (&model.bodies[i], &model.bodies[j]);
+            if bi.is_fixed() && bj.is_fixed() {
+                continue;
+            }
+            let (xi, xj) = (state.body_position[i], state.body_position[j]);
+            let reach = bi.bounding_radius + bj.bounding_radius;
+            if xi.distance_squared(xj) > reach * reach {
+                continue;
+            }
+            let (ai, aj) = (state.body_angle[i], state.body_angle[j]);
+            let pose_i = Pose::new(xi, ai);
+            let pose_j = Pose::new(xj, aj);
+            let pos12 = pose_i.inv_mul(&pose_j);
+            let Some(c) = scratch.narrowphase.contact(
+                &pos12,
+                &scratch.colliders[i],
+                &scratch.colliders[j],
+                0.0,
+            ) else {
+                continue;
+            };
+            if c.dist >= 0.0 {
+                continue;
+            }
+            let (ri, rj) = (DVec2::from_angle(ai), DVec2::from_angle(aj));
+            let n = ri.rotate(c.normal1);
+            let oi = ri.rotate(c.point1);
+            let oj = rj.rotate(c.point2);
+            let w = body_mobility(bi, oi, n) + body_mobility(bj, oj, n);
+            if w <= 0.0 {
+                continue;
+            }
+            let lambda = -c.dist / w;
+            body_shift(model, state, i, -n * lambda, oi);
+            body_shift(model, state, j, n * lambda, oj);
+            if scratch.body_contacts.len() < scratch.body_contacts.capacity() {
+                scratch.body_contacts.push(BodyContact {
+                    a: i,
+                    b: j,
+                    local_a: c.point1,
+                    local_b: c.point2,
+                    normal: n,
+                    lambda,
+                    mu: (bi.contact_friction * bj.contact_friction).sqrt(),
+                });
+            } else {
+                scratch.dropped_contacts += 1;
+            }
+        }
+    }
+}
+
+/// A particle closer than this fraction of the rope radius to a body rests on it.
+const REST_MARGIN: f64 = 0.25;
+
+/// Rope particle–body contacts (the particle is a disk of the rope's radius).
+///
+/// With `rest = true` (before the chain's velocity solve) it marks every particle touching
+/// or within `REST_MARGIN`·radius of a body as resting on it, moving nothing. With
+/// `rest = false` (after the positions are predicted) it projects particles out of the
+/// bodies they overlap.
+pub(crate) fn solve_particle_contacts(
+    model: &Model,
+    state: &mut State,
+    scratch: &mut Scratch,
+    rest: bool,
+) {
+    for r in &model.ropes {
+        if rest {
+            for i in r.first..r.first + r.nodes() {
+                scratch.chain.lock_normal[i] = DVec2::ZERO;
+                scratch.chain.lock_full[i] = false;
+            }
+        }
+        let margin = if rest { REST_MARGIN * r.radius } else { 0.0 };
+        let n = r.segments;
+        // Particles next to a node tied to a body do not collide with that body.
+        let tied_start = match r.start {
+            RopeEnd::Body { body, .. } => Some(body),
+            _ => None,
+        };
+        let tied_end = match r.end {
+            RopeEnd::Body { body, .. } => Some(body),
+            _ => None,
+        };
+        for k in 0..=n {
+            let i = r.first + k;
+            let wp = model.particle_inv_mass[i];
+            if wp == 0.0 {
+                continue;
+            }
+            for (b, bm) in model.bodies.iter().enumerate() {
+                if !bm.rope_contact
+                    || (k <= 1 && tied_start == Some(b))
+                    || (k + 1 >= n && tied_end == Some(b))
+                {
+                    continue;
+                }
+                let xb = state.body_position[b];
+                let p = state.particle_position[i];
+                let reach = bm.bounding_radius + r.radius + margin;
+                if p.distance_squared(xb) > reach * reach {
+                    continue;
+                }
+                let rot = DVec2::from_angle(state.body_angle[b]);
+                let local = DVec2::new(rot.x, -rot.y).rotate(p - xb);
+                let Some(c) = scratch.narrowphase.particle_contact(
+                    &scratch.colliders[b],
+                    local,
+                    r.radius + margin,
+                ) else {
+                    continue;
+                };
+                let dist = c.dist + margin;
+                if dist >= margin {
+                    continue;
+                }
+                let nrm = rot.rotate(c.normal1);
+                let off = rot.rotate(c.point1);
+                let mut lambda = 0.0;
+                if !rest {
+                    if dist >= 0.0 {
+                        continue;
+                    }
+                    let w = wp + body_mobility(bm, off, nrm);
+                    lambda = -dist / w;
+                    state.particle_position[i] += nrm * (lambda * wp);
+                    if !bm.is_fixed() {
+                        body_shift(model, state, b, -nrm * lambda, off);
+                    }
+                }
+                if scratch.particle_contacts.len() < scratch.particle_contacts.capacity() {
+                    let ch = &mut scratch.chain;
+                    if !rest {
+                    } else if ch.lock_normal[i] == DVec2::ZERO {
+                        ch.lock_normal[i] = nrm;
+                        ch.lock_contact[i] = scratch.particle_contacts.len();
+                    } else {
+                        ch.lock_full[i] = true;
+                    }
+                    scratch.particle_contacts.push(ParticleContact {
+                        particle: i,
+                        body: b,
+                        local: c.point1,
+                        normal: nrm,
+                        lambda,
+                        mu: r.body_friction,
+                    });
+                } else {
+                    scratch.dropped_contacts += 1;
+                }
+            }
+        }
+    }
+}
+
+/// Coulomb friction on every contact found in this substep, on velocities (positions follow
+/// the velocity change × h). Static and kinetic in one: the tangential impulse that would
+/// stop the relative sliding, clamped to μ·λₙ/h.
+pub(crate) fn solve_contact_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
+    let inv_h = 1.0 / h;
+    for c in &scratch.body_contacts {
+        let (a, b) = (c.a, c.b);
+        let oa = DVec2::from_angle(state.body_angle[a]).rotate(c.local_a);
+        let ob = DVec2::from_angle(state.body_angle[b]).rotate(c.local_b);
+        let t = perp(c.normal);
+        let vrel = body_point_velocity(state, b, ob) - body_point_velocity(state, a, oa);
+        let vt = vrel.dot(t);
+        let w = body_mobility(&model.bodies[a], oa, t) + body_mobility(&model.bodies[b], ob, t);
+        if w <= 0.0 {
+            continue;
+        }
+        let limit = c.mu * c.lambda * inv_h;
+        let j = (-vt / w).clamp(-limit, limit);
+        body_kick(model, state, b, t * j, ob, h);
+        body_kick(model, state, a, -t * j, oa, h);
+    }
+    for c in &scratch.particle_contacts {
+        let (i, b) = (c.particle, c.body);
+        let bm = &model.bodies[b];
+        let off = DVec2::from_angle(state.body_angle[b]).rotate(c.local);
+        let t = perp(c.normal);
+        let vrel = state.particle_velocity[i] - body_point_velocity(state, b, off);
+        let vt = vrel.dot(t);
+        let wp = model.particle_inv_mass[i];
+        let w = wp + body_mobility(bm, off, t);
+        let limit = c.mu * c.lambda * inv_h;
+        let j = (-vt / w).clamp(-limit, limit);
+        let dv = t * (j * wp);
+        state.particle_velocity[i] += dv;
+        state.particle_position[i] += dv * h;
+        if !bm.is_fixed() {
+            body_kick(model, state, b, -t * j, off, h);
+        }
+    }
+}

@@ -1,0 +1,400 @@
+//! The immutable model of a world: what the bodies, rope and pullers *are* (shape, mass,
+//! friction, lengths), apart from where they are and how they move ([`crate::State`]).
+//!
+//! A [`Model`] is produced only by [`crate::WorldBuilder::build`], which validates every
+//! number, so a model that exists is a model that is valid.
+
+use crate::DVec2;
+use serde::{Deserialize, Serialize};
+
+/// Standard gravity, m/s². Only the floor's normal load uses it: the world is planar.
+pub const STANDARD_GRAVITY: f64 = 9.81;
+
+/// The shape of a rigid body, in its own frame, centred on its centre of mass.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Shape {
+    /// A rectangle `length` (m, along the body's x) by `width` (m, along its y).
+    Rectangle {
+        /// Extent along the body's own x axis, m, > 0.
+        length: f64,
+        /// Extent along the body's own y axis, m, > 0.
+        width: f64,
+    },
+    /// A disk of the given radius (m, > 0).
+    Disk {
+        /// Radius, m, > 0.
+        radius: f64,
+    },
+    /// A convex polygon. Its vertices are re-centred on the polygon's area centroid when the
+    /// body is built, so the body's position is always its centre of mass.
+    Polygon(geom::ConvexPolygon),
+}
+
+impl Shape {
+    /// Area, m².
+    pub fn area(&self) -> f64 {
+        match self {
+            Shape::Rectangle { length, width } => length * width,
+            Shape::Disk { radius } => std::f64::consts::PI * radius * radius,
+            Shape::Polygon(p) => p.area(),
+        }
+    }
+}
+
+/// How the mass of a body is given.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum MassSpec {
+    /// Areal density, kg/m² (a box's mass divided by its footprint), > 0.
+    Density(f64),
+    /// Total mass, kg, > 0.
+    Mass(f64),
+    /// An immovable body (a wall, a post, a capstan drum): infinite mass and inertia.
+    Fixed,
+}
+
+/// Coulomb friction of a body on the floor.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FloorFriction {
+    /// Static coefficient μs (dimensionless, ≥ 0): the floor holds a body still as long as
+    /// the friction it needs stays within μs·N at every support point.
+    pub static_coeff: f64,
+    /// Kinetic coefficient μk (dimensionless, 0 ≤ μk ≤ μs): a sliding support point feels
+    /// μk·N against its velocity.
+    pub kinetic_coeff: f64,
+}
+
+impl Default for FloorFriction {
+    /// μs = 0.5, μk = 0.4 (cardboard on a hard floor, roughly).
+    fn default() -> Self {
+        Self {
+            static_coeff: 0.5,
+            kinetic_coeff: 0.4,
+        }
+    }
+}
+
+/// Everything needed to add a rigid body to a world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BodyDef {
+    /// The body's outline, centred on its centre of mass.
+    pub shape: Shape,
+    /// Its mass (or density, or fixed).
+    pub mass: MassSpec,
+    /// Initial position of the centre of mass, m.
+    pub position: DVec2,
+    /// Initial heading, rad, counter-clockwise from +x.
+    pub heading: f64,
+    /// Initial velocity of the centre of mass, m/s.
+    pub velocity: DVec2,
+    /// Initial angular velocity, rad/s, counter-clockwise positive.
+    pub angular_velocity: f64,
+    /// Friction on the floor.
+    pub floor_friction: FloorFriction,
+    /// Coulomb coefficient (dimensionless, ≥ 0) for contacts with other bodies; a pair uses
+    /// the geometric mean of its two coefficients. Default 0.4.
+    pub contact_friction: f64,
+    /// Whether rope particles collide with this body. Default true.
+    pub rope_contact: bool,
+}
+
+impl BodyDef {
+    /// A body of the given shape and mass at `position` (m) and `heading` (rad), at rest,
+    /// with the default frictions.
+    pub fn new(shape: Shape, mass: MassSpec, position: DVec2, heading: f64) -> Self {
+        Self {
+            shape,
+            mass,
+            position,
+            heading,
+            velocity: DVec2::ZERO,
+            angular_velocity: 0.0,
+            floor_friction: FloorFriction::default(),
+            contact_friction: 0.4,
+            rope_contact: true,
+        }
+    }
+
+    /// A `length × width` m box (length along its own x) of `mass` kg.
+    pub fn rectangle(length: f64, width: f64, mass: f64, position: DVec2, heading: f64) -> Self {
+        Self::new(
+            Shape::Rectangle { length, width },
+            MassSpec::Mass(mass),
+            position,
+            heading,
+        )
+    }
+
+    /// A disk of `radius` m and `mass` kg.
+    pub fn disk(radius: f64, mass: f64, position: DVec2) -> Self {
+        Self::new(Shape::Disk { radius }, MassSpec::Mass(mass), position, 0.0)
+    }
+
+    /// Sets the floor friction coefficients (μs, μk).
+    pub fn with_floor_friction(mut self, static_coeff: f64, kinetic_coeff: f64) -> Self {
+        self.floor_friction = FloorFriction {
+            static_coeff,
+            kinetic_coeff,
+        };
+        self
+    }
+
+    /// Sets the initial velocity (m/s) and angular velocity (rad/s).
+    pub fn with_velocity(mut self, velocity: DVec2, angular_velocity: f64) -> Self {
+        self.velocity = velocity;
+        self.angular_velocity = angular_velocity;
+        self
+    }
+}
+
+/// The drive of a puller: a point mass that holds a rope end.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Drive {
+    /// Held at its position (an anchor; infinite mass).
+    Fixed,
+    /// A constant force, N, in the world frame.
+    Force(DVec2),
+    /// A velocity target, m/s, pursued per axis with at most `max_force` N on each axis
+    /// (a motor: it stalls when the rope pulls harder than the limit).
+    Velocity {
+        /// Target velocity, m/s, world frame.
+        target: DVec2,
+        /// Force limit per world axis, N, ≥ 0.
+        max_force: DVec2,
+    },
+}
+
+/// A puller: a driven point mass that a rope end can be tied to (a test rig, or a stand-in
+/// for a robot before the `robots` crate provides one).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct PullerDef {
+    /// Initial position, m.
+    pub position: DVec2,
+    /// Mass, kg, > 0 (ignored for [`Drive::Fixed`]). Default 1 kg.
+    pub mass: f64,
+    /// How it moves.
+    pub drive: Drive,
+}
+
+impl PullerDef {
+    /// A 1 kg puller at `position` (m) with the given drive.
+    pub fn new(position: DVec2, drive: Drive) -> Self {
+        Self {
+            position,
+            mass: 1.0,
+            drive,
+        }
+    }
+}
+
+/// What a rope end is tied to.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum RopeEnd {
+    /// Loose: the end particle is an ordinary rope particle.
+    Free,
+    /// Tied at `local` (m, in the body frame, relative to its centre of mass) on body `body`.
+    Body {
+        /// Index of the body, in the order bodies were added.
+        body: usize,
+        /// Attachment point in the body frame, m.
+        local: DVec2,
+    },
+    /// Tied to a puller (index in the order pullers were added).
+    Puller(usize),
+}
+
+/// Everything needed to add a rope.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RopeDef {
+    /// Initial positions of the rope's nodes, m, from the start end to the finish end, at
+    /// least two. The rope is resampled into `segments` equal pieces along this polyline, so
+    /// any polyline of the right shape will do; its arc length is the rope's rest length
+    /// unless `length` is given.
+    pub path: Vec<DVec2>,
+    /// Rest length, m, > 0; `None` means the arc length of `path`.
+    pub length: Option<f64>,
+    /// Number of segments (distance constraints), ≥ 1. Nodes = segments + 1.
+    pub segments: usize,
+    /// Mass per unit length, kg/m, > 0. Default 0.05 kg/m (a 6 mm braided rope).
+    pub linear_density: f64,
+    /// Radius of the rope (and of each particle as a collision disk), m, > 0. Default 3 mm.
+    pub radius: f64,
+    /// Axial stiffness EA, N (force per unit strain), > 0, or infinite for an inextensible
+    /// rope. Default 1e5 N: 0.07 % strain at 70 N.
+    pub axial_stiffness: f64,
+    /// Coulomb coefficient μ_rope of the rope on bodies (dimensionless, ≥ 0). Default 0.3.
+    /// This is the μ of the capstan law T_high/T_low = e^(μφ).
+    pub body_friction: f64,
+    /// Coulomb coefficient of the rope on the floor (dimensionless, ≥ 0), against the
+    /// particles' own weight. Default 0.3.
+    pub floor_friction: f64,
+    /// What the first node is tied to.
+    pub start: RopeEnd,
+    /// What the last node is tied to.
+    pub end: RopeEnd,
+}
+
+impl RopeDef {
+    /// A rope along `path` with `segments` segments, free ends and the default material.
+    pub fn new(path: Vec<DVec2>, segments: usize) -> Self {
+        Self {
+            path,
+            length: None,
+            segments,
+            linear_density: 0.05,
+            radius: 0.003,
+            axial_stiffness: 1e5,
+            body_friction: 0.3,
+            floor_friction: 0.3,
+            start: RopeEnd::Free,
+            end: RopeEnd::Free,
+        }
+    }
+
+    /// Ties the two ends.
+    pub fn with_ends(mut self, start: RopeEnd, end: RopeEnd) -> Self {
+        self.start = start;
+        self.end = end;
+        self
+    }
+}
+
+/// Integration parameters, with meaning, unit and default.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct SolverParams {
+    /// Step length, s, > 0. Default 1/60 s.
+    pub timestep: f64,
+    /// Substeps per step, ≥ 1. Default 16, so h = 1/960 s.
+    pub substeps: usize,
+    /// Fixed-point iterations of a sliding body's implicit floor friction, ≥ 1. Default 4.
+    pub floor_iterations: usize,
+    /// Gravity, m/s², ≥ 0: it only sets the floor's normal loads. Default 9.81.
+    pub gravity: f64,
+    /// Speed above which a body, particle or puller is declared exploded, m/s. Default 50.
+    pub max_speed: f64,
+    /// Angular speed above which a body is declared exploded, rad/s. Default 200.
+    pub max_angular_speed: f64,
+}
+
+impl Default for SolverParams {
+    fn default() -> Self {
+        Self {
+            timestep: 1.0 / 60.0,
+            substeps: 16,
+            floor_iterations: 4,
+            gravity: STANDARD_GRAVITY,
+            max_speed: 50.0,
+            max_angular_speed: 200.0,
+        }
+    }
+}
+
+/// A body as the solver sees it (cold, read-only data).
+#[derive(Debug, Clone)]
+pub struct BodyModel {
+    /// The shape, centred on the centre of mass (polygon vertices re-centred).
+    pub shape: Shape,
+    /// Mass, kg (infinite for a fixed body).
+    pub mass: f64,
+    /// Moment of inertia about the centre of mass, kg·m² (infinite for a fixed body).
+    pub inertia: f64,
+    /// 1/mass, 1/kg (0 for a fixed body).
+    pub inv_mass: f64,
+    /// 1/inertia, 1/(kg·m²) (0 for a fixed body).
+    pub inv_inertia: f64,
+    /// Floor friction.
+    pub floor_friction: FloorFriction,
+    /// Coulomb coefficient for body–body contacts.
+    pub contact_friction: f64,
+    /// Whether rope particles collide with it.
+    pub rope_contact: bool,
+    /// Radius of the smallest centred disk holding the shape, m (broad phase).
+    pub bounding_radius: f64,
+    /// Floor support points, body frame, m (empty for a fixed body).
+    pub support_points: Vec<DVec2>,
+    /// Normal load carried by each support point, N (sums to m·g).
+    pub support_loads: Vec<f64>,
+}
+
+impl BodyModel {
+    /// Whether the body never moves.
+    pub fn is_fixed(&self) -> bool {
+        self.inv_mass == 0.0
+    }
+}
+
+/// A rope as the solver sees it.
+#[derive(Debug, Clone)]
+pub struct RopeModel {
+    /// Index of its first node in the world's particle arrays.
+    pub first: usize,
+    /// Number of segments; nodes = segments + 1.
+    pub segments: usize,
+    /// Rest length of one segment, m.
+    pub segment_length: f64,
+    /// Rest length of the whole rope, m.
+    pub length: f64,
+    /// Mass per length, kg/m.
+    pub linear_density: f64,
+    /// Radius, m.
+    pub radius: f64,
+    /// Axial stiffness EA, N (infinite: inextensible).
+    pub axial_stiffness: f64,
+    /// Compliance of one segment, m/N (= segment length / EA).
+    pub segment_compliance: f64,
+    /// Coulomb coefficient on bodies.
+    pub body_friction: f64,
+    /// Coulomb coefficient on the floor.
+    pub floor_friction: f64,
+    /// What the first node is tied to.
+    pub start: RopeEnd,
+    /// What the last node is tied to.
+    pub end: RopeEnd,
+}
+
+impl RopeModel {
+    /// Number of nodes.
+    pub fn nodes(&self) -> usize {
+        self.segments + 1
+    }
+}
+
+/// A puller as the solver sees it.
+#[derive(Debug, Clone, Copy)]
+pub struct PullerModel {
+    /// Mass, kg (infinite when fixed).
+    pub mass: f64,
+    /// 1/mass, 1/kg (0 when fixed).
+    pub inv_mass: f64,
+}
+
+/// The immutable description of a world.
+#[derive(Debug, Clone)]
+pub struct Model {
+    /// Integration parameters.
+    pub params: SolverParams,
+    /// Rigid bodies, in the order added.
+    pub bodies: Vec<BodyModel>,
+    /// Ropes, in the order added.
+    pub ropes: Vec<RopeModel>,
+    /// Pullers, in the order added.
+    pub pullers: Vec<PullerModel>,
+    /// Inverse mass of every rope particle, 1/kg (0 for a node tied to a body or puller,
+    /// whose motion is that of its anchor).
+    pub particle_inv_mass: Vec<f64>,
+    /// Mass of every rope particle, kg (0 for a tied node).
+    pub particle_mass: Vec<f64>,
+    /// Which rope each particle belongs to.
+    pub particle_rope: Vec<usize>,
+}
+
+impl Model {
+    /// Substep length h = timestep / substeps, s.
+    pub fn substep(&self) -> f64 {
+        self.params.timestep / self.params.substeps as f64
+    }
+
+    /// Number of rope particles (all ropes, tied nodes included).
+    pub fn particle_count(&self) -> usize {
+        self.particle_inv_mass.len()
+    }
+}

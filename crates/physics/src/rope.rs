@@ -1,0 +1,390 @@
+//! The rope: a chain of particles joined by distance constraints, solved *directly*.
+//!
+//! Each substep, before positions are predicted, one Thomas solve per rope finds the
+//! impulses λ (N·s) of all its taut segments at once:
+//!
+//! ```text
+//! (J M̃⁻¹ Jᵀ + α/h²) λ = −J v − β·C/h        (β = DRIFT_RATE = 0.2)
+//! ```
+//!
+//! Along a chain J M̃⁻¹ Jᵀ is tridiagonal: row k couples to rows k ± 1 through the shared
+//! particle, with off-diagonal −wₖ₊₁ (dₖ · dₖ₊₁). The end nodes may be a body point (inverse
+//! effective mass 1/m + (r × d)²/I), a puller (1/M) or a fixed anchor (0), so the mass
+//! ratio enters the matrix, not the iteration count. M̃ is the particle mass plus a lumped
+//! geometric stiffness h²·(T₋ + T₊)/L, which keeps the tension's transverse pull stable.
+//! Slack segments (shorter than their rest length) are left out: a rope does not push.
+//! After positions are predicted one nonlinear Gauss–Seidel sweep removes the remaining
+//! stretch beyond the elastic T/EA. Tension of segment k is −λₖ/h.
+//!
+//! The one coupling left out: when both ends are tied to the *same* body the system is
+//! cyclic (corner entries through that body); the solver drops those two entries.
+
+use crate::model::{Model, RopeEnd};
+use crate::state::State;
+use crate::world::{body_mobility, body_point_velocity, body_shift, Scratch};
+use crate::DVec2;
+
+/// Fraction of a segment's remaining stretch the velocity solve closes per substep
+/// (Baumgarte-style). 1 over-reacts to the stretch rope–body contacts create when they push
+/// particles out, and the chain and contacts then excite each other; 0.2 is stable in every
+/// scene tested (tests/laws.rs), and the drift projection removes the rest.
+const DRIFT_RATE: f64 = 0.2;
+
+/// Per-segment buffers of the chain solve (flat over all ropes).
+#[derive(Debug, Clone)]
+pub(crate) struct ChainScratch {
+    /// Unit direction of each segment at the start of the pass.
+    dir: Vec<DVec2>,
+    /// Diagonal of J M⁻¹ Jᵀ + α̃.
+    diag: Vec<f64>,
+    /// Modified super-diagonal (Thomas c′).
+    cp: Vec<f64>,
+    /// Modified right-hand side, then the solution Δλ.
+    dp: Vec<f64>,
+    /// λ accumulated over this substep's passes, kg·m.
+    lambda: Vec<f64>,
+    /// Whether each row takes part in this pass (a rope pulls, it does not push).
+    active: Vec<bool>,
+    /// Tension of each segment in the previous substep, N (for the geometric stiffness).
+    tension_prev: Vec<f64>,
+    /// Inverse of each particle's stabilised mass in the chain solve, 1/kg (flat over
+    /// particles).
+    node_w: Vec<f64>,
+    /// Per particle: the outward normal of the body it rests on (zero if none). A resting
+    /// particle cannot move along it during the chain solve (see [`solve_chains`]).
+    pub lock_normal: Vec<DVec2>,
+    /// Per particle: index of its contact in the substep's contact list.
+    pub lock_contact: Vec<usize>,
+    /// Per particle: resting on two bodies at once (then it does not move in the solve).
+    pub lock_full: Vec<bool>,
+    /// Per particle: the chain's positional impulse on it in this pass, kg·m.
+    impulse: Vec<DVec2>,
+}
+
+impl ChainScratch {
+    pub fn new(segments: usize, particles: usize) -> Self {
+        Self {
+            active: vec![false; segments],
+            tension_prev: vec![0.0; segments],
+            node_w: vec![0.0; particles],
+            lock_normal: vec![DVec2::ZERO; particles],
+            lock_contact: vec![0; particles],
+            lock_full: vec![false; particles],
+            impulse: vec![DVec2::ZERO; particles],
+            dir: vec![DVec2::ZERO; segments],
+            diag: vec![0.0; segments],
+            cp: vec![0.0; segments],
+            dp: vec![0.0; segments],
+            lambda: vec![0.0; segments],
+        }
+    }
+}
+
+/// Where a node is and how it moves.
+#[derive(Clone, Copy)]
+enum Node {
+    Particle(usize),
+    Body { body: usize, offset: DVec2 },
+    Puller(usize),
+}
+
+#[inline(always)]
+fn end_node(model: &Model, state: &State, end: RopeEnd, particle: usize) -> Node {
+    let _ = model;
+    match end {
+        RopeEnd::Free => Node::Particle(particle),
+        RopeEnd::Body { body, local } => Node::Body {
+            body,
+            offset: DVec2::from_angle(state.body_angle[body]).rotate(local),
+        },
+        RopeEnd::Puller(p) => Node::Puller(p),
+    }
+}
+
+#[inline(always)]
+fn node_position(state: &State, node: Node) -> DVec2 {
+    match node {
+        Node::Particle(i) => state.particle_position[i],
+        Node::Body { body, offset } => state.body_position[body] + offset,
+        Node::Puller(p) => state.puller_position[p],
+    }
+}
+
+#[inline(always)]
+fn node_mobility(model: &Model, ch: &ChainScratch, node: Node, n: DVec2) -> f64 {
+    match node {
+        Node::Particle(i) => {
+            let ln = ch.lock_normal[i];
+            if ch.lock_full[i] {
+                0.0
+            } else {
+                let c = n.dot(ln);
+                ch.node_w[i] * (1.0 - c * c)
+            }
+        }
+        Node::Body { body, offset } => body_mobility(&model.bodies[body], offset, n),
+        Node::Puller(p) => model.pullers[p].inv_mass,
+    }
+}
+
+#[inline(always)]
+fn node_velocity(state: &State, node: Node) -> DVec2 {
+    match node {
+        Node::Particle(i) => state.particle_velocity[i],
+        Node::Body { body, offset } => body_point_velocity(state, body, offset),
+        Node::Puller(p) => state.puller_velocity[p],
+    }
+}
+
+/// Applies a velocity impulse `p` (N·s) to a body or puller node; accumulates a particle's
+/// impulse for [`apply_particle_impulses`].
+#[inline(always)]
+fn node_kick(model: &Model, ch: &mut ChainScratch, state: &mut State, node: Node, p: DVec2) {
+    match node {
+        Node::Particle(i) => ch.impulse[i] += p,
+        Node::Body { body, offset } => {
+            let b = &model.bodies[body];
+            state.body_velocity[body] += p * b.inv_mass;
+            state.body_angular_velocity[body] += b.inv_inertia * geom::cross(offset, p);
+        }
+        Node::Puller(k) => state.puller_velocity[k] += p * model.pullers[k].inv_mass,
+    }
+}
+
+/// Moves a node as the positional impulse `p` (kg·m) would (drift correction).
+#[inline(always)]
+fn node_shift(model: &Model, ch: &ChainScratch, state: &mut State, node: Node, p: DVec2) {
+    match node {
+        Node::Particle(i) => {
+            if !ch.lock_full[i] {
+                let ln = ch.lock_normal[i];
+                state.particle_position[i] += (p - ln * p.dot(ln)) * ch.node_w[i];
+            }
+        }
+        Node::Body { body, offset } => body_shift(model, state, body, p, offset),
+        Node::Puller(k) => state.puller_position[k] += p * model.pullers[k].inv_mass,
+    }
+}
+
+/// The direct velocity solve of every rope: one Thomas solve per rope of
+/// (J M̃⁻¹ Jᵀ + α/h²) λ = −J v over its taut segments, λ the impulses (N·s). Accumulates
+/// tensions (−λ/h) and end forces.
+pub(crate) fn solve_chain_velocities(
+    model: &Model,
+    state: &mut State,
+    scratch: &mut Scratch,
+    h: f64,
+) {
+    let inv_h = 1.0 / h;
+    for (ri, r) in model.ropes.iter().enumerate() {
+        let n = r.segments;
+        let s0 = scratch.segment_first[ri];
+        let first = r.first;
+        let start = end_node(model, state, r.start, first);
+        let end = end_node(model, state, r.end, first + n);
+        let node = |k: usize| -> Node {
+            if k == 0 {
+                start
+            } else if k == n {
+                end
+            } else {
+                Node::Particle(first + k)
+            }
+        };
+        let alpha = r.segment_compliance * inv_h * inv_h;
+        let ch = &mut scratch.chain;
+        // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
+        // weighs m + h²·(T₋ + T₊)/L, which makes the tension's transverse pull implicit.
+        // Without it a zig-zag grows whenever T·h²/(m·L) > 1 (transverse waves faster than
+        // a segment per substep); with it the chain is stable at any tension.
+        for k in 1..n {
+            let i = first + k;
+            let t = ch.tension_prev[s0 + k - 1] + ch.tension_prev[s0 + k];
+            let m = model.particle_mass[i] + h * h * t / r.segment_length;
+            ch.node_w[i] = if m > 0.0 { 1.0 / m } else { 0.0 };
+        }
+        for k in [0, n] {
+            ch.node_w[first + k] = model.particle_inv_mass[first + k];
+        }
+        for k in 0..=n {
+            ch.impulse[first + k] = DVec2::ZERO;
+        }
+        // Directions, diagonal and right-hand side.
+        let mut pa = node_position(state, start);
+        let mut va = node_velocity(state, start);
+        for k in 0..n {
+            let pb = node_position(state, node(k + 1));
+            let vb = node_velocity(state, node(k + 1));
+            let d = pb - pa;
+            let len = d.length();
+            let u = if len > 1e-12 {
+                d / len
+            } else if k > 0 {
+                ch.dir[s0 + k - 1]
+            } else {
+                DVec2::X
+            };
+            ch.dir[s0 + k] = u;
+            // A rope pulls, it does not push: a segment is in the solve only when taut
+            // (within rounding of its length or longer).
+            let on = len - r.segment_length > -1e-9 * r.segment_length;
+            ch.active[s0 + k] = on;
+            if on {
+                ch.diag[s0 + k] = node_mobility(model, ch, node(k), u)
+                    + node_mobility(model, ch, node(k + 1), u)
+                    + alpha;
+                // Velocity error plus the position error it must close within the substep;
+                // with the compliance on the diagonal the steady state is C = α·T (elastic).
+                ch.dp[s0 + k] = -u.dot(vb - va) - DRIFT_RATE * (len - r.segment_length) * inv_h;
+            } else {
+                ch.diag[s0 + k] = 1.0;
+                ch.dp[s0 + k] = 0.0;
+            }
+            pa = pb;
+            va = vb;
+        }
+        // Thomas forward sweep. Off-diagonal between rows k and k+1: −dₖ·W(k+1)·dₖ₊₁,
+        // always through an interior particle.
+        let mut prev_c = 0.0;
+        let mut prev_d = 0.0;
+        let mut prev_off = 0.0;
+        for k in 0..n {
+            let m = ch.diag[s0 + k] - prev_off * prev_c;
+            let off = if k + 1 < n && ch.active[s0 + k] && ch.active[s0 + k + 1] {
+                let i = first + k + 1;
+                let (a, b) = (ch.dir[s0 + k], ch.dir[s0 + k + 1]);
+                if ch.lock_full[i] {
+                    0.0
+                } else {
+                    let ln = ch.lock_normal[i];
+                    -ch.node_w[i] * (a.dot(b) - a.dot(ln) * b.dot(ln))
+                }
+            } else {
+                0.0
+            };
+            let c = off / m;
+            let d = (ch.dp[s0 + k] - prev_off * prev_d) / m;
+            ch.cp[s0 + k] = c;
+            ch.dp[s0 + k] = d;
+            prev_c = c;
+            prev_d = d;
+            prev_off = off;
+        }
+        // Back substitution: dp becomes λ.
+        for k in (0..n.saturating_sub(1)).rev() {
+            ch.dp[s0 + k] -= ch.cp[s0 + k] * ch.dp[s0 + k + 1];
+        }
+        // Apply: row k kicks node k by −dₖλₖ and node k+1 by +dₖλₖ.
+        for k in 0..n {
+            let l = ch.dp[s0 + k];
+            ch.lambda[s0 + k] = l;
+            let p = ch.dir[s0 + k] * l;
+            node_kick(model, ch, state, node(k), -p);
+            node_kick(model, ch, state, node(k + 1), p);
+            scratch.tension_sum[s0 + k] -= l * inv_h;
+        }
+        // A taut segment has λ < 0: the start anchor is pulled along +d₀, the end anchor
+        // along −dₙ₋₁.
+        scratch.start_force_sum[ri] -= ch.dir[s0] * (ch.dp[s0] * inv_h);
+        scratch.end_force_sum[ri] += ch.dir[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
+        apply_particle_impulses(model, state, scratch, first, n, h);
+    }
+}
+
+/// Gives the rope's particles their chain impulses. A particle resting on a body keeps its
+/// normal velocity; the normal part of its impulse, when it presses the particle into the
+/// body, is the contact's normal load: it is added to the contact's λₙ (bounding its
+/// friction) and passed on to the body. When it pulls the particle away, the particle
+/// simply follows it.
+fn apply_particle_impulses(
+    model: &Model,
+    state: &mut State,
+    scratch: &mut Scratch,
+    first: usize,
+    n: usize,
+    h: f64,
+) {
+    for i in first..=first + n {
+        let ch = &scratch.chain;
+        let p = ch.impulse[i];
+        let w = ch.node_w[i];
+        if w == 0.0 || model.particle_inv_mass[i] == 0.0 {
+            continue;
+        }
+        let ln = ch.lock_normal[i];
+        if ln == DVec2::ZERO {
+            state.particle_velocity[i] += p * w;
+            continue;
+        }
+        let pn = p.dot(ln);
+        let c = &mut scratch.particle_contacts[ch.lock_contact[i]];
+        if pn < 0.0 {
+            c.lambda += -pn * h;
+            let body = c.body;
+            let bm = &model.bodies[body];
+            if !bm.is_fixed() {
+                let off = DVec2::from_angle(state.body_angle[body]).rotate(c.local);
+                let q = ln * pn;
+                state.body_velocity[body] += q * bm.inv_mass;
+                state.body_angular_velocity[body] += bm.inv_inertia * geom::cross(off, q);
+            }
+            if !ch.lock_full[i] {
+                state.particle_velocity[i] += (p - ln * pn) * w;
+            }
+        } else if !ch.lock_full[i] {
+            state.particle_velocity[i] += p * w;
+        }
+    }
+}
+
+/// Removes the rope's remaining stretch after the positions are predicted (the velocity
+/// solve is exact to first order; this takes out the second-order drift): one nonlinear
+/// Gauss–Seidel sweep of exact distance projections over the taut segments.
+pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mut Scratch) {
+    for (ri, r) in model.ropes.iter().enumerate() {
+        let n = r.segments;
+        let s0 = scratch.segment_first[ri];
+        let first = r.first;
+        let start = end_node(model, state, r.start, first);
+        let end = end_node(model, state, r.end, first + n);
+        let node = |k: usize| -> Node {
+            if k == 0 {
+                start
+            } else if k == n {
+                end
+            } else {
+                Node::Particle(first + k)
+            }
+        };
+        let ch = &scratch.chain;
+        for k in 0..n {
+            let (a, b) = (node(k), node(k + 1));
+            let d = node_position(state, b) - node_position(state, a);
+            let len = d.length();
+            // Target: the rest length plus the elastic stretch at the last tension.
+            let target = r.segment_length * (1.0 + ch.tension_prev[s0 + k] / r.axial_stiffness);
+            let c = len - target;
+            if c <= 0.0 || len < 1e-12 {
+                continue;
+            }
+            let u = d / len;
+            let w = node_mobility(model, ch, a, u) + node_mobility(model, ch, b, u);
+            if w <= 0.0 {
+                continue;
+            }
+            // Bodies have moved since the offsets were taken; the drift is tiny, so the
+            // offsets from the start of the substep are good enough for its correction.
+            let p = u * (c / w);
+            node_shift(model, ch, state, a, p);
+            node_shift(model, ch, state, b, -p);
+        }
+    }
+}
+
+/// Records this substep's tensions for the next substep's geometric stiffness.
+pub(crate) fn end_substep(scratch: &mut Scratch, h: f64) {
+    let ch = &mut scratch.chain;
+    for (t, l) in ch.tension_prev.iter_mut().zip(&ch.lambda) {
+        *t = (-l / h).max(0.0);
+    }
+}

@@ -1,0 +1,34 @@
+//! A small registry of scenes shared by the tests and the benchmarks, so that what is
+//! measured is what is validated.
+
+use crate::DVec2;
+use crate::{BodyDef, Drive, PullerDef, RopeDef, RopeEnd, World, WorldBuilder};
+
+/// Three boxes in a row (0.6×0.4, 0.5×0.5 and 0.4×0.4 m, 5 kg each, μs 0.5, μk 0.4) with a
+/// 6.98 m rope of `segments` segments laid in a U around them, its ends tied to two
+/// pullers that pull in +y at `speed` m/s with at most `max_force` N per axis (the
+/// benchmark uses 0.2 m/s and 40 N).
+pub fn three_boxes_loop(segments: usize, speed: f64, max_force: f64) -> World {
+    let mut b = WorldBuilder::new();
+    for (x, l, w) in [(-0.7, 0.6, 0.4), (0.0, 0.5, 0.5), (0.7, 0.4, 0.4)] {
+        b.add_body(
+            BodyDef::rectangle(l, w, 5.0, DVec2::new(x, 0.0), 0.0).with_floor_friction(0.5, 0.4),
+        );
+    }
+    let drive = Drive::Velocity {
+        target: DVec2::new(0.0, speed),
+        max_force: DVec2::splat(max_force),
+    };
+    let pa = b.add_puller(PullerDef::new(DVec2::new(-0.5, 1.8), drive));
+    let pb = b.add_puller(PullerDef::new(DVec2::new(0.5, 1.8), drive));
+    let path = vec![
+        DVec2::new(-0.5, 1.8),
+        DVec2::new(-1.15, 0.4),
+        DVec2::new(-1.15, -0.4),
+        DVec2::new(1.15, -0.4),
+        DVec2::new(1.15, 0.4),
+        DVec2::new(0.5, 1.8),
+    ];
+    b.add_rope(RopeDef::new(path, segments).with_ends(RopeEnd::Puller(pa), RopeEnd::Puller(pb)));
+    b.build().expect("the three-box scene is valid")
+}

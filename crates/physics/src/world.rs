@@ -1,0 +1,469 @@
+//! [`World`]: a [`Model`], its [`State`], and the preallocated scratch the solver works in.
+//! [`World::step`] reads as the table of contents of the pipeline.
+
+use crate::collide::{Collider, Narrowphase};
+use crate::contact::{BodyContact, ParticleContact};
+use crate::error::{Entity, StepError};
+use crate::model::{BodyModel, Drive, Model, RopeEnd};
+use crate::state::State;
+use crate::{contact, floor, rope, DVec2};
+
+/// Whether the chain's velocity solve holds particles resting on bodies at their normal
+/// position (and takes their normal load from it). Off: in the capstan scene it made the
+/// solve noisy (particle speeds ~3 m/s in a static wrap) where the plain position-level
+/// contact projection converges; kept, switched off, for the next round of work.
+const REST_LOCKS: bool = false;
+
+/// A planar world: model, state and solver scratch. Built by [`crate::WorldBuilder`].
+#[derive(Debug, Clone)]
+pub struct World {
+    pub(crate) model: Model,
+    pub(crate) state: State,
+    pub(crate) scratch: Scratch,
+}
+
+/// Buffers the step works in, all sized when the world is built (no allocation in a step).
+#[derive(Debug, Clone)]
+pub(crate) struct Scratch {
+    pub colliders: Vec<Collider>,
+    pub narrowphase: Narrowphase,
+    /// Positions and angles at the start of the substep.
+    pub body_prev_position: Vec<DVec2>,
+    pub body_prev_angle: Vec<f64>,
+    pub particle_prev: Vec<DVec2>,
+    pub puller_prev: Vec<DVec2>,
+    /// First segment of each rope in the flat segment arrays.
+    pub segment_first: Vec<usize>,
+    /// Chain solver buffers, one entry per segment (flat over ropes).
+    pub chain: rope::ChainScratch,
+    /// Sum over the step's substeps of each segment's tension, N.
+    pub tension_sum: Vec<f64>,
+    pub start_force_sum: Vec<DVec2>,
+    pub end_force_sum: Vec<DVec2>,
+    pub drive_force_sum: Vec<DVec2>,
+    /// Contacts found in this substep's position solve, for the friction solve.
+    pub particle_contacts: Vec<ParticleContact>,
+    pub body_contacts: Vec<BodyContact>,
+    /// Contacts dropped because the buffers were full (a diagnostic, never expected).
+    pub dropped_contacts: u64,
+}
+
+/// `v` turned a quarter counter-clockwise.
+#[inline(always)]
+pub(crate) fn perp(v: DVec2) -> DVec2 {
+    DVec2::new(-v.y, v.x)
+}
+
+/// Inverse effective mass of a body point at offset `r` (m) along unit direction `n`.
+#[inline(always)]
+pub(crate) fn body_mobility(b: &BodyModel, r: DVec2, n: DVec2) -> f64 {
+    let rn = geom::cross(r, n);
+    b.inv_mass + b.inv_inertia * rn * rn
+}
+
+/// Moves body `i` as a positional impulse `p` (kg·m) at offset `r` would.
+#[inline(always)]
+pub(crate) fn body_shift(model: &Model, state: &mut State, i: usize, p: DVec2, r: DVec2) {
+    let b = &model.bodies[i];
+    state.body_position[i] += p * b.inv_mass;
+    state.body_angle[i] += b.inv_inertia * geom::cross(r, p);
+}
+
+/// Applies a velocity impulse `p` (N·s) at offset `r` to body `i`, and moves its position by
+/// the velocity change times `h` so the substep's positions stay consistent with it.
+#[inline(always)]
+pub(crate) fn body_kick(model: &Model, state: &mut State, i: usize, p: DVec2, r: DVec2, h: f64) {
+    let b = &model.bodies[i];
+    let dv = p * b.inv_mass;
+    let dw = b.inv_inertia * geom::cross(r, p);
+    state.body_velocity[i] += dv;
+    state.body_angular_velocity[i] += dw;
+    state.body_position[i] += dv * h;
+    state.body_angle[i] += dw * h;
+}
+
+/// Velocity of the point of body `i` at world offset `r`, m/s.
+#[inline(always)]
+pub(crate) fn body_point_velocity(state: &State, i: usize, r: DVec2) -> DVec2 {
+    state.body_velocity[i] + perp(r) * state.body_angular_velocity[i]
+}
+
+impl World {
+    pub(crate) fn from_parts(model: Model, state: State) -> Self {
+        let nb = model.bodies.len();
+        let np = model.particle_count();
+        let nseg: usize = model.ropes.iter().map(|r| r.segments).sum();
+        let mut segment_first = Vec::with_capacity(model.ropes.len());
+        let mut acc = 0;
+        for r in &model.ropes {
+            segment_first.push(acc);
+            acc += r.segments;
+        }
+        let rope_bodies = model.bodies.iter().filter(|b| b.rope_contact).count();
+        let scratch = Scratch {
+            colliders: model
+                .bodies
+                .iter()
+                .map(|b| Collider::new(&b.shape))
+                .collect(),
+            narrowphase: Narrowphase::new(),
+            body_prev_position: state.body_position.clone(),
+            body_prev_angle: state.body_angle.clone(),
+            particle_prev: state.particle_position.clone(),
+            puller_prev: state.puller_position.clone(),
+            segment_first,
+            chain: rope::ChainScratch::new(nseg, np),
+            tension_sum: vec![0.0; nseg],
+            start_force_sum: vec![DVec2::ZERO; model.ropes.len()],
+            end_force_sum: vec![DVec2::ZERO; model.ropes.len()],
+            drive_force_sum: vec![DVec2::ZERO; model.pullers.len()],
+            // A particle touches at most a couple of bodies at once; room for four each,
+            // twice (rest marking and projection).
+            particle_contacts: Vec::with_capacity(2 * np * rope_bodies.min(4) + 1),
+            body_contacts: Vec::with_capacity(nb * nb.saturating_sub(1) / 2 + 1),
+            dropped_contacts: 0,
+        };
+        let mut w = Self {
+            model,
+            state,
+            scratch,
+        };
+        w.sync_tied_nodes();
+        w
+    }
+
+    /// The immutable model.
+    pub fn model(&self) -> &Model {
+        &self.model
+    }
+
+    /// The current state.
+    pub fn state(&self) -> &State {
+        &self.state
+    }
+
+    /// Simulated time, s.
+    pub fn time(&self) -> f64 {
+        self.state.time
+    }
+
+    /// Range of rope `rope`'s segments in [`State::segment_tension`].
+    pub fn segment_range(&self, rope: usize) -> std::ops::Range<usize> {
+        let f = self.scratch.segment_first[rope];
+        f..f + self.model.ropes[rope].segments
+    }
+
+    /// Tension of each segment of rope `rope` over the last step, N (logging only).
+    pub fn segment_tension(&self, rope: usize) -> &[f64] {
+        &self.state.segment_tension[self.segment_range(rope)]
+    }
+
+    /// Positions of rope `rope`'s nodes, m.
+    pub fn rope_nodes(&self, rope: usize) -> &[DVec2] {
+        let r = &self.model.ropes[rope];
+        &self.state.particle_position[r.first..r.first + r.nodes()]
+    }
+
+    /// Current length of rope `rope` along its nodes, m.
+    pub fn rope_length(&self, rope: usize) -> f64 {
+        self.rope_nodes(rope)
+            .windows(2)
+            .map(|w| w[0].distance(w[1]))
+            .sum()
+    }
+
+    /// Sets the external force (N, world frame, on the centre of mass) and torque (N·m) on
+    /// body `body`. They persist until changed.
+    pub fn set_body_wrench(&mut self, body: usize, force: DVec2, torque: f64) {
+        self.state.body_force[body] = force;
+        self.state.body_torque[body] = torque;
+    }
+
+    /// Sets a persistent external force (N, world frame) applied at `local` (m, body frame).
+    pub fn set_body_force_at(&mut self, body: usize, force: DVec2, local: DVec2) {
+        let r = DVec2::from_angle(self.state.body_angle[body]).rotate(local);
+        self.set_body_wrench(body, force, geom::cross(r, force));
+    }
+
+    /// Changes puller `puller`'s drive. Changing a fixed puller to a moving drive (or back)
+    /// is not allowed, since its mass is part of the model; such a change is ignored and
+    /// returns false.
+    pub fn set_puller_drive(&mut self, puller: usize, drive: Drive) -> bool {
+        let fixed = self.model.pullers[puller].inv_mass == 0.0;
+        if fixed != matches!(drive, Drive::Fixed) {
+            return false;
+        }
+        self.state.puller_drive[puller] = drive;
+        true
+    }
+
+    /// Kinetic energy of everything, J.
+    pub fn kinetic_energy(&self) -> f64 {
+        let m = &self.model;
+        let s = &self.state;
+        let mut e = 0.0;
+        for (i, b) in m.bodies.iter().enumerate() {
+            if !b.is_fixed() {
+                e += 0.5 * b.mass * s.body_velocity[i].length_squared()
+                    + 0.5 * b.inertia * s.body_angular_velocity[i].powi(2);
+            }
+        }
+        for (i, &pm) in m.particle_mass.iter().enumerate() {
+            e += 0.5 * pm * s.particle_velocity[i].length_squared();
+        }
+        for (i, p) in m.pullers.iter().enumerate() {
+            if p.inv_mass > 0.0 {
+                e += 0.5 * p.mass * s.puller_velocity[i].length_squared();
+            }
+        }
+        e
+    }
+
+    /// Contacts dropped because a buffer was full since the world was built (expected 0).
+    pub fn dropped_contacts(&self) -> u64 {
+        self.scratch.dropped_contacts
+    }
+
+    /// Advances the world by one timestep.
+    ///
+    /// Each of the `substeps` substeps of length h runs, in order:
+    /// 1. **integrate**: external forces into velocities;
+    /// 2. **rope rest**: rope particles resting on bodies are found;
+    /// 3. **rope velocities**: the direct (tridiagonal) velocity solve of every rope, in
+    ///    which resting particles cannot move into their bodies and press on them instead;
+    /// 4. **predict** positions from velocities;
+    /// 5. **rope drift**: one nonlinear projection sweep removes the chain's second-order
+    ///    stretch;
+    /// 6. **body contacts**: body–body penetration projected out (parry narrow phase);
+    /// 7. **rope contacts**: particles projected out of bodies;
+    /// 8. **velocities** from the positions' change over the substep;
+    /// 9. **drives**: velocity pullers' force-limited motors;
+    /// 10. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h;
+    /// 11. **floor friction**: every body's support points and every rope particle;
+    /// 12. **tied nodes** follow their anchors.
+    ///
+    /// Then the step's forces are averaged and the state is checked for numerical trouble.
+    pub fn step(&mut self) -> Result<(), StepError> {
+        let h = self.model.substep();
+        self.begin_step();
+        for _ in 0..self.model.params.substeps {
+            self.integrate_velocities(h);
+            self.scratch.particle_contacts.clear();
+            if REST_LOCKS {
+                contact::solve_particle_contacts(
+                    &self.model,
+                    &mut self.state,
+                    &mut self.scratch,
+                    true,
+                );
+            }
+            rope::solve_chain_velocities(&self.model, &mut self.state, &mut self.scratch, h);
+            self.predict_positions(h);
+            rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch);
+            contact::solve_body_contacts(&self.model, &mut self.state, &mut self.scratch);
+            contact::solve_particle_contacts(
+                &self.model,
+                &mut self.state,
+                &mut self.scratch,
+                false,
+            );
+            self.update_velocities(h);
+            self.solve_drives(h);
+            contact::solve_contact_friction(&self.model, &mut self.state, &self.scratch, h);
+            floor::solve_floor_friction(&self.model, &mut self.state, &mut self.scratch, h);
+            rope::end_substep(&mut self.scratch, h);
+            self.sync_tied_nodes();
+        }
+        self.end_step();
+        self.check()
+    }
+
+    /// Runs `n` steps, stopping at the first error.
+    pub fn step_n(&mut self, n: usize) -> Result<(), StepError> {
+        for _ in 0..n {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn begin_step(&mut self) {
+        let s = &mut self.scratch;
+        s.tension_sum.iter_mut().for_each(|t| *t = 0.0);
+        s.start_force_sum.iter_mut().for_each(|t| *t = DVec2::ZERO);
+        s.end_force_sum.iter_mut().for_each(|t| *t = DVec2::ZERO);
+        s.drive_force_sum.iter_mut().for_each(|t| *t = DVec2::ZERO);
+    }
+
+    fn end_step(&mut self) {
+        let n = self.model.params.substeps as f64;
+        let (s, st) = (&self.scratch, &mut self.state);
+        for (t, sum) in st.segment_tension.iter_mut().zip(&s.tension_sum) {
+            *t = sum / n;
+        }
+        for (t, sum) in st.rope_start_force.iter_mut().zip(&s.start_force_sum) {
+            *t = *sum / n;
+        }
+        for (t, sum) in st.rope_end_force.iter_mut().zip(&s.end_force_sum) {
+            *t = *sum / n;
+        }
+        for (t, sum) in st.puller_drive_force.iter_mut().zip(&s.drive_force_sum) {
+            *t = *sum / n;
+        }
+        st.time += self.model.params.timestep;
+        st.steps += 1;
+    }
+
+    fn integrate_velocities(&mut self, h: f64) {
+        let (m, s) = (&self.model, &mut self.state);
+        for (i, b) in m.bodies.iter().enumerate() {
+            if !b.is_fixed() {
+                s.body_velocity[i] += s.body_force[i] * (b.inv_mass * h);
+                s.body_angular_velocity[i] += s.body_torque[i] * (b.inv_inertia * h);
+            }
+        }
+        for (i, p) in m.pullers.iter().enumerate() {
+            match s.puller_drive[i] {
+                Drive::Fixed => s.puller_velocity[i] = DVec2::ZERO,
+                Drive::Force(f) => s.puller_velocity[i] += f * (p.inv_mass * h),
+                Drive::Velocity { .. } => {}
+            }
+        }
+    }
+
+    fn predict_positions(&mut self, h: f64) {
+        let (m, s, sc) = (&self.model, &mut self.state, &mut self.scratch);
+        for (i, b) in m.bodies.iter().enumerate() {
+            sc.body_prev_position[i] = s.body_position[i];
+            sc.body_prev_angle[i] = s.body_angle[i];
+            if !b.is_fixed() {
+                s.body_position[i] += s.body_velocity[i] * h;
+                s.body_angle[i] += s.body_angular_velocity[i] * h;
+            }
+        }
+        for i in 0..m.particle_count() {
+            sc.particle_prev[i] = s.particle_position[i];
+            if m.particle_inv_mass[i] > 0.0 {
+                s.particle_position[i] += s.particle_velocity[i] * h;
+            }
+        }
+        for i in 0..m.pullers.len() {
+            sc.puller_prev[i] = s.puller_position[i];
+            s.puller_position[i] += s.puller_velocity[i] * h;
+        }
+    }
+
+    fn update_velocities(&mut self, h: f64) {
+        let (m, s, sc) = (&self.model, &mut self.state, &self.scratch);
+        let inv_h = 1.0 / h;
+        for (i, b) in m.bodies.iter().enumerate() {
+            if !b.is_fixed() {
+                s.body_velocity[i] = (s.body_position[i] - sc.body_prev_position[i]) * inv_h;
+                s.body_angular_velocity[i] = (s.body_angle[i] - sc.body_prev_angle[i]) * inv_h;
+            }
+        }
+        for i in 0..m.particle_count() {
+            if m.particle_inv_mass[i] > 0.0 {
+                s.particle_velocity[i] = (s.particle_position[i] - sc.particle_prev[i]) * inv_h;
+            }
+        }
+        for (i, p) in m.pullers.iter().enumerate() {
+            if p.inv_mass > 0.0 {
+                s.puller_velocity[i] = (s.puller_position[i] - sc.puller_prev[i]) * inv_h;
+            }
+        }
+    }
+
+    fn solve_drives(&mut self, h: f64) {
+        let (m, s, sc) = (&self.model, &mut self.state, &mut self.scratch);
+        for (i, p) in m.pullers.iter().enumerate() {
+            match s.puller_drive[i] {
+                Drive::Fixed => {}
+                Drive::Force(f) => sc.drive_force_sum[i] += f,
+                Drive::Velocity { target, max_force } => {
+                    let lim = max_force * (h * p.inv_mass);
+                    let dv = (target - s.puller_velocity[i]).clamp(-lim, lim);
+                    s.puller_velocity[i] += dv;
+                    s.puller_position[i] += dv * h;
+                    sc.drive_force_sum[i] += dv * (p.mass / h);
+                }
+            }
+        }
+    }
+
+    /// Puts every tied rope node on its anchor, with the anchor's velocity.
+    pub(crate) fn sync_tied_nodes(&mut self) {
+        let (m, s) = (&self.model, &mut self.state);
+        for r in &m.ropes {
+            for (end, k) in [(r.start, r.first), (r.end, r.first + r.segments)] {
+                match end {
+                    RopeEnd::Free => {}
+                    RopeEnd::Body { body, local } => {
+                        let off = DVec2::from_angle(s.body_angle[body]).rotate(local);
+                        s.particle_position[k] = s.body_position[body] + off;
+                        s.particle_velocity[k] = body_point_velocity(s, body, off);
+                    }
+                    RopeEnd::Puller(p) => {
+                        s.particle_position[k] = s.puller_position[p];
+                        s.particle_velocity[k] = s.puller_velocity[p];
+                    }
+                }
+            }
+        }
+    }
+
+    fn check(&self) -> Result<(), StepError> {
+        let (m, s) = (&self.model, &self.state);
+        let time = s.time;
+        let vmax = m.params.max_speed;
+        let wmax = m.params.max_angular_speed;
+        let speed_check = |entity: Entity, x: DVec2, v: DVec2| -> Result<(), StepError> {
+            if !(x.is_finite() && v.is_finite()) {
+                return Err(StepError::NonFinite { entity, time });
+            }
+            let speed = v.length();
+            if speed > vmax {
+                return Err(StepError::Exploded {
+                    entity,
+                    time,
+                    speed,
+                    limit: vmax,
+                });
+            }
+            Ok(())
+        };
+        for i in 0..m.bodies.len() {
+            let entity = Entity::Body(i);
+            speed_check(entity, s.body_position[i], s.body_velocity[i])?;
+            let (a, w) = (s.body_angle[i], s.body_angular_velocity[i]);
+            if !(a.is_finite() && w.is_finite()) {
+                return Err(StepError::NonFinite { entity, time });
+            }
+            if w.abs() > wmax {
+                return Err(StepError::Exploded {
+                    entity,
+                    time,
+                    speed: w.abs(),
+                    limit: wmax,
+                });
+            }
+        }
+        for (ri, r) in m.ropes.iter().enumerate() {
+            for node in 0..r.nodes() {
+                let k = r.first + node;
+                speed_check(
+                    Entity::Particle { rope: ri, node },
+                    s.particle_position[k],
+                    s.particle_velocity[k],
+                )?;
+            }
+        }
+        for i in 0..m.pullers.len() {
+            speed_check(
+                Entity::Puller(i),
+                s.puller_position[i],
+                s.puller_velocity[i],
+            )?;
+        }
+        Ok(())
+    }
+}
