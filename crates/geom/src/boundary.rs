@@ -112,9 +112,21 @@ impl ClosedBoundary {
         (0..self.points.len()).filter_map(move |seg| {
             let first = i;
             let end_arc = self.cumulative[seg + 1];
-            while i < n && (seg == last || (i as f64 * step) < end_arc) {
-                i += 1;
+            // One past the last sample with i·step < end_arc, computed rather than walked
+            // (this runs once per segment of every boundary in the enumeration), then nudged
+            // so that the comparison is exactly the one `Samples` makes.
+            let mut end = if seg == last {
+                n
+            } else {
+                ((end_arc / step).ceil().max(0.0) as usize).clamp(i, n)
+            };
+            while end > i && seg != last && ((end - 1) as f64 * step) >= end_arc {
+                end -= 1;
             }
+            while end < n && seg != last && (end as f64 * step) < end_arc {
+                end += 1;
+            }
+            i = end;
             if i == first {
                 return None;
             }
@@ -133,17 +145,24 @@ impl ClosedBoundary {
     /// The arc length (m) of the boundary point nearest to `p`, and that distance (m).
     pub fn project(&self, p: DVec2) -> (f64, f64) {
         let n = self.points.len();
-        let mut best = (0.0, f64::INFINITY);
+        // Squared distances in the loop; one square root at the end.
+        let (mut best_s, mut best_d2) = (0.0, f64::INFINITY);
         for i in 0..n {
-            let (a, b) = (self.points[i], self.points[(i + 1) % n]);
+            let a = self.points[i];
+            let b = if i + 1 == n {
+                self.points[0]
+            } else {
+                self.points[i + 1]
+            };
             let ab = b - a;
             let t = ((p - a).dot(ab) / ab.length_squared().max(f64::MIN_POSITIVE)).clamp(0.0, 1.0);
-            let d = p.distance(a + ab * t);
-            if d < best.1 {
-                best = (self.cumulative[i] + t * ab.length(), d);
+            let d2 = p.distance_squared(a + ab * t);
+            if d2 < best_d2 {
+                best_d2 = d2;
+                best_s = self.cumulative[i] + t * (self.cumulative[i + 1] - self.cumulative[i]);
             }
         }
-        best
+        (best_s, best_d2.sqrt())
     }
 }
 

@@ -37,9 +37,11 @@ pub(super) fn slice_candidates(
         let n = values.len();
         for i in 0..n {
             let v = values[i];
+            let prev = values[if i == 0 { n - 1 } else { i - 1 }];
+            let next = values[if i + 1 == n { 0 } else { i + 1 }];
             // No worse than the previous sample and strictly better than the next: of a
             // plateau only its last sample is examined (the rest share its value and its fate).
-            if n > 1 && (v > values[(i + n - 1) % n] + TIE || v >= values[(i + 1) % n] - TIE) {
+            if n > 1 && (v > prev + TIE || v >= next - TIE) {
                 continue;
             }
             if n_theta > 1 {
