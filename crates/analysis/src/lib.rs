@@ -7,7 +7,7 @@
 //! - [`boxes`]: box dimensions and arrangements of N boxes, with validation;
 //! - [`enumerate`]: Analyze-Config (Figure 5) for N boxes, exhaustive and parallel;
 //! - [`settle`]: descent of the potential from a start arrangement (the "simulation path");
-//! - [`slice`]: two-dimensional slices of the three-box potential (Figures 6-8);
+//! - [`slice`](mod@slice): two-dimensional slices of the three-box potential (Figures 6-8);
 //! - [`contact`]: contact classification of arrangements (flush or jammed).
 //!
 //! Units: metres and radians inside; degrees only in the `_deg` fields of reports.

@@ -10,7 +10,7 @@
 //! [`State`]; [`World::step`] advances them by one timestep of `substeps` substeps, each:
 //! integrate → body contacts → rope (direct chain solve, rope–body contacts) → velocities →
 //! drives → contact friction → floor friction → tied nodes. One file per stage:
-//! [`rope`](crate::rope) (the chain), `contact` (non-penetration and Coulomb friction),
+//! [`rope`] (the chain), `contact` (non-penetration and Coulomb friction),
 //! `floor` (support-point floor friction), `collide` (parry narrow phase), `mass`
 //! (inertia and support points), `world` (the step).
 //!
