@@ -38,6 +38,10 @@ enum Command {
     /// The main job on the built-in default: until the simulator lands, the paper's analysis
     /// (section 3, Figures 6-8) on its built-in boxes, with figures written to an output folder.
     Demo(commands::demo::DemoArgs),
+    /// Run a scenario's planar world (boxes, rope, pullers) for its duration and report it.
+    Sim(commands::sim::SimArgs),
+    /// List the built-in scenarios, or print one.
+    Scenarios(commands::scenarios::ScenariosArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -68,6 +72,8 @@ fn main() {
             AnalyzeCommand::Slice(args) => commands::slice::run(args),
         },
         Command::Demo(args) => commands::demo::run(args),
+        Command::Sim(args) => commands::sim::run(args),
+        Command::Scenarios(args) => commands::scenarios::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

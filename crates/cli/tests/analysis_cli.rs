@@ -252,3 +252,59 @@ fn demo_writes_its_summary_and_figures() {
     let _ = std::fs::remove_dir_all(&dir);
     refused(&["demo", "--res", "-1", "--out", d], "--res");
 }
+
+#[test]
+fn sim_reports_and_refuses_bad_input() {
+    let dir = std::env::temp_dir().join(format!("cordon-sim-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let trace = dir.join("run.jsonl");
+    let v = json(&cordon(&[
+        "sim",
+        "tightening",
+        "--set",
+        "world.duration=1",
+        "--json",
+        "--trace",
+        trace.to_str().unwrap(),
+    ]));
+    for f in [
+        "sim_seconds",
+        "wall_seconds",
+        "real_time_factor",
+        "max_stretch",
+        "final_poses",
+        "hull_perimeter_start",
+        "hull_perimeter_end",
+    ] {
+        assert!(v.get(f).is_some(), "missing {f}");
+    }
+    assert_eq!(v["final_poses"].as_array().unwrap().len(), 3);
+    let lines = std::fs::read_to_string(&trace).unwrap();
+    assert_eq!(lines.lines().count(), 10, "60 steps traced every 6th");
+    refused(
+        &["sim", "tightening", "--set", "box.2.mass=-3"],
+        "box.2.mass",
+    );
+    refused(
+        &["sim", "tightening", "--set", "rope.frction=0.1"],
+        "frction",
+    );
+    refused(&["sim", "no-such-scenario.toml"], "SCENARIO");
+    let bad = dir.join("bad.jsonl");
+    refused(
+        &[
+            "sim",
+            "tightening",
+            "--set",
+            "rope.segments=0",
+            "--trace",
+            bad.to_str().unwrap(),
+        ],
+        "rope.segments",
+    );
+    assert!(!bad.exists(), "a refused run wrote a trace");
+    let _ = std::fs::remove_dir_all(&dir);
+    let out = cordon(&["scenarios", "show", "tightening"]);
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stdout).contains("[[box]]"));
+}

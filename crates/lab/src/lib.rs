@@ -7,3 +7,5 @@
 #![warn(missing_docs)]
 
 pub mod figures;
+pub mod scenario;
+pub mod sim;

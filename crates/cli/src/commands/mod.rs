@@ -2,6 +2,8 @@
 
 pub mod demo;
 pub mod enumerate;
+pub mod scenarios;
 pub mod settle;
+pub mod sim;
 pub mod slice;
 pub mod two_box;

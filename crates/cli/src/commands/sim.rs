@@ -1,0 +1,141 @@
+//! `cordon sim`: run a scenario's world for its duration.
+
+use crate::error::{CliError, CliResult};
+use crate::output::print_json;
+use lab::figures::{self, Shape};
+use lab::scenario::{self, Scenario};
+use lab::sim::{run as simulate, SimError};
+use std::path::{Path, PathBuf};
+
+/// Flags of `sim`.
+#[derive(clap::Args, Debug)]
+pub struct SimArgs {
+    /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists them).
+    #[arg(value_name = "SCENARIO", default_value = "tightening")]
+    pub scenario: String,
+    /// Override a field by its dotted path, validated like the file: `rope.friction=0`,
+    /// `box.2.mass=8` (boxes and pullers numbered from 1). Repeatable.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Write the run as JSON lines (time, box poses, pullers, rope nodes, largest tension)
+    /// to this file; it appears only if the run succeeds.
+    #[arg(long, value_name = "FILE")]
+    pub trace: Option<PathBuf>,
+    /// Trace every N-th step.
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub trace_every: u64,
+    /// Draw the final scene to this .svg or .png file.
+    #[arg(long, value_name = "FILE")]
+    pub svg: Option<PathBuf>,
+    /// Print the report as JSON on stdout.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Reads a scenario from a file or the built-ins, with overrides; errors name the field.
+pub fn load(name_or_path: &str, set: &[String]) -> CliResult<Scenario> {
+    let text = match scenario::built_in(name_or_path) {
+        Some(t) => t.to_string(),
+        None => std::fs::read_to_string(name_or_path).map_err(|e| {
+            CliError::input(
+                "SCENARIO",
+                format!("`{name_or_path}` is neither a built-in scenario nor a readable file: {e}"),
+            )
+        })?,
+    };
+    scenario::load(&text, set).map_err(|e| {
+        let field = if e.field == "--set" {
+            "--set".to_string()
+        } else {
+            e.field.clone()
+        };
+        CliError::input(format!("{name_or_path}: {field}"), e.reason)
+    })
+}
+
+/// Runs `sim`.
+pub fn run(args: SimArgs) -> CliResult<()> {
+    let sc = load(&args.scenario, &args.set)?;
+    if let Some(p) = &args.svg {
+        figures::Format::from_path(p).map_err(|e| CliError::input("--svg", e.to_string()))?;
+    }
+    if args.trace_every == 0 {
+        return Err(CliError::input("--trace-every", "must be at least 1"));
+    }
+    let (report, world) =
+        simulate(&sc, args.trace.as_deref(), args.trace_every).map_err(|e| match e {
+            SimError::Scenario(s) => {
+                CliError::input(format!("{}: {}", args.scenario, s.field), s.reason)
+            }
+            other => CliError::Failed(other.to_string()),
+        })?;
+    if let Some(p) = &args.svg {
+        draw(p, &sc, &world)?;
+    }
+    if args.json {
+        return print_json(&report);
+    }
+    println!(
+        "{}: {:.2} s simulated in {:.3} s (real-time factor {:.1}), max stretch {:.3} %",
+        report.scenario,
+        report.sim_seconds,
+        report.wall_seconds,
+        report.real_time_factor,
+        100.0 * report.max_stretch
+    );
+    println!(
+        "hull perimeter {:.4} m -> {:.4} m; fastest box at the end {:.2e} m/s",
+        report.hull_perimeter_start, report.hull_perimeter_end, report.max_box_speed_end
+    );
+    for (k, p) in report.final_poses.iter().enumerate() {
+        println!(
+            "  box {}: x {:.4} m, y {:.4} m, heading {:.2}°",
+            k + 1,
+            p.x,
+            p.y,
+            p.heading_deg
+        );
+    }
+    Ok(())
+}
+
+/// The final scene: boxes filled, the rope as a line, pullers as small squares.
+fn draw(path: &Path, sc: &Scenario, world: &physics::World) -> CliResult<()> {
+    let s = world.state();
+    let mut shapes: Vec<Shape> = sc
+        .box_dims()
+        .iter()
+        .enumerate()
+        .map(|(i, d)| Shape {
+            vertices: d
+                .corners(&geom::Pose {
+                    position: s.body_position[i],
+                    heading: s.body_angle[i],
+                })
+                .iter()
+                .map(|v| (v.x, v.y))
+                .collect(),
+            label: format!("{}", i + 1),
+            color: i,
+            filled: true,
+        })
+        .collect();
+    for (k, p) in s.puller_position.iter().enumerate() {
+        let h = 0.04;
+        shapes.push(Shape {
+            vertices: vec![
+                (p.x - h, p.y - h),
+                (p.x + h, p.y - h),
+                (p.x + h, p.y + h),
+                (p.x - h, p.y + h),
+            ],
+            label: format!("P{}", k + 1),
+            color: 6,
+            filled: true,
+        });
+    }
+    let rope: Vec<(f64, f64)> = s.particle_position.iter().map(|v| (v.x, v.y)).collect();
+    let title = format!("{} at t = {:.1} s", sc.file.name, s.time);
+    figures::scene(path, &shapes, &[rope], &title)
+        .map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
+}

@@ -1,0 +1,395 @@
+//! The scenario file's fields, with their units, defaults and valid ranges (the README's
+//! scenario table is the same list).
+
+use super::{err, Scenario, ScenarioError};
+use serde::{Deserialize, Serialize};
+
+/// A scenario file.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ScenarioFile {
+    /// Name, for reports.
+    pub name: String,
+    /// Seed of every random draw of a run (none in the physics yet), default 0.
+    #[serde(default)]
+    pub seed: u64,
+    /// Free text.
+    #[serde(default)]
+    pub description: String,
+    /// The world: floor, gravity, timing.
+    #[serde(default)]
+    pub world: WorldSection,
+    /// The boxes, `[[box]]`, numbered from 1.
+    #[serde(default, rename = "box")]
+    pub boxes: Vec<BoxSection>,
+    /// The rope, if any.
+    #[serde(default)]
+    pub rope: Option<RopeSection>,
+    /// The pullers, `[[puller]]`, numbered from 1.
+    #[serde(default, rename = "puller")]
+    pub pullers: Vec<PullerSection>,
+}
+
+/// `[world]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct WorldSection {
+    /// Gravity, m/s², in [0, 100] (sets floor loads only). Default 9.81.
+    pub gravity: f64,
+    /// Step, s, in (0, 0.1]. Default 1/60.
+    pub dt: f64,
+    /// Substeps per step, 1..=1000. Default 16.
+    pub substeps: usize,
+    /// Simulated time, s, in (0, 1e5]. Default 10.
+    pub duration: f64,
+    /// Default static floor friction μs of the boxes, in [0, 10]. Default 0.5.
+    pub floor_static_friction: f64,
+    /// Default kinetic floor friction μk of the boxes, in [0, μs]. Default 0.4.
+    pub floor_kinetic_friction: f64,
+}
+
+impl Default for WorldSection {
+    fn default() -> Self {
+        Self {
+            gravity: 9.81,
+            dt: 1.0 / 60.0,
+            substeps: 16,
+            duration: 10.0,
+            floor_static_friction: 0.5,
+            floor_kinetic_friction: 0.4,
+        }
+    }
+}
+
+/// `[[box]]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BoxSection {
+    /// [length, width], m, each in [1e-3, 1e3]: length along the box's own x.
+    pub size: [f64; 2],
+    /// [x m, y m, heading deg]. Default [0, 0, 0].
+    #[serde(default)]
+    pub pose: [f64; 3],
+    /// Mass, kg, in (0, 1e5].
+    pub mass: f64,
+    /// Static floor friction μs (default: the world's).
+    #[serde(default)]
+    pub static_friction: Option<f64>,
+    /// Kinetic floor friction μk ≤ μs (default: the world's).
+    #[serde(default)]
+    pub kinetic_friction: Option<f64>,
+    /// Box–box contact friction, in [0, 10]. Default 0.4.
+    #[serde(default = "default_contact_friction")]
+    pub contact_friction: f64,
+    /// Held still (a wall or a post). Default false.
+    #[serde(default)]
+    pub fixed: bool,
+}
+
+fn default_contact_friction() -> f64 {
+    0.4
+}
+
+/// What a rope end is tied to: `"free"`, `{ puller = N }` or `{ box = { index = N, at = [x, y] } }`
+/// (numbers from 1; `at` in the box's frame, m).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase", deny_unknown_fields)]
+pub enum EndSpec {
+    /// Loose.
+    Free,
+    /// Tied to puller N (from 1).
+    Puller(usize),
+    /// Tied to box `index` (from 1) at `at` (m, box frame).
+    Box {
+        /// Box number, from 1.
+        index: usize,
+        /// Attachment point in the box frame, m.
+        at: [f64; 2],
+    },
+}
+
+/// `[rope]`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RopeSection {
+    /// Rest length, m, in (0, 1e3]; default: the path's length. The path may not be longer.
+    #[serde(default)]
+    pub length: Option<f64>,
+    /// Segments, 1..=10000.
+    pub segments: usize,
+    /// Rope–object Coulomb friction μ (the capstan's μ), in [0, 10]. Default 0.3.
+    #[serde(default = "default_rope_friction")]
+    pub friction: f64,
+    /// Rope–floor friction, in [0, 10]. Default 0.3.
+    #[serde(default = "default_rope_friction")]
+    pub floor_friction: f64,
+    /// Mass per length, kg/m, in (0, 10]. Default 0.05.
+    #[serde(default = "default_density")]
+    pub linear_density: f64,
+    /// Radius, m, in (0, 0.1]. Default 0.003.
+    #[serde(default = "default_radius")]
+    pub radius: f64,
+    /// Axial stiffness EA, N, > 0. Default 1e5 (0.07 % strain at 70 N).
+    #[serde(default = "default_stiffness")]
+    pub stiffness: f64,
+    /// The initial path, [[x, y], ...] in m, at least 2 points, from the start end.
+    pub path: Vec<[f64; 2]>,
+    /// What the first end is tied to. Default "free".
+    #[serde(default = "free")]
+    pub start: EndSpec,
+    /// What the last end is tied to. Default "free".
+    #[serde(default = "free")]
+    pub end: EndSpec,
+}
+
+fn default_rope_friction() -> f64 {
+    0.3
+}
+fn default_density() -> f64 {
+    0.05
+}
+fn default_radius() -> f64 {
+    0.003
+}
+fn default_stiffness() -> f64 {
+    1e5
+}
+fn free() -> EndSpec {
+    EndSpec::Free
+}
+
+/// `[[puller]]`: an experimenter's hand, a wall or a bare drive holding a rope end. Exactly
+/// one of `fixed = true`, `force` or `velocity` (with `max_force`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PullerSection {
+    /// Start position [x, y], m.
+    pub position: [f64; 2],
+    /// Mass, kg, in (0, 1e4]. Default 1.
+    #[serde(default = "default_puller_mass")]
+    pub mass: f64,
+    /// Held at its position.
+    #[serde(default)]
+    pub fixed: bool,
+    /// A constant force [fx, fy], N.
+    #[serde(default)]
+    pub force: Option<[f64; 2]>,
+    /// A target velocity [vx, vy], m/s, held with at most `max_force` per axis.
+    #[serde(default)]
+    pub velocity: Option<[f64; 2]>,
+    /// Per-axis force limit [fx, fy], N, ≥ 0, required with `velocity`.
+    #[serde(default)]
+    pub max_force: Option<[f64; 2]>,
+}
+
+fn default_puller_mass() -> f64 {
+    1.0
+}
+
+fn finite_in(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
+    if !v.is_finite() {
+        return Err(err(field, format!("must be a finite number, got {v}")));
+    }
+    if v < lo || v > hi {
+        return Err(err(field, format!("{v} is outside [{lo}, {hi}]")));
+    }
+    Ok(())
+}
+
+fn positive_le(field: &str, v: f64, hi: f64) -> Result<(), ScenarioError> {
+    finite_in(field, v, 0.0, hi)?;
+    if v <= 0.0 {
+        return Err(err(field, format!("must be positive, got {v}")));
+    }
+    Ok(())
+}
+
+impl ScenarioFile {
+    /// Checks every field and the scene as a whole (no overlapping boxes, a rope path no
+    /// longer than the rope, every puller holding a rope end, ends naming things that exist).
+    pub fn validate(self) -> Result<Scenario, ScenarioError> {
+        let w = &self.world;
+        finite_in("world.gravity", w.gravity, 0.0, 100.0)?;
+        positive_le("world.dt", w.dt, 0.1)?;
+        if w.substeps == 0 || w.substeps > 1000 {
+            return Err(err(
+                "world.substeps",
+                format!("must be in 1..=1000, got {}", w.substeps),
+            ));
+        }
+        positive_le("world.duration", w.duration, 1e5)?;
+        finite_in(
+            "world.floor_static_friction",
+            w.floor_static_friction,
+            0.0,
+            10.0,
+        )?;
+        finite_in(
+            "world.floor_kinetic_friction",
+            w.floor_kinetic_friction,
+            0.0,
+            w.floor_static_friction,
+        )
+        .map_err(|e| err(e.field, format!("{} (μk may not exceed μs)", e.reason)))?;
+        for (k, b) in self.boxes.iter().enumerate() {
+            let f = |name: &str| format!("box.{}.{name}", k + 1);
+            for v in b.size {
+                finite_in(&f("size"), v, 1e-3, 1e3)?;
+            }
+            for v in b.pose {
+                finite_in(&f("pose"), v, -1e4, 1e4)?;
+            }
+            positive_le(&f("mass"), b.mass, 1e5)?;
+            let mu_s = b.static_friction.unwrap_or(w.floor_static_friction);
+            finite_in(&f("static_friction"), mu_s, 0.0, 10.0)?;
+            let mu_k = b
+                .kinetic_friction
+                .unwrap_or(w.floor_kinetic_friction.min(mu_s));
+            finite_in(&f("kinetic_friction"), mu_k, 0.0, mu_s)
+                .map_err(|e| err(e.field, format!("{} (μk may not exceed μs)", e.reason)))?;
+            finite_in(&f("contact_friction"), b.contact_friction, 0.0, 10.0)?;
+        }
+        self.check_overlaps()?;
+        for (k, p) in self.pullers.iter().enumerate() {
+            let f = |name: &str| format!("puller.{}.{name}", k + 1);
+            for v in p.position {
+                finite_in(&f("position"), v, -1e4, 1e4)?;
+            }
+            positive_le(&f("mass"), p.mass, 1e4)?;
+            let drives = p.fixed as u8 + p.force.is_some() as u8 + p.velocity.is_some() as u8;
+            if drives != 1 {
+                return Err(err(
+                    format!("puller.{}", k + 1),
+                    "needs exactly one of `fixed = true`, `force = [fx, fy]` or `velocity = [vx, vy]`",
+                ));
+            }
+            if let Some(force) = p.force {
+                for v in force {
+                    finite_in(&f("force"), v, -1e6, 1e6)?;
+                }
+            }
+            if let Some(v) = p.velocity {
+                for x in v {
+                    finite_in(&f("velocity"), x, -100.0, 100.0)?;
+                }
+                let m = p
+                    .max_force
+                    .ok_or_else(|| err(f("max_force"), "required with `velocity`"))?;
+                for x in m {
+                    finite_in(&f("max_force"), x, 0.0, 1e6)?;
+                }
+            } else if p.max_force.is_some() {
+                return Err(err(f("max_force"), "only meaningful with `velocity`"));
+            }
+        }
+        let mut held = vec![false; self.pullers.len()];
+        if let Some(r) = &self.rope {
+            if r.segments == 0 || r.segments > 10_000 {
+                return Err(err(
+                    "rope.segments",
+                    format!("must be in 1..=10000, got {}", r.segments),
+                ));
+            }
+            finite_in("rope.friction", r.friction, 0.0, 10.0)?;
+            finite_in("rope.floor_friction", r.floor_friction, 0.0, 10.0)?;
+            positive_le("rope.linear_density", r.linear_density, 10.0)?;
+            positive_le("rope.radius", r.radius, 0.1)?;
+            if r.stiffness.is_nan() || r.stiffness <= 0.0 {
+                return Err(err(
+                    "rope.stiffness",
+                    format!("must be positive, got {}", r.stiffness),
+                ));
+            }
+            if r.path.len() < 2 {
+                return Err(err("rope.path", "needs at least 2 points"));
+            }
+            for p in &r.path {
+                for v in p {
+                    finite_in("rope.path", *v, -1e4, 1e4)?;
+                }
+            }
+            let arc: f64 = r
+                .path
+                .windows(2)
+                .map(|w| ((w[1][0] - w[0][0]).powi(2) + (w[1][1] - w[0][1]).powi(2)).sqrt())
+                .sum();
+            if arc <= 0.0 {
+                return Err(err("rope.path", "has zero length"));
+            }
+            if let Some(len) = r.length {
+                positive_le("rope.length", len, 1e3)?;
+                if arc > len * (1.0 + 1e-9) {
+                    return Err(err(
+                        "rope.path",
+                        format!("is {arc:.4} m long, longer than the rope ({len} m)"),
+                    ));
+                }
+            }
+            for (name, e) in [("rope.start", &r.start), ("rope.end", &r.end)] {
+                match e {
+                    EndSpec::Free => {}
+                    EndSpec::Puller(i) => {
+                        if *i == 0 || *i > self.pullers.len() {
+                            return Err(err(
+                                name,
+                                format!("there is no puller {i} (pullers are numbered from 1)"),
+                            ));
+                        }
+                        held[i - 1] = true;
+                    }
+                    EndSpec::Box { index, at } => {
+                        if *index == 0 || *index > self.boxes.len() {
+                            return Err(err(
+                                name,
+                                format!("there is no box {index} (boxes are numbered from 1)"),
+                            ));
+                        }
+                        for v in at {
+                            finite_in(name, *v, -1e3, 1e3)?;
+                        }
+                    }
+                }
+            }
+        }
+        if let Some(k) = held.iter().position(|h| !h) {
+            return Err(err(
+                format!("puller.{}", k + 1),
+                "is attached to nothing: no rope end names it",
+            ));
+        }
+        Ok(Scenario { file: self })
+    }
+
+    fn check_overlaps(&self) -> Result<(), ScenarioError> {
+        let corners: Vec<[geom::DVec2; 4]> = self
+            .boxes
+            .iter()
+            .map(|b| {
+                analysis::boxes::BoxDims::new(b.size[0], b.size[1])
+                    .expect("sizes checked")
+                    .corners(&geom::Pose::new(
+                        b.pose[0],
+                        b.pose[1],
+                        b.pose[2].to_radians(),
+                    ))
+            })
+            .collect();
+        for i in 0..corners.len() {
+            for j in i + 1..corners.len() {
+                let gap = analysis::contact::sat_gap(&corners[i], &corners[j]);
+                if gap < -1e-9 {
+                    return Err(err(
+                        format!("box.{}.pose", j + 1),
+                        format!(
+                            "box {} overlaps box {} by {:.4} m at the start",
+                            j + 1,
+                            i + 1,
+                            -gap
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
