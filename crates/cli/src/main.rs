@@ -42,6 +42,9 @@ enum Command {
     Sim(commands::sim::SimArgs),
     /// List the built-in scenarios, or print one.
     Scenarios(commands::scenarios::ScenariosArgs),
+    /// Check the physics engine against its analytic laws (friction, capstan, rope stretch,
+    /// rest, energy, determinism); exit 1 if any fails.
+    Validate(commands::validate::ValidateArgs),
 }
 
 #[derive(Subcommand, Debug)]
@@ -74,6 +77,7 @@ fn main() {
         Command::Demo(args) => commands::demo::run(args),
         Command::Sim(args) => commands::sim::run(args),
         Command::Scenarios(args) => commands::scenarios::run(args),
+        Command::Validate(args) => commands::validate::run(args),
     };
     if let Err(e) = result {
         eprintln!("error: {e}");

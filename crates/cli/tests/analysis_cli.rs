@@ -308,3 +308,19 @@ fn sim_reports_and_refuses_bad_input() {
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stdout).contains("[[box]]"));
 }
+
+#[test]
+fn validate_reports_every_law_and_exits_by_the_verdict() {
+    let out = cordon(&["validate", "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+    let rows = v["rows"].as_array().unwrap();
+    assert!(rows.len() >= 10);
+    for r in rows {
+        for f in ["law", "expected", "measured", "rel_error", "pass"] {
+            assert!(r.get(f).is_some(), "row lacks {f}");
+        }
+    }
+    let failed = v["failed"].as_u64().unwrap();
+    assert_eq!(v["passed"].as_u64().unwrap() + failed, rows.len() as u64);
+    assert_eq!(out.status.code(), Some(if failed == 0 { 0 } else { 1 }));
+}

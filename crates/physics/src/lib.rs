@@ -63,6 +63,7 @@ pub mod model;
 pub mod rope;
 pub mod scenes;
 mod state;
+pub mod validation;
 mod world;
 
 pub use builder::WorldBuilder;

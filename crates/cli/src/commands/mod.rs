@@ -7,3 +7,4 @@ pub mod settle;
 pub mod sim;
 pub mod slice;
 pub mod two_box;
+pub mod validate;

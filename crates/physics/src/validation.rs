@@ -1,0 +1,727 @@
+//! The physical laws the world must reproduce, each run as an experiment against its analytic
+//! value and reported as one [`LawRow`]. The same functions back `tests/laws.rs` (which
+//! asserts on [`LawRow::pass`]) and `cordon validate` (which prints [`all`]), so what is
+//! tested is what is reported.
+//!
+//! # Rows, errors and tolerances
+//!
+//! Every row holds `expected`, `measured`, `rel_error` and `tolerance` in the units named at
+//! the end of its `law` text, and `pass` is exactly "`measured` is finite, `rel_error ≤
+//! tolerance`, and the experiment's side conditions (listed in `note` when they fail) hold".
+//! Two kinds of row:
+//! - **relative** (the expected value is not zero: an acceleration, a ratio, a length):
+//!   `rel_error = |measured − expected| / |expected|` and `tolerance` is a fraction (0.02 =
+//!   2 %);
+//! - **absolute** (the expected value is zero or a yes/no: a drift, an energy rise,
+//!   determinism): a relative error is meaningless there, so `rel_error = |measured −
+//!   expected|` in the law's own units and `tolerance` is in those units too (1 mm of drift
+//!   is `tolerance = 0.001`). The `note` of such a row starts with "absolute".
+//!
+//! An experiment that cannot run (a build or step error, a rope that never slips) gives a
+//! failing row with `measured = NaN` (`null` in JSON) and the reason in `note`; nothing here
+//! panics.
+//!
+//! # Known gaps
+//!
+//! Rows that fail today, with their measured values, are the engine's open problems, not
+//! tolerances to widen: the capstan law at μ = 0.3 (the rope slips early) and the elastic
+//! strain T/EA (a residual stretch rides on it). See the ignored tests in `tests/laws.rs`.
+
+use crate::{
+    scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, World,
+    WorldBuilder, STANDARD_GRAVITY,
+};
+use serde::Serialize;
+use std::f64::consts::PI;
+
+const G: f64 = STANDARD_GRAVITY;
+
+/// One law: what it predicts, what the world did, and whether that is within tolerance.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LawRow {
+    /// The law and its experiment, ending with the units of the numbers in parentheses.
+    pub law: String,
+    /// The analytic value.
+    pub expected: f64,
+    /// The value the world produced (`NaN` when the experiment could not run).
+    pub measured: f64,
+    /// `|measured − expected| / |expected|` for a relative row, `|measured − expected|` (in
+    /// the law's units) for an absolute row; see the module documentation.
+    pub rel_error: f64,
+    /// The largest acceptable `rel_error`, in the same sense.
+    pub tolerance: f64,
+    /// Whether the law holds: `measured` finite, `rel_error ≤ tolerance`, side conditions met.
+    pub pass: bool,
+    /// The experiment's details and any failed side condition.
+    pub note: String,
+}
+
+/// How a row's error is measured.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Scale {
+    /// `|measured − expected| / |expected|`.
+    Relative,
+    /// `|measured − expected|`, in the law's units.
+    Absolute,
+}
+
+/// What an experiment measured.
+struct Measured {
+    value: f64,
+    note: String,
+    /// Side conditions that failed.
+    violations: Vec<String>,
+}
+
+impl Measured {
+    fn new(value: f64, note: String) -> Self {
+        Self {
+            value,
+            note,
+            violations: Vec::new(),
+        }
+    }
+
+    /// Records `what` as a failed side condition unless `ok`.
+    fn require(mut self, ok: bool, what: impl FnOnce() -> String) -> Self {
+        if !ok {
+            self.violations.push(what());
+        }
+        self
+    }
+}
+
+/// Builds a row from an experiment's outcome.
+fn row(
+    law: String,
+    expected: f64,
+    tolerance: f64,
+    scale: Scale,
+    outcome: Result<Measured, String>,
+) -> LawRow {
+    let prefix = match scale {
+        Scale::Relative => String::new(),
+        Scale::Absolute => "absolute: rel_error = |measured − expected|; ".to_string(),
+    };
+    match outcome {
+        Ok(m) => {
+            let diff = (m.value - expected).abs();
+            let rel_error = match scale {
+                Scale::Relative => diff / expected.abs(),
+                Scale::Absolute => diff,
+            };
+            let pass = m.value.is_finite() && rel_error <= tolerance && m.violations.is_empty();
+            let mut note = format!("{prefix}{}", m.note);
+            for v in &m.violations {
+                note.push_str("; FAILED: ");
+                note.push_str(v);
+            }
+            LawRow {
+                law,
+                expected,
+                measured: m.value,
+                rel_error,
+                tolerance,
+                pass,
+                note,
+            }
+        }
+        Err(reason) => LawRow {
+            law,
+            expected,
+            measured: f64::NAN,
+            rel_error: f64::NAN,
+            tolerance,
+            pass: false,
+            note: format!("{prefix}experiment could not run: {reason}"),
+        },
+    }
+}
+
+fn build(b: WorldBuilder) -> Result<World, String> {
+    b.build().map_err(|e| format!("build: {e}"))
+}
+
+fn steps(w: &mut World, n: usize) -> Result<(), String> {
+    w.step_n(n).map_err(|e| format!("step: {e}"))
+}
+
+/// The box of the friction laws: 0.5 × 0.4 m, `mass` kg, at the origin.
+fn one_box(mass: f64, mu_s: f64, mu_k: f64) -> Result<World, String> {
+    let mut b = WorldBuilder::new();
+    b.add_body(
+        BodyDef::rectangle(0.5, 0.4, mass, DVec2::ZERO, 0.0).with_floor_friction(mu_s, mu_k),
+    );
+    build(b)
+}
+
+/// Box mass and floor friction of the friction laws.
+const BOX_MASS: f64 = 10.0;
+const MU_S: f64 = 0.5;
+const MU_K: f64 = 0.4;
+
+/// Static friction holds a 10 kg box pulled at 0.99·μs·m·g: its drift over 10 s is 0
+/// (absolute, tolerance 1 mm).
+pub fn static_hold() -> LawRow {
+    let f = 0.99 * MU_S * BOX_MASS * G;
+    let outcome = (|| {
+        let mut w = one_box(BOX_MASS, MU_S, MU_K)?;
+        w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
+        let n = (10.0 / w.model().params.timestep).round() as usize;
+        steps(&mut w, n)?;
+        let drift = w.state().body_position[0].length();
+        Ok(Measured::new(
+            drift,
+            format!(
+                "10 kg box, μs = {MU_S}, μk = {MU_K}, F = {f:.3} N = 0.99·μs·m·g for 10 s ({n} steps)"
+            ),
+        ))
+    })();
+    row(
+        "static hold below μs·m·g: drift in 10 s at F = 0.99·μs·m·g (m)".into(),
+        0.0,
+        1e-3,
+        Scale::Absolute,
+        outcome,
+    )
+}
+
+/// The pull factors (F / μs·m·g) of [`kinetic_acceleration`] in [`all`].
+pub const KINETIC_PULL_FACTORS: [f64; 3] = [1.01, 1.2, 2.0];
+
+/// Above μs·m·g a 10 kg box (μs 0.5, μk 0.4) pulled at `pull_factor`·μs·m·g breaks away and
+/// accelerates at (F − μk·m·g)/m, measured from its velocity change over the second 1 s
+/// (tolerance 2 %); it must not drift sideways.
+pub fn kinetic_acceleration(pull_factor: f64) -> LawRow {
+    let f = pull_factor * MU_S * BOX_MASS * G;
+    let expected = (f - MU_K * BOX_MASS * G) / BOX_MASS;
+    let outcome = (|| {
+        let mut w = one_box(BOX_MASS, MU_S, MU_K)?;
+        w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
+        let n = (1.0 / w.model().params.timestep).round() as usize;
+        steps(&mut w, n)?;
+        let v1 = w.state().body_velocity[0].x;
+        steps(&mut w, n)?;
+        let v2 = w.state().body_velocity[0].x;
+        let a = (v2 - v1) / (n as f64 * w.model().params.timestep);
+        let vy = w.state().body_velocity[0].y;
+        Ok(Measured::new(
+            a,
+            format!("10 kg box, μs = {MU_S}, μk = {MU_K}, F = {f:.3} N, a from v(2 s) − v(1 s)"),
+        )
+        .require(vy.abs() < 1e-9, || {
+            format!("sideways velocity {vy:e} m/s (≥ 1e-9)")
+        }))
+    })();
+    row(
+        format!("kinetic acceleration (F − μk·m·g)/m at F = {pull_factor}·μs·m·g (m/s²)"),
+        expected,
+        0.02,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// A box sliding at 1 m/s (μk 0.4) decelerates at μk·g and stops after v²/(2·μk·g)
+/// (tolerance 2 %), then stays exactly still.
+pub fn kinetic_stopping_distance() -> LawRow {
+    let v0 = 1.0;
+    let expected = v0 * v0 / (2.0 * MU_K * G);
+    let outcome = (|| {
+        let mut b = WorldBuilder::new();
+        b.add_body(
+            BodyDef::rectangle(0.5, 0.4, BOX_MASS, DVec2::ZERO, 0.3)
+                .with_floor_friction(MU_S, MU_K)
+                .with_velocity(DVec2::new(v0, 0.0), 0.0),
+        );
+        let mut w = build(b)?;
+        let n = (1.0 / w.model().params.timestep).round() as usize;
+        steps(&mut w, n)?;
+        let d = w.state().body_position[0].length();
+        let v = w.state().body_velocity[0];
+        Ok(
+            Measured::new(d, format!("10 kg box at 1 m/s, μk = {MU_K}, after 1 s"))
+                .require(v == DVec2::ZERO, || format!("still moving after 1 s: {v}")),
+        )
+    })();
+    row(
+        "kinetic deceleration: stopping distance v²/(2·μk·g) from 1 m/s (m)".into(),
+        expected,
+        0.02,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// A 0.2 m, 30 kg disk spinning at 10 rad/s (μk 0.4) decelerates at (4/3)·μk·g/R (uniform
+/// pressure) through its ring of support points (tolerance 2 %), without moving its centre.
+pub fn spin_down() -> LawRow {
+    let (r, w0) = (0.2, 10.0);
+    let expected = 4.0 / 3.0 * MU_K * G / r;
+    let outcome = (|| {
+        let mut b = WorldBuilder::new();
+        b.add_body(
+            BodyDef::disk(r, 30.0, DVec2::ZERO)
+                .with_floor_friction(MU_S, MU_K)
+                .with_velocity(DVec2::ZERO, w0),
+        );
+        let mut w = build(b)?;
+        let n = 6;
+        steps(&mut w, n)?;
+        let w1 = w.state().body_angular_velocity[0];
+        steps(&mut w, n)?;
+        let w2 = w.state().body_angular_velocity[0];
+        let alpha = (w1 - w2) / (n as f64 * w.model().params.timestep);
+        let moved = w.state().body_position[0].length();
+        Ok(Measured::new(
+            alpha,
+            format!("disk R = {r} m, 30 kg, ω₀ = {w0} rad/s, μk = {MU_K}, over 0.1 s"),
+        )
+        .require(moved < 1e-12, || format!("centre moved {moved:e} m")))
+    })();
+    row(
+        "spin-down of a disk (4/3)·μk·g/R (rad/s²)".into(),
+        expected,
+        0.02,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// The friction coefficients of [`capstan`] in [`all`].
+pub const CAPSTAN_MUS: [f64; 2] = [0.1, 0.3];
+/// The wrap angles of [`capstan`] in [`all`], degrees.
+pub const CAPSTAN_ANGLES_DEG: [f64; 3] = [90.0, 180.0, 360.0];
+
+/// Rope over a fixed 0.25 m drum, 50 N on the high side: (T_low, T_high) measured from the
+/// multipliers at the onset of slip, while the low side's force is lowered slowly from 50 N.
+fn capstan_onset(mu: f64, phi: f64) -> Result<(f64, f64), String> {
+    let (drum, rope_r) = (0.25, 0.003);
+    let rc = drum + rope_r;
+    let f_high = 50.0;
+    let straight = 0.5;
+    let seg = 0.015;
+    let mut path = vec![DVec2::new(-straight, -rc)];
+    let arc_n = ((phi * rc) / seg).ceil() as usize;
+    for k in 0..=arc_n {
+        let a = -PI / 2.0 + phi * k as f64 / arc_n as f64;
+        path.push(DVec2::from_angle(a) * rc);
+    }
+    let exit = -PI / 2.0 + phi;
+    let tangent = DVec2::new(-exit.sin(), exit.cos());
+    let p_end = DVec2::from_angle(exit) * rc + tangent * straight;
+    path.push(p_end);
+    let arc: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let segments = (arc / seg).round() as usize;
+
+    let mut b = WorldBuilder::new();
+    b.add_body(BodyDef::new(
+        Shape::Disk { radius: drum },
+        MassSpec::Fixed,
+        DVec2::ZERO,
+        0.0,
+    ));
+    let low = b.add_puller(PullerDef::new(
+        path[0],
+        Drive::Force(DVec2::new(-f_high, 0.0)),
+    ));
+    let high = b.add_puller(PullerDef::new(p_end, Drive::Force(tangent * f_high)));
+    let mut rope =
+        RopeDef::new(path, segments).with_ends(RopeEnd::Puller(low), RopeEnd::Puller(high));
+    rope.body_friction = mu;
+    rope.floor_friction = 0.0;
+    rope.radius = rope_r;
+    b.add_rope(rope);
+    let mut w = build(b)?;
+    // Settle with equal forces (friction holds any tension difference up to the capstan).
+    steps(&mut w, 30)?;
+    // Lower the low side geometrically, 0.4 % per step (≈ 0.25/s in log).
+    let rate = 0.004;
+    let mut f_low = f_high;
+    let n = w.model().ropes[0].segments;
+    // The last three steps' (T_low, T_high): the onset is the step before the rope moved.
+    let mut recent = [(f64::NAN, f64::NAN); 3];
+    for k in 0..6000 {
+        f_low *= 1.0 - rate;
+        w.set_puller_drive(low, Drive::Force(DVec2::new(-f_low, 0.0)));
+        steps(&mut w, 1)?;
+        let t = w.segment_tension(0);
+        recent.rotate_left(1);
+        recent[2] = (t[0], t[n - 1]);
+        let v = w.state().puller_velocity[high].dot(tangent);
+        if v > 1e-3 {
+            // Two steps back (or the first step, if the rope slipped at once).
+            return Ok(if k >= 2 { recent[0] } else { recent[2 - k] });
+        }
+    }
+    Err(format!(
+        "the rope never slipped (low side lowered to {f_low:.3} N)"
+    ))
+}
+
+/// The capstan law T_high/T_low = e^(μφ) for a rope wrapped `phi_deg` degrees round a fixed
+/// drum with rope–drum friction `mu`, from the segment tensions at the onset of slip
+/// (tolerance 5 %).
+pub fn capstan(mu: f64, phi_deg: f64) -> LawRow {
+    let phi = phi_deg.to_radians();
+    let expected = (mu * phi).exp();
+    let outcome = capstan_onset(mu, phi).map(|(t_low, t_high)| {
+        Measured::new(
+            t_high / t_low,
+            format!(
+                "drum R = 0.25 m, 50 N high side, low side lowered 0.4 %/step; at onset \
+                 T_high = {t_high:.3} N, T_low = {t_low:.3} N"
+            ),
+        )
+    });
+    row(
+        format!("capstan ratio T_high/T_low = e^(μφ), μ = {mu}, φ = {phi_deg}° (ratio)"),
+        expected,
+        0.05,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// The held-rope experiment: a 2 m, 110-segment rope, one end on a fixed puller, the other
+/// pulled with `t` N for 2 s. Returns the world and the rope's axial stiffness EA (N).
+fn held_rope(t: f64) -> Result<(World, f64), String> {
+    let mut b = WorldBuilder::new();
+    let anchor = b.add_puller(PullerDef::new(DVec2::ZERO, Drive::Fixed));
+    let pull = b.add_puller(PullerDef::new(
+        DVec2::new(2.0, 0.0),
+        Drive::Force(DVec2::new(t, 0.0)),
+    ));
+    let rope = RopeDef::new(vec![DVec2::ZERO, DVec2::new(2.0, 0.0)], 110)
+        .with_ends(RopeEnd::Puller(anchor), RopeEnd::Puller(pull));
+    let ea = rope.axial_stiffness;
+    b.add_rope(rope);
+    let mut w = build(b)?;
+    steps(&mut w, 120)?;
+    Ok((w, ea))
+}
+
+/// The pull of the rope laws, N (the paper's robots pull up to about 70 N).
+const ROPE_PULL: f64 = 70.0;
+
+/// A 2 m rope held at one end and pulled with 70 N at the other stretches under 1 %: its
+/// length is 2 m within 1 %.
+pub fn rope_stretch() -> LawRow {
+    let outcome = held_rope(ROPE_PULL).map(|(w, ea)| {
+        let len = w.rope_length(0);
+        Measured::new(
+            len,
+            format!(
+                "110 segments, EA = {ea:.0} N, after 2 s: strain {:.4} % (elastic T/EA = {:.4} %)",
+                100.0 * (len / 2.0 - 1.0),
+                100.0 * ROPE_PULL / ea
+            ),
+        )
+    });
+    row(
+        "rope stretch at 70 N: length of a 2 m rope (m)".into(),
+        2.0,
+        0.01,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// The same rope's tension, read from the constraint multipliers: every segment and the force
+/// on the anchor read 70 N within 1 %. `measured` is the reading farthest from 70 N.
+pub fn rope_tension() -> LawRow {
+    let outcome = held_rope(ROPE_PULL).map(|(w, _)| {
+        let tension = w.segment_tension(0);
+        let (tmin, tmax) = tension
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
+        let anchor = w.state().rope_start_force[0];
+        let mut worst = tmin;
+        for x in [tmax, anchor.x] {
+            if (x - ROPE_PULL).abs() > (worst - ROPE_PULL).abs() {
+                worst = x;
+            }
+        }
+        let off_axis = anchor.y.abs();
+        Measured::new(
+            worst,
+            format!(
+                "segments {tmin:.4}..{tmax:.4} N, anchor force ({:.4}, {:.4}) N",
+                anchor.x, anchor.y
+            ),
+        )
+        .require(off_axis < 0.01 * ROPE_PULL, || {
+            format!("anchor force off the rope's axis by {off_axis:.4} N (≥ 1 %)")
+        })
+    });
+    row(
+        "rope tension from the multipliers at 70 N: worst segment or anchor reading (N)".into(),
+        ROPE_PULL,
+        0.01,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// The elastic part of the stretch: the held rope's strain is T/EA (tolerance 5 %).
+/// Fails today (a residual stretch of ~0.3 % rides on the elastic 0.07 %).
+pub fn rope_elastic_strain() -> LawRow {
+    // EA is a material constant; take it from the definition so the expectation does not
+    // depend on the experiment running.
+    let ea = RopeDef::new(vec![DVec2::ZERO, DVec2::X], 1).axial_stiffness;
+    let outcome = held_rope(ROPE_PULL).map(|(w, ea)| {
+        let strain = w.rope_length(0) / 2.0 - 1.0;
+        Measured::new(
+            strain,
+            format!(
+                "2 m, 110 segments, EA = {ea:.0} N, 70 N for 2 s: strain {:.4} % vs T/EA {:.4} %",
+                100.0 * strain,
+                100.0 * ROPE_PULL / ea
+            ),
+        )
+    });
+    row(
+        "rope elastic strain T/EA at 70 N (strain)".into(),
+        ROPE_PULL / ea,
+        0.05,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// The mass ratio that breaks naive chains: a 30 kg box dragged through a 110-segment,
+/// 0.9 g-particle rope by a 70 N pull for 2 s keeps the rope's 2 m within 1 %, and moves.
+pub fn rope_drags_heavy_box() -> LawRow {
+    let outcome = (|| {
+        let mut b = WorldBuilder::new();
+        let bx = b.add_body(
+            BodyDef::rectangle(0.5, 0.5, 30.0, DVec2::ZERO, 0.0).with_floor_friction(0.2, 0.15),
+        );
+        let start = DVec2::new(0.25, 0.0);
+        let end = DVec2::new(2.25, 0.0);
+        let p = b.add_puller(PullerDef::new(
+            end,
+            Drive::Force(DVec2::new(ROPE_PULL, 0.0)),
+        ));
+        b.add_rope(RopeDef::new(vec![start, end], 110).with_ends(
+            RopeEnd::Body {
+                body: bx,
+                local: DVec2::new(0.25, 0.0),
+            },
+            RopeEnd::Puller(p),
+        ));
+        let mut w = build(b)?;
+        steps(&mut w, 120)?;
+        let moved = w.state().body_position[0].x;
+        Ok(Measured::new(
+            w.rope_length(0),
+            format!("30 kg box, μk = 0.15, after 2 s: box moved {moved:.3} m"),
+        )
+        .require(moved > 0.1, || format!("box moved only {moved:.4} m")))
+    })();
+    row(
+        "rope stretch dragging a 30 kg box at 70 N: length of a 2 m rope (m)".into(),
+        2.0,
+        0.01,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// A world left alone (the three-box scene with idle pullers) stays still: the largest
+/// displacement of any body or rope particle over 5 s is 0 (absolute, tolerance 1 nm), and
+/// the kinetic energy stays below 1e-18 J.
+pub fn rest() -> LawRow {
+    let outcome = (|| {
+        let mut w = scenes::three_boxes_loop(110, 0.0, 0.0);
+        let before = w.state().clone();
+        steps(&mut w, 300)?;
+        let s = w.state();
+        let mut worst: f64 = 0.0;
+        for (a, b) in before.body_position.iter().zip(&s.body_position) {
+            worst = worst.max(a.distance(*b));
+        }
+        for (a, b) in before.particle_position.iter().zip(&s.particle_position) {
+            worst = worst.max(a.distance(*b));
+        }
+        let e = w.kinetic_energy();
+        Ok(Measured::new(
+            worst,
+            format!(
+                "three boxes bound by a 110-segment rope, idle pullers, 5 s; kinetic energy {e:e} J"
+            ),
+        )
+        .require(e < 1e-18, || format!("kinetic energy {e:e} J ≥ 1e-18 J")))
+    })();
+    row(
+        "rest: largest displacement of a world left alone for 5 s (m)".into(),
+        0.0,
+        1e-9,
+        Scale::Absolute,
+        outcome,
+    )
+}
+
+/// Without a source, kinetic energy never grows: boxes and a disk thrown into each other and
+/// into a slack rope for 4 s. `measured` is the largest rise in one step (expected 0,
+/// absolute, tolerance 1e-9 of the initial energy).
+pub fn energy_never_grows() -> LawRow {
+    let build_scene = || {
+        let mut b = WorldBuilder::new();
+        b.add_body(
+            BodyDef::rectangle(0.6, 0.4, 5.0, DVec2::new(-0.8, 0.0), 0.2)
+                .with_velocity(DVec2::new(2.0, 0.1), 1.0),
+        );
+        b.add_body(BodyDef::rectangle(
+            0.5,
+            0.5,
+            5.0,
+            DVec2::new(0.0, 0.05),
+            0.0,
+        ));
+        b.add_body(
+            BodyDef::disk(0.17, 30.0, DVec2::new(0.8, -0.6))
+                .with_velocity(DVec2::new(-1.0, 2.0), 0.0),
+        );
+        let path: Vec<DVec2> = (0..=40)
+            .map(|k| DVec2::new(-1.5 + 3.0 * k as f64 / 40.0, 0.45 + 0.1 * (k as f64).sin()))
+            .collect();
+        b.add_rope(RopeDef::new(path, 80));
+        build(b)
+    };
+    let world = build_scene();
+    let e0 = world
+        .as_ref()
+        .map(|w| w.kinetic_energy())
+        .unwrap_or(f64::NAN);
+    let outcome = world.and_then(|mut w| {
+        let mut e = e0;
+        let mut worst_rise: f64 = 0.0;
+        for _ in 0..240 {
+            steps(&mut w, 1)?;
+            let e1 = w.kinetic_energy();
+            worst_rise = worst_rise.max(e1 - e);
+            e = e1;
+        }
+        Ok(Measured::new(
+            worst_rise,
+            format!("two boxes, a disk and a slack rope, 4 s: energy {e0:.4} J → {e:.3e} J"),
+        ))
+    });
+    row(
+        "energy never grows without a source: largest rise of kinetic energy in a step (J)".into(),
+        0.0,
+        1e-9 * e0,
+        Scale::Absolute,
+        outcome,
+    )
+}
+
+/// Two runs of the same world (the three-box scene pulled at 0.2 m/s, 40 N, for 5 s) end in
+/// bit-identical states: `measured` is 1 when both the [`crate::State::hash`]es and the whole
+/// states are equal, 0 otherwise (expected 1, absolute, tolerance 0).
+pub fn determinism() -> LawRow {
+    let run = || -> Result<crate::State, String> {
+        let mut w = scenes::three_boxes_loop(110, 0.2, 40.0);
+        steps(&mut w, 300)?;
+        Ok(w.state().clone())
+    };
+    let outcome = run().and_then(|a| {
+        let b = run()?;
+        let (ha, hb) = (a.hash(), b.hash());
+        let same = ha == hb && a == b;
+        Ok(Measured::new(
+            if same { 1.0 } else { 0.0 },
+            format!("state hashes {ha:#018x} and {hb:#018x} after 300 steps"),
+        ))
+    });
+    row(
+        "determinism: two runs bit-identical (1 = yes, 0 = no)".into(),
+        1.0,
+        0.0,
+        Scale::Absolute,
+        outcome,
+    )
+}
+
+/// Every law, in a fixed order: static hold, kinetic acceleration (for each of
+/// [`KINETIC_PULL_FACTORS`]), stopping distance, spin-down, capstan (for each of
+/// [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), rope stretch, rope tension, elastic strain,
+/// heavy-box drag, rest, energy, determinism. About half a second in release.
+pub fn all() -> Vec<LawRow> {
+    let mut rows = vec![static_hold()];
+    rows.extend(
+        KINETIC_PULL_FACTORS
+            .iter()
+            .map(|&f| kinetic_acceleration(f)),
+    );
+    rows.push(kinetic_stopping_distance());
+    rows.push(spin_down());
+    for mu in CAPSTAN_MUS {
+        for phi in CAPSTAN_ANGLES_DEG {
+            rows.push(capstan(mu, phi));
+        }
+    }
+    rows.push(rope_stretch());
+    rows.push(rope_tension());
+    rows.push(rope_elastic_strain());
+    rows.push(rope_drags_heavy_box());
+    rows.push(rest());
+    rows.push(energy_never_grows());
+    rows.push(determinism());
+    rows
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn relative_and_absolute_rows() {
+        let r = row(
+            "x (m)".into(),
+            2.0,
+            0.01,
+            Scale::Relative,
+            Ok(Measured::new(2.01, String::new())),
+        );
+        assert!((r.rel_error - 0.005).abs() < 1e-12 && r.pass);
+        let r = row(
+            "x (m)".into(),
+            0.0,
+            1e-3,
+            Scale::Absolute,
+            Ok(Measured::new(-2e-3, String::new())),
+        );
+        assert!((r.rel_error - 2e-3).abs() < 1e-15 && !r.pass);
+        assert!(r.note.starts_with("absolute"));
+    }
+
+    #[test]
+    fn side_conditions_and_errors_fail_the_row() {
+        let r = row(
+            "x (m)".into(),
+            1.0,
+            0.1,
+            Scale::Relative,
+            Ok(Measured::new(1.0, "ran".into()).require(false, || "it wobbled".into())),
+        );
+        assert!(!r.pass && r.rel_error == 0.0 && r.note.contains("FAILED: it wobbled"));
+        let r = row(
+            "x (m)".into(),
+            1.0,
+            0.1,
+            Scale::Relative,
+            Err("step: boom".into()),
+        );
+        assert!(!r.pass && r.measured.is_nan() && r.note.contains("boom"));
+        let r = row(
+            "x (m)".into(),
+            1.0,
+            0.1,
+            Scale::Relative,
+            Ok(Measured::new(f64::NAN, String::new())),
+        );
+        assert!(!r.pass);
+    }
+}
