@@ -6,7 +6,7 @@
 use crate::boxes::{hull_perimeter, BoxDims};
 use crate::enumerate::bridge_hull::BridgeHull;
 use geom::union::{outer_boundary_into, UnionScratch};
-use geom::{cspace_obstacle, ClosedBoundary, DVec2, GeomError, Pose};
+use geom::{cspace_obstacle, ClosedBoundary, GeomError, Pose};
 use serde::Serialize;
 
 /// Why a slice was refused.
@@ -165,14 +165,4 @@ pub fn project(boxes: &[BoxDims], box2: &Pose, box3: &Pose) -> Result<(f64, f64,
     let b = boundary(boxes, box2, theta)?;
     let (s, d) = b.project(box3.position);
     Ok((theta.to_degrees(), s, d))
-}
-
-/// Distance (m) from `p` to the nearest point of the boundary at `theta3` (rad).
-pub fn gap_to_boundary(
-    boxes: &[BoxDims],
-    box2: &Pose,
-    theta3: f64,
-    p: DVec2,
-) -> Result<f64, SliceError> {
-    Ok(boundary(boxes, box2, theta3)?.project(p).1)
 }
