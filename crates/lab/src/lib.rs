@@ -9,3 +9,4 @@
 pub mod figures;
 pub mod scenario;
 pub mod sim;
+pub mod tightening;

@@ -14,7 +14,7 @@ pub struct SettleArgs {
     pub boxes: String,
     /// Start poses, one per box: "x,y,deg;x,y,deg;..." (metres, metres, degrees). Gaps are
     /// allowed; overlaps are not.
-    #[arg(long, value_name = "x,y,deg;...")]
+    #[arg(long, value_name = "x,y,deg;...", allow_hyphen_values = true)]
     pub poses: String,
     /// Boxes held still, 1-based, comma-separated (default: box 1).
     #[arg(long, value_name = "I,J,...", default_value = "1")]

@@ -54,7 +54,7 @@ pub struct SliceArgs {
     pub theta3_deg: Option<f64>,
     /// Start pose of box 3 for the Figure 8 settling path, "x,y,deg" (m, m, degrees); boxes 1
     /// and 2 are held still (default: a start 40° off and 0.15 m away from the slice's minimum).
-    #[arg(long, value_name = "x,y,deg")]
+    #[arg(long, value_name = "x,y,deg", allow_hyphen_values = true)]
     pub start: Option<String>,
     /// Output folder for figure6-slice, figure7-profile, figure8-path and figure8-scene (.svg and .png).
     #[arg(long, value_name = "DIR", default_value = "out/slice")]

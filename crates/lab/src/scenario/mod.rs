@@ -28,7 +28,8 @@ pub struct ScenarioError {
     pub reason: String,
 }
 
-pub(crate) fn err(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {
+/// A [`ScenarioError`] for `field`.
+pub fn err(field: impl Into<String>, reason: impl Into<String>) -> ScenarioError {
     ScenarioError {
         field: field.into(),
         reason: reason.into(),
@@ -36,10 +37,13 @@ pub(crate) fn err(field: impl Into<String>, reason: impl Into<String>) -> Scenar
 }
 
 /// The built-in scenarios: (name, TOML text). `cordon scenarios` lists them.
-pub const BUILT_IN: &[(&str, &str)] = &[(
-    "tightening",
-    include_str!("../../../../scenarios/tightening.toml"),
-)];
+pub const BUILT_IN: &[(&str, &str)] = &[
+    (
+        "tightening",
+        include_str!("../../../../scenarios/tightening.toml"),
+    ),
+    ("lasso", include_str!("../../../../scenarios/lasso.toml")),
+];
 
 /// The TOML text of a built-in scenario.
 pub fn built_in(name: &str) -> Option<&'static str> {

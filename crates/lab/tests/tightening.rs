@@ -1,0 +1,51 @@
+//! The tightening check of the physics issue: a lasso around three boxes, pulled from both
+//! ends, from 10 random starts, against `analysis::settle` from the same starts.
+
+/// NOT YET REPRODUCED. The issue asks for the simulated end state to agree with the
+/// potential's descent (same touching pairs, perimeters within 2 %) in at least 8 of 10
+/// starts. Measured on 2026-12-13 (seed 1): 0 of 10. The potential's descent always ends
+/// with all three boxes touching (perimeters 3.35-3.59 m); the simulated runs end with the
+/// pullers stalled at their 40 N limit, the boxes still, and the loop's far side slack,
+/// held by friction at the boxes' corners: touching pairs are fewer (none in 3 starts), and
+/// the perimeter falls by at most 0.3 m, or even rises (3.87 -> 3.92 m) when the taut strands
+/// turn the boxes. Friction that the potential does not model is the paper's own explanation
+/// for such runs, but with the capstan law not yet reproduced at μ = 0.3 (see
+/// `cordon validate`) the engine's rope-corner friction is not yet trustworthy enough to
+/// call this the paper's effect. `cargo test --release -p lab --test tightening -- --ignored
+/// --nocapture` prints each trial.
+#[test]
+#[ignore]
+fn lasso_ends_where_the_potential_settles() {
+    let trials = lab::tightening::run_trials(10, 1).unwrap();
+    for t in &trials {
+        eprintln!(
+            "perimeter {:.3} -> sim {:.3} / settle {:.3}; touching {:?} vs {:?}; agree {}",
+            t.start_perimeter,
+            t.sim_perimeter,
+            t.settle_perimeter,
+            t.sim_contacts,
+            t.settle_contacts,
+            t.agree
+        );
+    }
+    let agree = trials.iter().filter(|t| t.agree).count();
+    assert!(agree >= 8, "{agree} of 10 agree");
+}
+
+/// The lasso binds: from the file's start, the hull perimeter falls and the run comes to rest.
+#[test]
+fn the_lasso_tightens_from_its_built_in_start() {
+    let s = lab::scenario::load(lab::scenario::built_in("lasso").unwrap(), &[]).unwrap();
+    let (r, _) = lab::sim::run(&s, None, 1).unwrap();
+    assert!(
+        r.hull_perimeter_end < r.hull_perimeter_start - 0.3,
+        "{} -> {}",
+        r.hull_perimeter_start,
+        r.hull_perimeter_end
+    );
+    assert!(
+        r.max_box_speed_end < 1e-3,
+        "boxes still moving at {} m/s",
+        r.max_box_speed_end
+    );
+}
