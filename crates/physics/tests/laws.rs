@@ -98,11 +98,13 @@ fn b_capstan_law_mu_0_1() {
 
 /// (b) The capstan law at μ = 0.3. NOT YET REPRODUCED: the rope slips early. Measured
 /// ratios at the onset of slip: 1.253 vs 1.602 (90°, −22 %), 1.294 vs 2.566 (180°, −50 %),
-/// 1.887 vs 6.586 (360°, −71 %). The friction bound μ·λₙ/h uses the normal impulse of the
-/// position-level contact projection only; the chain's velocity solve pulls the wrapped
-/// particles inwards without that load being counted (the rest-lock path that counts it,
-/// `REST_LOCKS` in world.rs, is switched off because it was noisy), so the effective
-/// normal load is too small once μ is large enough for friction to carry most of it.
+/// 1.887 vs 6.586 (360°, −71 %). A first guess (the friction bound misses the chain's inward
+/// pull) was measured wrong: per particle the bound already matches μ·T·Δφ. What the logs
+/// show instead: the rope starts slack, so friction freezes a tension dip into the wrap while
+/// settling (38.5 N mid-wrap vs 49.8 N at the ends), and the chain solve treats wrapped
+/// particles as free, so the low half of the wrap drops together and slip starts when T_low
+/// reaches the dip (≈ 36 N). Holding stuck particles inside the chain solve (tried, reverted)
+/// gave 1.25 / 1.03 / 1.62 and cost 20 % of the real-time factor.
 #[test]
 #[ignore = "capstan at μ = 0.3 off by −22 % to −71 %: see the comment"]
 fn b_capstan_law_mu_0_3() {
