@@ -10,3 +10,16 @@ pub fn print_json<T: Serialize>(value: &T) -> CliResult<()> {
     println!("{text}");
     Ok(())
 }
+
+/// Prints one line per box: centre (m) and heading (degrees).
+pub fn print_poses(poses: &[analysis::boxes::PoseReport]) {
+    for (k, p) in poses.iter().enumerate() {
+        println!(
+            "  box {}: x {:.4} m, y {:.4} m, heading {:.2}°",
+            k + 1,
+            p.x,
+            p.y,
+            p.heading_deg
+        );
+    }
+}

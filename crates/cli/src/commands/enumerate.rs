@@ -109,15 +109,7 @@ pub fn run(args: EnumerateArgs) -> CliResult<()> {
         result.arrangements, result.seconds, result.arrangements_per_second, result.threads
     );
     println!("min perimeter {:.6} m at:", result.min_perimeter);
-    for (k, p) in result.argmin.poses.iter().enumerate() {
-        println!(
-            "  box {}: x {:.4} m, y {:.4} m, heading {:.2}°",
-            k + 1,
-            p.x,
-            p.y,
-            p.heading_deg
-        );
-    }
+    crate::output::print_poses(&result.argmin.poses);
     println!(
         "{} distinct local minima{}:",
         result.local_minima.len(),

@@ -96,14 +96,6 @@ pub fn run(args: SettleArgs) -> CliResult<()> {
             " (step budget ran out before convergence)"
         }
     );
-    for (k, p) in settled.final_state.poses.iter().enumerate() {
-        println!(
-            "  box {}: x {:.4} m, y {:.4} m, heading {:.2}°",
-            k + 1,
-            p.x,
-            p.y,
-            p.heading_deg
-        );
-    }
+    crate::output::print_poses(&settled.final_state.poses);
     Ok(())
 }

@@ -87,15 +87,7 @@ pub fn run(args: SimArgs) -> CliResult<()> {
         "hull perimeter {:.4} m -> {:.4} m; fastest box at the end {:.2e} m/s",
         report.hull_perimeter_start, report.hull_perimeter_end, report.max_box_speed_end
     );
-    for (k, p) in report.final_poses.iter().enumerate() {
-        println!(
-            "  box {}: x {:.4} m, y {:.4} m, heading {:.2}°",
-            k + 1,
-            p.x,
-            p.y,
-            p.heading_deg
-        );
-    }
+    crate::output::print_poses(&report.final_poses);
     Ok(())
 }
 
