@@ -27,18 +27,42 @@ fn convex() -> impl Strategy<Value = ConvexPolygon> {
         .prop_filter_map("degenerate hull", |pts| ConvexPolygon::hull_of(&pts).ok())
 }
 
+/// The polygon as parry sees it, vertex for vertex: `from_convex_polyline` would drop vertices
+/// whose turn is under ~1.5e-4 rad, and then parry measures a different polygon (this made
+/// the contact test fail by 1.3e-4 m for a near-straight edge).
 fn to_parry(p: &ConvexPolygon) -> PPolygon {
-    PPolygon::from_convex_polyline(p.vertices().to_vec()).expect("valid polygon")
+    PPolygon::from_convex_polyline_unmodified(p.vertices().to_vec()).expect("valid polygon")
 }
 
 /// Signed separation of two convex polygons (m): distance when apart, minus the
 /// penetration depth when overlapping, computed by parry.
 fn separation(a: &ConvexPolygon, b: &ConvexPolygon) -> f64 {
     let id = PPose::IDENTITY;
-    let c = query::contact(&id, &to_parry(a), &id, &to_parry(b), 1.0)
-        .unwrap()
-        .expect("within prediction distance");
-    c.dist
+    let (pa, pb) = (to_parry(a), to_parry(b));
+    match query::contact(&id, &pa, &id, &pb, 1.0).unwrap() {
+        Some(c) => c.dist,
+        // parry's contact query gives up on some exactly touching pairs of large polygons
+        // (seen at 18 m scale); then the separating-axis gap, computed here independently of
+        // the library under test, is the oracle (negative when they overlap).
+        None => sat_gap(a.vertices(), b.vertices()),
+    }
+}
+
+/// Largest gap over the edge normals of both polygons: the signed separation for convex
+/// polygons in contact or overlapping.
+fn sat_gap(a: &[DVec2], b: &[DVec2]) -> f64 {
+    let one_way = |p: &[DVec2], q: &[DVec2]| {
+        (0..p.len())
+            .map(|i| {
+                let e = p[(i + 1) % p.len()] - p[i];
+                let n = DVec2::new(e.y, -e.x).normalize();
+                q.iter()
+                    .map(|&v| (v - p[i]).dot(n))
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(f64::NEG_INFINITY, f64::max)
+    };
+    one_way(a, b).max(one_way(b, a))
 }
 
 proptest! {

@@ -80,6 +80,18 @@ impl ChainScratch {
     }
 }
 
+/// Node `k` (0..=segments) of one rope: its ends as tied, the interior as particles.
+#[inline(always)]
+fn rope_node(k: usize, n: usize, first: usize, start: Node, end: Node) -> Node {
+    if k == 0 {
+        start
+    } else if k == n {
+        end
+    } else {
+        Node::Particle(first + k)
+    }
+}
+
 /// Where a node is and how it moves.
 #[derive(Clone, Copy)]
 enum Node {
@@ -89,8 +101,7 @@ enum Node {
 }
 
 #[inline(always)]
-fn end_node(model: &Model, state: &State, end: RopeEnd, particle: usize) -> Node {
-    let _ = model;
+fn end_node(state: &State, end: RopeEnd, particle: usize) -> Node {
     match end {
         RopeEnd::Free => Node::Particle(particle),
         RopeEnd::Body { body, local } => Node::Body {
@@ -180,17 +191,9 @@ pub(crate) fn solve_chain_velocities(
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
         let first = r.first;
-        let start = end_node(model, state, r.start, first);
-        let end = end_node(model, state, r.end, first + n);
-        let node = |k: usize| -> Node {
-            if k == 0 {
-                start
-            } else if k == n {
-                end
-            } else {
-                Node::Particle(first + k)
-            }
-        };
+        let start = end_node(state, r.start, first);
+        let end = end_node(state, r.end, first + n);
+        let node = |k: usize| rope_node(k, n, first, start, end);
         let alpha = r.segment_compliance * inv_h * inv_h;
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
@@ -345,17 +348,9 @@ pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mu
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
         let first = r.first;
-        let start = end_node(model, state, r.start, first);
-        let end = end_node(model, state, r.end, first + n);
-        let node = |k: usize| -> Node {
-            if k == 0 {
-                start
-            } else if k == n {
-                end
-            } else {
-                Node::Particle(first + k)
-            }
-        };
+        let start = end_node(state, r.start, first);
+        let end = end_node(state, r.end, first + n);
+        let node = |k: usize| rope_node(k, n, first, start, end);
         let ch = &scratch.chain;
         for k in 0..n {
             let (a, b) = (node(k), node(k + 1));

@@ -170,6 +170,8 @@ pub struct Enumeration {
     pub argmin: Arrangement,
     /// Number of arrangements evaluated.
     pub arrangements: u64,
+    /// The count estimated before starting ([`estimate_arrangements`], 256 descents).
+    pub estimated_arrangements: f64,
     /// Wall-clock time of the enumeration, seconds.
     pub seconds: f64,
     /// `arrangements / seconds`.
@@ -570,6 +572,7 @@ pub fn enumerate(spec: &Spec, options: Options) -> Result<Enumeration, Enumerate
             poses: best_poses.iter().map(PoseReport::from).collect(),
         },
         arrangements: tally.count,
+        estimated_arrangements: estimate,
         seconds,
         arrangements_per_second: tally.count as f64 / seconds_enumerating.max(1e-9),
         threads: rayon::current_num_threads(),

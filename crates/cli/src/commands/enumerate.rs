@@ -3,7 +3,7 @@
 use crate::error::{positive, CliError, CliResult};
 use crate::output::print_json;
 use analysis::boxes::parse_boxes;
-use analysis::enumerate::{enumerate, estimate_arrangements, EnumerateError, Options, Spec};
+use analysis::enumerate::{enumerate, EnumerateError, Options, Spec};
 use serde::Serialize;
 
 /// Flags of `analyze enumerate`.
@@ -43,7 +43,6 @@ struct Report<'a> {
     boxes: &'a [analysis::boxes::BoxDims],
     dtheta_deg: f64,
     res: f64,
-    estimated_arrangements: f64,
     #[serde(flatten)]
     result: &'a analysis::enumerate::Enumeration,
 }
@@ -83,7 +82,6 @@ pub fn run(args: EnumerateArgs) -> CliResult<()> {
         max_arrangements: args.max_arrangements,
         max_minima: args.max_minima,
     };
-    let estimate = estimate_arrangements(&spec, 256, 1).map_err(spec_error)?;
     let mut pool = rayon::ThreadPoolBuilder::new();
     if let Some(j) = args.jobs {
         pool = pool.num_threads(j);
@@ -98,7 +96,6 @@ pub fn run(args: EnumerateArgs) -> CliResult<()> {
         boxes: spec.boxes(),
         dtheta_deg: dtheta,
         res,
-        estimated_arrangements: estimate,
         result: &result,
     };
     if args.json {

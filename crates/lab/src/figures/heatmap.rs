@@ -2,9 +2,8 @@
 
 use super::colormap::{viridis, NO_DATA};
 use super::layout::{
-    self, fit_size, legend, marker, measure, place_box, plot_rect, text, tick_targets, x_ticks,
-    AxesLayout, Frame, LabelBox, Marker, Rect, Symbol, Theme, LABEL_SIZE, MARGIN, SMALL_SIZE, TEXT,
-    TICK_SIZE,
+    self, fit_size, legend, marker, measure, place_box, text, LabelBox, Marker, Rect, Symbol,
+    Theme, LABEL_SIZE, MARGIN, SMALL_SIZE, TEXT, TICK_SIZE,
 };
 use super::output::Figure;
 use super::ticks::Ticks;
@@ -147,29 +146,15 @@ impl Figure for Heatmap<'_> {
             b: h - th.px(MARGIN),
         };
 
-        let mut ax = AxesLayout {
-            x_ticks: Ticks::new(g.x_min, g.x_max, 6),
-            y_ticks: Ticks::new(g.y_min, g.y_max, 6),
-            x_label: &self.axes.x_label,
-            y_label: &self.axes.y_label,
-        };
-        for _ in 0..2 {
-            let rect = plot_rect(root, th, outer, &ax)?;
-            let (tx, ty) = tick_targets(th, rect.w(), rect.h());
-            ax.x_ticks = x_ticks(root, th, (g.x_min, g.x_max), tx, rect.w())?;
-            ax.y_ticks = Ticks::new(g.y_min, g.y_max, ty);
-        }
-        let rect = plot_rect(root, th, outer, &ax)?;
-        if rect.w() < 10 || rect.h() < 10 {
-            return Err(FigureError::Plot(
-                "labels leave no room for the plot".to_owned(),
-            ));
-        }
-        let frame = Frame {
-            rect,
-            x: (g.x_min, g.x_max),
-            y: (g.y_min, g.y_max),
-        };
+        let (frame, ax) = layout::fit_frame(
+            root,
+            th,
+            outer,
+            (g.x_min, g.x_max),
+            (g.y_min, g.y_max),
+            (&self.axes.x_label, &self.axes.y_label),
+        )?;
+        let rect = frame.rect;
 
         // The map, as one image.
         let values = resample(g, rect.w() as usize, rect.h() as usize);

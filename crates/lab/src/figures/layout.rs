@@ -360,6 +360,43 @@ pub(crate) fn x_ticks<DB: DrawingBackend>(
     }
 }
 
+/// Fits the axes of a plot over `x` × `y` (data units) into `outer`: tick counts follow the
+/// rectangle they leave (two rounds), and the plot must keep at least 10 pixels each way.
+pub(crate) fn fit_frame<'a, DB: DrawingBackend>(
+    root: &DrawingArea<DB, Shift>,
+    th: &Theme,
+    outer: Rect,
+    x: (f64, f64),
+    y: (f64, f64),
+    labels: (&'a str, &'a str),
+) -> Result<(Frame, AxesLayout<'a>), FigureError> {
+    let mut ax = AxesLayout {
+        x_ticks: Ticks::new(x.0, x.1, 6),
+        y_ticks: Ticks::new(y.0, y.1, 6),
+        x_label: labels.0,
+        y_label: labels.1,
+    };
+    for _ in 0..2 {
+        let rect = plot_rect(root, th, outer, &ax)?;
+        let (tx, ty) = tick_targets(th, rect.w(), rect.h());
+        ax.x_ticks = x_ticks(root, th, x, tx, rect.w())?;
+        ax.y_ticks = Ticks::new(y.0, y.1, ty);
+    }
+    let rect = plot_rect(root, th, outer, &ax)?;
+    check_room(rect)?;
+    Ok((Frame { rect, x, y }, ax))
+}
+
+/// Refuses a plot rectangle that the labels have squeezed below 10 pixels.
+pub(crate) fn check_room(rect: Rect) -> Result<(), FigureError> {
+    if rect.w() < 10 || rect.h() < 10 {
+        return Err(FigureError::Plot(
+            "labels leave no room for the plot".to_owned(),
+        ));
+    }
+    Ok(())
+}
+
 /// The plot rectangle inside `outer` leaving room for ticks, tick labels and axis labels;
 /// `outer.r` is the right edge available to the plot (tick labels may overhang it by half
 /// their width, which is reserved).

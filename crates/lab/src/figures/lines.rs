@@ -1,11 +1,7 @@
 //! Line plots with a legend and labelled vertical marker lines.
 
-use super::layout::{
-    self, dashed, legend, plot_rect, tick_targets, x_ticks, AxesLayout, Frame, LabelBox, Rect,
-    Symbol, Theme, MARGIN, SMALL_SIZE,
-};
+use super::layout::{self, dashed, legend, LabelBox, Rect, Symbol, Theme, MARGIN, SMALL_SIZE};
 use super::output::Figure;
-use super::ticks::Ticks;
 use super::{palette, Axes, FigureError, Series};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -79,29 +75,15 @@ impl Figure for LinePlot<'_> {
             r: w as i32 - th.px(MARGIN + 6.0),
             b: h as i32 - th.px(MARGIN),
         };
-        let mut ax = AxesLayout {
-            x_ticks: Ticks::new(x_range.0, x_range.1, 6),
-            y_ticks: Ticks::new(y_range.0, y_range.1, 6),
-            x_label: &self.axes.x_label,
-            y_label: &self.axes.y_label,
-        };
-        for _ in 0..2 {
-            let rect = plot_rect(root, th, outer, &ax)?;
-            let (tx, ty) = tick_targets(th, rect.w(), rect.h());
-            ax.x_ticks = x_ticks(root, th, x_range, tx, rect.w())?;
-            ax.y_ticks = Ticks::new(y_range.0, y_range.1, ty);
-        }
-        let rect = plot_rect(root, th, outer, &ax)?;
-        if rect.w() < 10 || rect.h() < 10 {
-            return Err(FigureError::Plot(
-                "labels leave no room for the plot".to_owned(),
-            ));
-        }
-        let frame = Frame {
-            rect,
-            x: x_range,
-            y: y_range,
-        };
+        let (frame, ax) = layout::fit_frame(
+            root,
+            th,
+            outer,
+            x_range,
+            y_range,
+            (&self.axes.x_label, &self.axes.y_label),
+        )?;
+        let rect = frame.rect;
         layout::axes(root, th, &frame, &ax, true)?;
 
         // Vertical marker lines and their labels, stacked at the top where they would collide.

@@ -113,11 +113,7 @@ impl Figure for Scene<'_> {
             ax.x_ticks = x_ticks(root, th, ranges.0, tx, rect.w())?;
             ax.y_ticks = Ticks::new(ranges.1 .0, ranges.1 .1, ty);
         }
-        if rect.w() < 10 || rect.h() < 10 {
-            return Err(FigureError::Plot(
-                "labels leave no room for the plot".to_owned(),
-            ));
-        }
+        layout::check_room(rect)?;
         let frame = Frame {
             rect,
             x: ranges.0,
