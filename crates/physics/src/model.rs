@@ -163,6 +163,45 @@ pub enum Drive {
     },
 }
 
+/// The wheels of a robot body: a velocity target for the body, in its own frame, pursued
+/// per degree of freedom with a force or torque limit (the paper's "power"). Applied every
+/// substep after the contacts, like a puller's [`Drive::Velocity`]; the floor friction of
+/// the body acts as well (set it to the drive train's rolling resistance).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct BodyDrive {
+    /// Target velocity of the centre of mass, m/s, in the body frame (x forward, y left).
+    pub velocity: DVec2,
+    /// Target angular velocity, rad/s, counter-clockwise positive.
+    pub angular_velocity: f64,
+    /// Force limit along the body's x and y axes, N, ≥ 0. A differential drive has a high
+    /// lateral limit (wheels do not slide sideways), a synchro drive equal limits.
+    pub max_force: DVec2,
+    /// Torque limit, N·m, ≥ 0.
+    pub max_torque: f64,
+}
+
+impl BodyDrive {
+    /// A drive that holds the body still with the given limits (a robot braking).
+    pub fn hold(max_force: DVec2, max_torque: f64) -> Self {
+        Self {
+            velocity: DVec2::ZERO,
+            angular_velocity: 0.0,
+            max_force,
+            max_torque,
+        }
+    }
+
+    /// Whether every number is finite and every limit non-negative.
+    pub fn is_valid(&self) -> bool {
+        self.velocity.is_finite()
+            && self.angular_velocity.is_finite()
+            && self.max_force.is_finite()
+            && self.max_torque.is_finite()
+            && self.max_force.min_element() >= 0.0
+            && self.max_torque >= 0.0
+    }
+}
+
 /// A puller: a driven point mass that a rope end can be tied to (a test rig, or a stand-in
 /// for a robot before the `robots` crate provides one).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

@@ -2,7 +2,7 @@
 //! and the forces the last step measured. Flat, index-addressed arrays (structure of arrays),
 //! in the order things were added to the [`crate::WorldBuilder`].
 
-use crate::model::Drive;
+use crate::model::{BodyDrive, Drive};
 use crate::DVec2;
 
 /// Positions, velocities, inputs and measured forces.
@@ -29,6 +29,13 @@ pub struct State {
     pub body_force: Vec<DVec2>,
     /// External torque on each body, N·m (an input).
     pub body_torque: Vec<f64>,
+    /// Each body's wheels, if any (an input: see [`crate::World::set_body_drive`]).
+    pub body_drive: Vec<Option<BodyDrive>>,
+    /// Force each body's drive exerted over the last step, N, in the body frame (mean over
+    /// the substeps; zero without a drive).
+    pub body_drive_force: Vec<DVec2>,
+    /// Torque each body's drive exerted over the last step, N·m (mean).
+    pub body_drive_torque: Vec<f64>,
 
     /// Rope particle positions, m (all ropes, flat; a tied node mirrors its anchor).
     pub particle_position: Vec<DVec2>,
@@ -73,6 +80,7 @@ impl State {
             .chain(&self.rope_start_force)
             .chain(&self.rope_end_force)
             .chain(&self.puller_drive_force)
+            .chain(&self.body_drive_force)
         {
             h.f(v.x);
             h.f(v.y);
@@ -82,6 +90,7 @@ impl State {
             .iter()
             .chain(&self.body_angular_velocity)
             .chain(&self.segment_tension)
+            .chain(&self.body_drive_torque)
         {
             h.f(a);
         }

@@ -4,7 +4,7 @@
 use crate::collide::{Collider, Narrowphase};
 use crate::contact::{BodyContact, ParticleContact};
 use crate::error::{Entity, StepError};
-use crate::model::{BodyModel, Drive, Model, RopeEnd};
+use crate::model::{BodyDrive, BodyModel, Drive, Model, RopeEnd};
 use crate::state::State;
 use crate::{contact, floor, rope, DVec2};
 
@@ -41,6 +41,9 @@ pub(crate) struct Scratch {
     pub start_force_sum: Vec<DVec2>,
     pub end_force_sum: Vec<DVec2>,
     pub drive_force_sum: Vec<DVec2>,
+    /// Sums over the step's substeps of each body drive's force (body frame, N) and torque.
+    pub body_drive_force_sum: Vec<DVec2>,
+    pub body_drive_torque_sum: Vec<f64>,
     /// Contacts found in this substep's position solve, for the friction solve.
     pub particle_contacts: Vec<ParticleContact>,
     pub body_contacts: Vec<BodyContact>,
@@ -117,6 +120,8 @@ impl World {
             start_force_sum: vec![DVec2::ZERO; model.ropes.len()],
             end_force_sum: vec![DVec2::ZERO; model.ropes.len()],
             drive_force_sum: vec![DVec2::ZERO; model.pullers.len()],
+            body_drive_force_sum: vec![DVec2::ZERO; nb],
+            body_drive_torque_sum: vec![0.0; nb],
             // A particle touches at most a couple of bodies at once; room for four each,
             // twice (rest marking and projection).
             particle_contacts: Vec::with_capacity(2 * np * rope_bodies.min(4) + 1),
@@ -197,6 +202,16 @@ impl World {
         true
     }
 
+    /// Sets (or, with `None`, removes) body `body`'s wheels. Ignored, returning false, for a
+    /// fixed body or a drive with a non-finite number or a negative limit.
+    pub fn set_body_drive(&mut self, body: usize, drive: Option<BodyDrive>) -> bool {
+        if self.model.bodies[body].is_fixed() || drive.is_some_and(|d| !d.is_valid()) {
+            return false;
+        }
+        self.state.body_drive[body] = drive;
+        true
+    }
+
     /// Kinetic energy of everything, J.
     pub fn kinetic_energy(&self) -> f64 {
         let m = &self.model;
@@ -240,7 +255,8 @@ impl World {
     /// 9. **drives**: velocity pullers' force-limited motors;
     /// 10. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h;
     /// 11. **floor friction**: every body's support points and every rope particle;
-    /// 12. **tied nodes** follow their anchors.
+    /// 12. **body drives**: robot wheels, force-limited, after the floor;
+    /// 13. **tied nodes** follow their anchors.
     ///
     /// Then the step's forces are averaged and the state is checked for numerical trouble.
     pub fn step(&mut self) -> Result<(), StepError> {
@@ -271,6 +287,7 @@ impl World {
             self.solve_drives(h);
             contact::solve_contact_friction(&self.model, &mut self.state, &self.scratch, h);
             floor::solve_floor_friction(&self.model, &mut self.state, &mut self.scratch, h);
+            self.solve_body_drives(h);
             rope::end_substep(&mut self.scratch, h);
             self.sync_tied_nodes();
         }
@@ -292,6 +309,10 @@ impl World {
         s.start_force_sum.iter_mut().for_each(|t| *t = DVec2::ZERO);
         s.end_force_sum.iter_mut().for_each(|t| *t = DVec2::ZERO);
         s.drive_force_sum.iter_mut().for_each(|t| *t = DVec2::ZERO);
+        s.body_drive_force_sum
+            .iter_mut()
+            .for_each(|t| *t = DVec2::ZERO);
+        s.body_drive_torque_sum.iter_mut().for_each(|t| *t = 0.0);
     }
 
     fn end_step(&mut self) {
@@ -307,6 +328,16 @@ impl World {
             *t = *sum / n;
         }
         for (t, sum) in st.puller_drive_force.iter_mut().zip(&s.drive_force_sum) {
+            *t = *sum / n;
+        }
+        for (t, sum) in st.body_drive_force.iter_mut().zip(&s.body_drive_force_sum) {
+            *t = *sum / n;
+        }
+        for (t, sum) in st
+            .body_drive_torque
+            .iter_mut()
+            .zip(&s.body_drive_torque_sum)
+        {
             *t = *sum / n;
         }
         st.time += self.model.params.timestep;
@@ -387,6 +418,33 @@ impl World {
                     sc.drive_force_sum[i] += dv * (p.mass / h);
                 }
             }
+        }
+    }
+
+    /// Body drives (robot wheels), after floor friction.
+    fn solve_body_drives(&mut self, h: f64) {
+        let (m, s, sc) = (&self.model, &mut self.state, &mut self.scratch);
+        // The velocity change toward the target in the body frame, clamped per axis to what the
+        // force limit gives in one substep. After floor friction, so a drive that has the
+        // power holds its target exactly.
+        for (i, b) in m.bodies.iter().enumerate() {
+            let Some(d) = s.body_drive[i] else { continue };
+            if b.is_fixed() {
+                continue;
+            }
+            let rot = DVec2::from_angle(s.body_angle[i]);
+            let v_body = DVec2::new(rot.x, -rot.y).rotate(s.body_velocity[i]);
+            let lim = d.max_force * (h * b.inv_mass);
+            let dv_body = (d.velocity - v_body).clamp(-lim, lim);
+            let dv = rot.rotate(dv_body);
+            s.body_velocity[i] += dv;
+            s.body_position[i] += dv * h;
+            let wlim = d.max_torque * h * b.inv_inertia;
+            let dw = (d.angular_velocity - s.body_angular_velocity[i]).clamp(-wlim, wlim);
+            s.body_angular_velocity[i] += dw;
+            s.body_angle[i] += dw * h;
+            sc.body_drive_force_sum[i] += dv_body * (b.mass / h);
+            sc.body_drive_torque_sum[i] += dw * (b.inertia / h);
         }
     }
 

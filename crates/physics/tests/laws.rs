@@ -323,3 +323,49 @@ fn invalid_input_names_the_field() {
     let err = b.build().unwrap_err().to_string();
     assert!(err.contains("ropes[0].start"), "{err}");
 }
+
+/// A body drive is a force-limited motor: below its target speed it pushes with its full
+/// limit (minus kinetic floor friction), it holds the target once reached, and its force is
+/// reported in the body frame. A 10 kg body heading 90°, 50 N limit, μk = 0.2:
+/// a = (50 − 0.2·10·g)/10 ≈ 3.04 m/s² along world +y.
+#[test]
+fn f_body_drive_is_a_force_limited_motor() {
+    let mut b = WorldBuilder::new();
+    let mut def = BodyDef::disk(0.2, 10.0, DVec2::ZERO).with_floor_friction(0.2, 0.2);
+    def.heading = 90f64.to_radians();
+    let body = b.add_body(def);
+    let mut w = b.build().unwrap();
+    assert!(w.set_body_drive(
+        body,
+        Some(BodyDrive {
+            velocity: DVec2::new(1.0, 0.0),
+            angular_velocity: 0.0,
+            max_force: DVec2::new(50.0, 50.0),
+            max_torque: 5.0,
+        })
+    ));
+    w.step_n(6).unwrap(); // 0.1 s, well before the 1 m/s target
+    let v = w.state().body_velocity[body];
+    let expected = (50.0 - 0.2 * 10.0 * G) / 10.0 * 0.1;
+    assert!(v.x.abs() < 1e-9, "no sideways motion: {v}");
+    assert!(
+        (v.y - expected).abs() < 0.02 * expected,
+        "v = {v}, expected {expected} m/s along +y"
+    );
+    let f = w.state().body_drive_force[body];
+    assert!(
+        (f.x - 50.0).abs() < 1e-6 && f.y.abs() < 1e-9,
+        "drive force {f}"
+    );
+    w.step_n(60).unwrap();
+    let v = w.state().body_velocity[body];
+    assert!((v.y - 1.0).abs() < 1e-6, "holds the target: {v}");
+    // Holding 1 m/s against kinetic friction takes μk·m·g.
+    let f = w.state().body_drive_force[body];
+    assert!(
+        (f.x - 0.2 * 10.0 * G).abs() < 0.01 * 0.2 * 10.0 * G,
+        "drive force {f}"
+    );
+    // A non-finite or negative drive is refused.
+    assert!(!w.set_body_drive(body, Some(BodyDrive::hold(DVec2::new(-1.0, 0.0), 1.0))));
+}
