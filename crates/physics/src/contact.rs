@@ -12,7 +12,7 @@
 //! for a box pushed flat into a wall at 100 N, which also rocks (one point per pair lets a
 //! face contact see-saw): a two-point manifold is the known fix (ignored test in laws.rs).
 
-use crate::model::{Model, RopeEnd};
+use crate::model::{Model, RopeContact, RopeEnd};
 use crate::state::State;
 use crate::world::{body_kick, body_mobility, body_point_velocity, body_shift, perp, Scratch};
 use crate::DVec2;
@@ -106,6 +106,10 @@ pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mu
     }
 }
 
+/// How deep inside a [`RopeContact::WhenTaut`] body a rope particle counts as lying under
+/// it rather than touching it, m.
+const UNDER_DEPTH: f64 = 0.02;
+
 /// A particle closer than this fraction of the rope radius to a body rests on it.
 const REST_MARGIN: f64 = 0.25;
 
@@ -121,7 +125,7 @@ pub(crate) fn solve_particle_contacts(
     scratch: &mut Scratch,
     rest: bool,
 ) {
-    for r in &model.ropes {
+    for (ri, r) in model.ropes.iter().enumerate() {
         if rest {
             for i in r.first..r.first + r.nodes() {
                 scratch.chain.lock_normal[i] = DVec2::ZERO;
@@ -145,8 +149,18 @@ pub(crate) fn solve_particle_contacts(
             if wp == 0.0 {
                 continue;
             }
+            // Tension on either side of the particle in the last substep, N.
+            let s0 = scratch.segment_first[ri];
+            let taut = (k > 0
+                && scratch.chain.tension_prev[s0 + k - 1] >= RopeContact::TAUT_TENSION)
+                || (k < n && scratch.chain.tension_prev[s0 + k] >= RopeContact::TAUT_TENSION);
             for (b, bm) in model.bodies.iter().enumerate() {
-                if !bm.rope_contact
+                let touches = match bm.rope_contact {
+                    RopeContact::Never => false,
+                    RopeContact::Always => true,
+                    RopeContact::WhenTaut => taut,
+                };
+                if !touches
                     || (k <= 1 && tied_start == Some(b))
                     || (k + 1 >= n && tied_end == Some(b))
                 {
@@ -169,6 +183,11 @@ pub(crate) fn solve_particle_contacts(
                 };
                 let dist = c.dist + margin;
                 if dist >= margin {
+                    continue;
+                }
+                // A rope that was already under a robot when it went taut stays under it
+                // (projecting it out across the body would fling it).
+                if bm.rope_contact == RopeContact::WhenTaut && dist < -UNDER_DEPTH {
                     continue;
                 }
                 let nrm = rot.rotate(c.normal1);

@@ -71,7 +71,7 @@ pub use error::{BuildError, Entity, StepError};
 pub use glam::DVec2;
 pub use model::{
     BodyDef, BodyDrive, BodyModel, Drive, FloorFriction, MassSpec, Model, PullerDef, PullerModel,
-    RopeDef, RopeEnd, RopeModel, Shape, SolverParams, STANDARD_GRAVITY,
+    RopeContact, RopeDef, RopeEnd, RopeModel, Shape, SolverParams, STANDARD_GRAVITY,
 };
 pub use state::State;
 pub use world::World;

@@ -52,6 +52,29 @@ pub enum MassSpec {
     Fixed,
 }
 
+/// When the rope collides with a body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RopeContact {
+    /// Never: the rope passes through (or under) it.
+    Never,
+    /// Always (a box, a wall, a gripper tool that catches the rope).
+    Always,
+    /// Only where the rope is taut, at least [`RopeContact::TAUT_TENSION`] N in a segment
+    /// next to the particle: a slack rope lies flat on the floor and a robot drives over it,
+    /// a taut one is lifted off the floor and meets the robot's body.
+    WhenTaut,
+}
+
+impl RopeContact {
+    /// Tension above which a rope is taut for [`RopeContact::WhenTaut`], N.
+    pub const TAUT_TENSION: f64 = 2.0;
+
+    /// Whether the rope collides with the body at all.
+    pub fn ever(self) -> bool {
+        self != RopeContact::Never
+    }
+}
+
 /// Coulomb friction of a body on the floor.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FloorFriction {
@@ -93,8 +116,8 @@ pub struct BodyDef {
     /// Coulomb coefficient (dimensionless, ≥ 0) for contacts with other bodies; a pair uses
     /// the geometric mean of its two coefficients. Default 0.4.
     pub contact_friction: f64,
-    /// Whether rope particles collide with this body. Default true.
-    pub rope_contact: bool,
+    /// When rope particles collide with this body. Default [`RopeContact::Always`].
+    pub rope_contact: RopeContact,
 }
 
 impl BodyDef {
@@ -110,7 +133,7 @@ impl BodyDef {
             angular_velocity: 0.0,
             floor_friction: FloorFriction::default(),
             contact_friction: 0.4,
-            rope_contact: true,
+            rope_contact: RopeContact::Always,
         }
     }
 
@@ -344,8 +367,8 @@ pub struct BodyModel {
     pub floor_friction: FloorFriction,
     /// Coulomb coefficient for body–body contacts.
     pub contact_friction: f64,
-    /// Whether rope particles collide with it.
-    pub rope_contact: bool,
+    /// When rope particles collide with it.
+    pub rope_contact: RopeContact,
     /// Radius of the smallest centred disk holding the shape, m (broad phase).
     pub bounding_radius: f64,
     /// Floor support points, body frame, m (empty for a fixed body).

@@ -46,7 +46,7 @@ pub(crate) struct ChainScratch {
     /// Whether each row takes part in this pass (a rope pulls, it does not push).
     active: Vec<bool>,
     /// Tension of each segment in the previous substep, N (for the geometric stiffness).
-    tension_prev: Vec<f64>,
+    pub tension_prev: Vec<f64>,
     /// Inverse of each particle's stabilised mass in the chain solve, 1/kg (flat over
     /// particles).
     node_w: Vec<f64>,

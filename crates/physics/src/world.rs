@@ -102,7 +102,11 @@ impl World {
             segment_first.push(acc);
             acc += r.segments;
         }
-        let rope_bodies = model.bodies.iter().filter(|b| b.rope_contact).count();
+        let rope_bodies = model
+            .bodies
+            .iter()
+            .filter(|b| b.rope_contact.ever())
+            .count();
         let scratch = Scratch {
             colliders: model
                 .bodies

@@ -369,3 +369,47 @@ fn f_body_drive_is_a_force_limited_motor() {
     // A non-finite or negative drive is refused.
     assert!(!w.set_body_drive(body, Some(BodyDrive::hold(DVec2::new(-1.0, 0.0), 1.0))));
 }
+
+/// A robot's body meets the rope only where the rope is taut: a robot driving across a
+/// slack rope passes over it and leaves it where it lay; driving into the same rope pulled
+/// taut (30 N), it pushes the rope ahead of it and nothing of the rope gets inside it.
+#[test]
+fn f_rope_meets_a_robot_only_when_taut() {
+    let run = |pull: f64| {
+        let mut b = WorldBuilder::new();
+        let mut disk = BodyDef::disk(0.17, 30.0, DVec2::ZERO);
+        disk.rope_contact = RopeContact::WhenTaut;
+        let robot = b.add_body(disk);
+        let fixed = b.add_puller(PullerDef::new(DVec2::new(-1.0, 0.3), Drive::Fixed));
+        let hand = b.add_puller(PullerDef::new(
+            DVec2::new(1.0, 0.3),
+            Drive::Force(DVec2::new(pull, 0.0)),
+        ));
+        let mut rope = RopeDef::new(vec![DVec2::new(-1.0, 0.3), DVec2::new(1.0, 0.3)], 80)
+            .with_ends(RopeEnd::Puller(fixed), RopeEnd::Puller(hand));
+        rope.length = Some(if pull > 0.0 { 2.0 } else { 2.1 });
+        b.add_rope(rope);
+        let mut w = b.build().unwrap();
+        // Heading +y, 0.3 m/s for 2 s: the robot's centre ends 0.3 m past the rope line.
+        let mut drive = BodyDrive::hold(DVec2::new(300.0, 300.0), 20.0);
+        drive.velocity = DVec2::new(0.0, 0.3);
+        assert!(w.set_body_drive(robot, Some(drive)));
+        let mut deepest = 0.0f64;
+        for _ in 0..120 {
+            w.step().unwrap();
+            let c = w.state().body_position[robot];
+            for p in w.rope_nodes(0) {
+                deepest = deepest.max(0.17 - p.distance(c));
+            }
+        }
+        let highest = w.rope_nodes(0).iter().map(|p| p.y).fold(f64::MIN, f64::max);
+        (deepest, highest, w.state().body_position[robot])
+    };
+    let (deepest, highest, at) = run(0.0);
+    assert!(at.y > 0.55, "the robot crossed the slack rope: at {at}");
+    assert!(deepest > 0.1, "the slack rope lay under the robot (depth {deepest} m)");
+    assert!(highest < 0.31, "the slack rope stayed where it lay (top {highest} m)");
+    let (deepest, highest, _) = run(30.0);
+    assert!(deepest < 0.003, "a taut rope stays out of the robot (depth {deepest} m)");
+    assert!(highest > 0.45, "the robot pushed the taut rope ahead (top {highest} m)");
+}
