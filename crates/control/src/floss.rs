@@ -1,0 +1,236 @@
+//! Flossing (paper section 2.4, Figure 3): a tug of war over the bound group that turns it
+//! back and forth. The protocol is symmetric: both robots run the same [`Flosser`], one
+//! starting active, the other passive, on opposite sides of the group facing it.
+//!
+//! - The starting passive robot **tugs**; the active one notices itself moving and starts.
+//! - **Active**: drives backwards (away from the group), towing the partner and dragging the
+//!   rope round the group, which turns it; it watches for the stop signal (measured speed
+//!   below 0.65 of its command). On the signal it becomes **passive**.
+//! - **Passive**: translationally compliant, towed towards the group; when its odometry says
+//!   it has been towed a stroke's length, it **digs in** (the stop signal), waits, and becomes
+//!   **active**, pulling the other way.
+//!
+//! Each stroke ends with a stop signal; each robot counts strokes and stops after `strokes`.
+
+use crate::signals::{MoveDetector, StopDetector};
+use crate::{transition, Command, Controller, EventSink, Observation};
+
+/// Numbers of the flossing protocol.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FlossParams {
+    /// Strokes to run in total (both robots), ≥ 1.
+    pub strokes: usize,
+    /// Speed of the active pull, m/s.
+    pub pull_speed_mps: f64,
+    /// Power of the active pull, fraction of full force.
+    pub pull_power: f64,
+    /// Power of translational compliance while towed, fraction.
+    pub compliance_power: f64,
+    /// Power of the waiting robot's compliance before the first tug, fraction.
+    pub wait_power: f64,
+    /// Length a passive robot lets itself be towed before it digs in, m.
+    pub stroke_m: f64,
+    /// Tug speed (m/s), power (fraction), duration (s) and noticed threshold (m).
+    pub tug_speed_mps: f64,
+    /// Power of the tug, fraction.
+    pub tug_power: f64,
+    /// Duration of the tug, s.
+    pub tug_s: f64,
+    /// Odometry displacement that counts as a tug noticed, m.
+    pub tug_threshold_m: f64,
+    /// How long the passive robot digs in before pulling, s.
+    pub dig_in_s: f64,
+    /// Stop detector grace, s.
+    pub stop_grace_s: f64,
+    /// Stop detector debounce, s.
+    pub stop_debounce_s: f64,
+    /// Safety limit on one stroke, s.
+    pub stroke_timeout_s: f64,
+}
+
+impl Default for FlossParams {
+    fn default() -> Self {
+        Self {
+            strokes: 2,
+            pull_speed_mps: 0.15,
+            pull_power: 0.8,
+            compliance_power: 0.3,
+            wait_power: 0.3,
+            stroke_m: 0.4,
+            tug_speed_mps: 0.1,
+            tug_power: 0.6,
+            tug_s: 0.8,
+            tug_threshold_m: 0.015,
+            dig_in_s: 1.5,
+            stop_grace_s: 1.0,
+            stop_debounce_s: 0.25,
+            stroke_timeout_s: 40.0,
+        }
+    }
+}
+
+/// States of a flossing robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FlossState {
+    /// Starting active: compliant, waiting for the partner's tug.
+    WaitTug,
+    /// Starting passive: the start tug.
+    Tug,
+    /// Active: pulling away from the group.
+    Pull,
+    /// Passive: towed.
+    Towed,
+    /// Passive: digging in (the stop signal), then it becomes active.
+    DigIn,
+    /// All strokes done.
+    Done,
+}
+
+/// One robot's flossing controller.
+#[derive(Debug, Clone)]
+pub struct Flosser {
+    p: FlossParams,
+    state: FlossState,
+    since: f64,
+    started: bool,
+    strokes: usize,
+    noticed: usize,
+    tug: MoveDetector,
+    stop: StopDetector,
+    mark: crate::OdoPose,
+}
+
+impl Flosser {
+    /// A flosser that starts active (`true`) or passive.
+    pub fn new(p: FlossParams, starts_active: bool) -> Self {
+        Self {
+            p,
+            state: if starts_active {
+                FlossState::WaitTug
+            } else {
+                FlossState::Tug
+            },
+            since: 0.0,
+            started: false,
+            strokes: 0,
+            noticed: 0,
+            tug: MoveDetector::new(p.tug_threshold_m),
+            stop: StopDetector::new(p.stop_grace_s, p.stop_debounce_s),
+            mark: Default::default(),
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> FlossState {
+        self.state
+    }
+
+    /// Strokes this robot has seen end (as sender or receiver of the stop signal).
+    pub fn strokes(&self) -> usize {
+        self.strokes
+    }
+
+    /// Stop signals this robot has noticed as the active one.
+    pub fn signals_noticed(&self) -> usize {
+        self.noticed
+    }
+
+    fn end_stroke(&mut self, next: FlossState, t: f64, ev: &mut EventSink<'_>) {
+        self.strokes += 1;
+        ev.emit(format!("stroke {} done", self.strokes));
+        let next = if self.strokes >= self.p.strokes {
+            FlossState::Done
+        } else {
+            next
+        };
+        transition(&mut self.state, next, &mut self.since, t, ev);
+    }
+}
+
+impl Controller for Flosser {
+    fn step(&mut self, obs: &Observation, ev: &mut EventSink<'_>) -> Command {
+        let p = self.p;
+        let t = obs.time_s;
+        if !self.started {
+            self.started = true;
+            self.since = t;
+            if self.state == FlossState::Tug {
+                ev.emit("tug sent");
+            }
+        }
+        let elapsed = t - self.since;
+        match self.state {
+            FlossState::WaitTug => {
+                if !self.tug.armed() {
+                    self.tug.arm(obs);
+                }
+                if self.tug.fired(obs) {
+                    ev.emit(format!("tug noticed: moved {:.3} m", self.tug.moved_m(obs)));
+                    self.stop.arm(obs);
+                    transition(&mut self.state, FlossState::Pull, &mut self.since, t, ev);
+                }
+            }
+            FlossState::Tug => {
+                if elapsed >= p.tug_s {
+                    self.mark = obs.odometry;
+                    transition(&mut self.state, FlossState::Towed, &mut self.since, t, ev);
+                }
+            }
+            FlossState::Pull => {
+                if self.stop.update(obs, -p.pull_speed_mps) {
+                    ev.emit(format!(
+                        "stop signal noticed: {:.3} m/s of {:.3} commanded",
+                        obs.forward_velocity_mps.abs(),
+                        p.pull_speed_mps
+                    ));
+                    self.noticed += 1;
+                    self.mark = obs.odometry;
+                    self.end_stroke(FlossState::Towed, t, ev);
+                } else if elapsed > p.stroke_timeout_s {
+                    ev.emit("timeout: no stop signal while pulling");
+                    self.mark = obs.odometry;
+                    self.end_stroke(FlossState::Towed, t, ev);
+                }
+            }
+            FlossState::Towed => {
+                let towed = obs.odometry.distance(&self.mark);
+                if towed >= p.stroke_m || elapsed > p.stroke_timeout_s {
+                    if towed < p.stroke_m {
+                        ev.emit("timeout: towed");
+                    }
+                    ev.emit(format!("stop signal sent: digging in after {towed:.3} m"));
+                    transition(&mut self.state, FlossState::DigIn, &mut self.since, t, ev);
+                }
+            }
+            FlossState::DigIn => {
+                if elapsed >= p.dig_in_s {
+                    self.stop.arm(obs);
+                    self.end_stroke(FlossState::Pull, t, ev);
+                }
+            }
+            FlossState::Done => {}
+        }
+        match self.state {
+            FlossState::WaitTug => Command::translationally_compliant(p.wait_power),
+            FlossState::Tug => Command::drive(-p.tug_speed_mps, p.tug_power),
+            FlossState::Pull => Command::drive(-p.pull_speed_mps, p.pull_power),
+            FlossState::Towed => Command::translationally_compliant(p.compliance_power),
+            FlossState::DigIn | FlossState::Done => Command::DORMANT,
+        }
+    }
+
+    fn state_name(&self) -> &'static str {
+        match self.state {
+            FlossState::WaitTug => "active: wait for tug",
+            FlossState::Tug => "passive: tug",
+            FlossState::Pull => "active: pull",
+            FlossState::Towed => "passive: towed",
+            FlossState::DigIn => "passive: dig in",
+            FlossState::Done => "done",
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.state == FlossState::Done
+    }
+}

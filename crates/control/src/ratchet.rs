@@ -1,0 +1,438 @@
+//! Ratcheting (paper section 2.3, Figure 2): translating a bound group towards the active
+//! robot. Both robots start on opposite sides of the group, facing it, the rope taut.
+//!
+//! One iteration:
+//! 1. The passive robot **tugs** (a short backwards pull); the active robot, waiting in
+//!    translational compliance, **notices itself moving** by odometry and starts.
+//! 2. The active robot **tows** (drives backwards, away from the group) the group and the
+//!    passive robot, which is in translational compliance and towed towards the group.
+//! 3. The passive robot **digs in** (full power against the motion) when it has come as far
+//!    as its rope allows: in the first iteration when its bump ring touches a box; later when
+//!    its odometry has travelled the length it measured in the first iteration. The active
+//!    robot **notices the stop signal** as its measured speed below 0.65 of its command.
+//! 4. **Release and reversal**: the active robot immediately drives back towards the group,
+//!    the passive robot waits 1.5 s (the rope goes slack, so it will slip around the group)
+//!    and then pulls away from the group, towing the rope round the group, while the active
+//!    robot approaches it: until its bump ring touches a box in the first iteration, until its
+//!    odometry has covered the length it measured then in later ones. There it digs in; the
+//!    passive robot notices the stop signal and stops. The iteration is complete.
+
+use crate::signals::{MoveDetector, StopDetector};
+use crate::{transition, Command, Controller, EventSink, Observation};
+
+/// Numbers of the ratcheting protocol (the paper's where it gives them).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RatchetParams {
+    /// Iterations to run, ≥ 1.
+    pub iterations: usize,
+    /// Speed of the tow (active) and of the pull (passive), m/s.
+    pub tow_speed_mps: f64,
+    /// Power of the tow and of the pull, fraction of full force.
+    pub tow_power: f64,
+    /// Power of translational compliance while being towed, fraction of full force.
+    pub compliance_power: f64,
+    /// Power of the passive robot's pull away from the group after the release, fraction:
+    /// low, so that it slides the slack rope round the group instead of dragging the group
+    /// back (the paper: Fp = Fa < 1 lb in this phase).
+    pub slip_power: f64,
+    /// Power of the passive robot's compliance between iterations (the tension released),
+    /// fraction; below `wait_power`, so the waiting active robot is not dragged.
+    pub release_power: f64,
+    /// Power of the active robot's compliance while it waits for the tug, fraction.
+    pub wait_power: f64,
+    /// Tug: speed (m/s, backwards), power (fraction) and duration (s).
+    pub tug_speed_mps: f64,
+    /// Power of the tug, fraction of full force.
+    pub tug_power: f64,
+    /// Duration of the tug, s.
+    pub tug_s: f64,
+    /// Odometry displacement that counts as a tug noticed, m.
+    pub tug_threshold_m: f64,
+    /// Speed at which the active robot returns towards the group after the stop signal, m/s.
+    pub approach_speed_mps: f64,
+    /// Power of the approach, fraction.
+    pub approach_power: f64,
+    /// The passive robot's wait before pulling away, s (the paper: about 1.5 s).
+    pub release_delay_s: f64,
+    /// How long a robot digs in, s.
+    pub dig_in_s: f64,
+    /// Pause after an iteration before the next tug, s.
+    pub pause_s: f64,
+    /// Stop detector grace and debounce, s.
+    pub stop_grace_s: f64,
+    /// Stop detector debounce, s.
+    pub stop_debounce_s: f64,
+    /// Safety limit on any travel of the first iteration (when no bump comes), m.
+    pub first_travel_max_m: f64,
+    /// Safety limit on the duration of one phase, s.
+    pub phase_timeout_s: f64,
+}
+
+impl Default for RatchetParams {
+    fn default() -> Self {
+        Self {
+            iterations: 1,
+            tow_speed_mps: 0.15,
+            tow_power: 0.8,
+            compliance_power: 0.25,
+            slip_power: 0.15,
+            release_power: 0.1,
+            wait_power: 0.3,
+            tug_speed_mps: 0.1,
+            tug_power: 0.8,
+            tug_s: 2.0,
+            tug_threshold_m: 0.015,
+            approach_speed_mps: 0.18,
+            approach_power: 0.5,
+            release_delay_s: 1.5,
+            dig_in_s: 2.0,
+            pause_s: 3.0,
+            stop_grace_s: 1.0,
+            stop_debounce_s: 0.25,
+            first_travel_max_m: 0.8,
+            phase_timeout_s: 40.0,
+        }
+    }
+}
+
+/// States of the active robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ActiveState {
+    /// Translationally compliant, watching odometry for the partner's tug.
+    WaitTug,
+    /// Towing the group and the partner, watching for the stop signal.
+    Tow,
+    /// Back towards the group (the rope slackens and slips), watching bump or distance.
+    Approach,
+    /// Digging in: the stop signal to the partner.
+    DigIn,
+    /// All iterations done.
+    Done,
+}
+
+/// The active robot of ratcheting (the group moves towards it).
+#[derive(Debug, Clone)]
+pub struct RatchetActive {
+    p: RatchetParams,
+    state: ActiveState,
+    since: f64,
+    iteration: usize,
+    tug: MoveDetector,
+    stop: StopDetector,
+    mark: crate::OdoPose,
+    /// Approach length measured in the first iteration, m.
+    approach_len: Option<f64>,
+}
+
+impl RatchetActive {
+    /// A fresh active robot.
+    pub fn new(p: RatchetParams) -> Self {
+        Self {
+            p,
+            state: ActiveState::WaitTug,
+            since: 0.0,
+            iteration: 0,
+            tug: MoveDetector::new(p.tug_threshold_m),
+            stop: StopDetector::new(p.stop_grace_s, p.stop_debounce_s),
+            mark: Default::default(),
+            approach_len: None,
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> ActiveState {
+        self.state
+    }
+
+    /// The approach length it measured in the first iteration, m.
+    pub fn measured_length_m(&self) -> Option<f64> {
+        self.approach_len
+    }
+
+    /// Iterations completed.
+    pub fn iterations_done(&self) -> usize {
+        self.iteration
+    }
+}
+
+impl Controller for RatchetActive {
+    fn step(&mut self, obs: &Observation, ev: &mut EventSink<'_>) -> Command {
+        let p = self.p;
+        let t = obs.time_s;
+        let elapsed = t - self.since;
+        match self.state {
+            ActiveState::WaitTug => {
+                if !self.tug.armed() {
+                    self.tug.arm(obs);
+                }
+                if self.tug.fired(obs) {
+                    ev.emit(format!("tug noticed: moved {:.3} m", self.tug.moved_m(obs)));
+                    self.tug = MoveDetector::new(p.tug_threshold_m);
+                    self.stop.arm(obs);
+                    self.mark = obs.odometry;
+                    transition(&mut self.state, ActiveState::Tow, &mut self.since, t, ev);
+                }
+            }
+            ActiveState::Tow => {
+                if self.stop.update(obs, -p.tow_speed_mps) {
+                    ev.emit(format!(
+                        "stop signal noticed: {:.3} m/s of {:.3} commanded, towed {:.3} m",
+                        obs.forward_velocity_mps.abs(),
+                        p.tow_speed_mps,
+                        obs.odometry.distance(&self.mark)
+                    ));
+                    self.mark = obs.odometry;
+                    transition(
+                        &mut self.state,
+                        ActiveState::Approach,
+                        &mut self.since,
+                        t,
+                        ev,
+                    );
+                } else if elapsed > p.phase_timeout_s {
+                    ev.emit("timeout: no stop signal while towing");
+                    self.mark = obs.odometry;
+                    transition(
+                        &mut self.state,
+                        ActiveState::Approach,
+                        &mut self.since,
+                        t,
+                        ev,
+                    );
+                }
+            }
+            ActiveState::Approach => {
+                let travelled = obs.odometry.distance(&self.mark);
+                let arrived = match self.approach_len {
+                    None => {
+                        if obs.bumped_towards(0.0, 1.2) {
+                            ev.emit(format!("bump: touching the group after {travelled:.3} m"));
+                            self.approach_len = Some(travelled);
+                            ev.emit(format!("rope length measured: {travelled:.3} m"));
+                            true
+                        } else if travelled > p.first_travel_max_m {
+                            ev.emit(format!(
+                                "no bump within {:.2} m: taking that as the length",
+                                p.first_travel_max_m
+                            ));
+                            self.approach_len = Some(travelled);
+                            true
+                        } else {
+                            false
+                        }
+                    }
+                    Some(len) => travelled >= len,
+                };
+                if arrived || elapsed > p.phase_timeout_s {
+                    if !arrived {
+                        ev.emit("timeout: approach");
+                    }
+                    ev.emit("stop signal sent: digging in");
+                    transition(&mut self.state, ActiveState::DigIn, &mut self.since, t, ev);
+                }
+            }
+            ActiveState::DigIn => {
+                if elapsed >= p.dig_in_s {
+                    self.iteration += 1;
+                    ev.emit(format!("iteration {} done", self.iteration));
+                    let next = if self.iteration >= p.iterations {
+                        ActiveState::Done
+                    } else {
+                        ActiveState::WaitTug
+                    };
+                    transition(&mut self.state, next, &mut self.since, t, ev);
+                }
+            }
+            ActiveState::Done => {}
+        }
+        match self.state {
+            ActiveState::WaitTug => Command::translationally_compliant(p.wait_power),
+            ActiveState::Tow => Command::drive(-p.tow_speed_mps, p.tow_power),
+            ActiveState::Approach => Command::drive(p.approach_speed_mps, p.approach_power),
+            ActiveState::DigIn | ActiveState::Done => Command::DORMANT,
+        }
+    }
+
+    fn state_name(&self) -> &'static str {
+        match self.state {
+            ActiveState::WaitTug => "active: wait for tug",
+            ActiveState::Tow => "active: tow",
+            ActiveState::Approach => "active: approach",
+            ActiveState::DigIn => "active: dig in",
+            ActiveState::Done => "done",
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.state == ActiveState::Done
+    }
+}
+
+/// States of the passive robot.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PassiveState {
+    /// The start signal: a short pull backwards.
+    Tug,
+    /// Translationally compliant, towed towards the group.
+    Towed,
+    /// Digging in: the stop signal.
+    DigIn,
+    /// Pulling away from the group; the rope slips round it.
+    Pull,
+    /// Pause between iterations, the tension released (compliant at low power).
+    Pause,
+    /// All iterations done.
+    Done,
+}
+
+/// The passive robot of ratcheting.
+#[derive(Debug, Clone)]
+pub struct RatchetPassive {
+    p: RatchetParams,
+    state: PassiveState,
+    since: f64,
+    started: bool,
+    iteration: usize,
+    stop: StopDetector,
+    mark: crate::OdoPose,
+    /// Towed length measured in the first iteration, m.
+    towed_len: Option<f64>,
+}
+
+impl RatchetPassive {
+    /// A fresh passive robot.
+    pub fn new(p: RatchetParams) -> Self {
+        Self {
+            p,
+            state: PassiveState::Tug,
+            since: 0.0,
+            started: false,
+            iteration: 0,
+            stop: StopDetector::new(p.stop_grace_s, p.stop_debounce_s),
+            mark: Default::default(),
+            towed_len: None,
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> PassiveState {
+        self.state
+    }
+
+    /// The towed length it measured in the first iteration, m.
+    pub fn measured_length_m(&self) -> Option<f64> {
+        self.towed_len
+    }
+}
+
+impl Controller for RatchetPassive {
+    fn step(&mut self, obs: &Observation, ev: &mut EventSink<'_>) -> Command {
+        let p = self.p;
+        let t = obs.time_s;
+        if !self.started {
+            self.started = true;
+            self.since = t;
+            ev.emit("tug sent");
+        }
+        let elapsed = t - self.since;
+        match self.state {
+            PassiveState::Tug => {
+                if elapsed >= p.tug_s {
+                    self.mark = obs.odometry;
+                    transition(&mut self.state, PassiveState::Towed, &mut self.since, t, ev);
+                }
+            }
+            PassiveState::Towed => {
+                let towed = obs.odometry.distance(&self.mark);
+                let signal = match self.towed_len {
+                    None => {
+                        if obs.bumped_towards(0.0, 1.2) {
+                            ev.emit(format!("bump: touching the group after {towed:.3} m"));
+                            true
+                        } else if towed > p.first_travel_max_m {
+                            ev.emit(format!("no bump within {:.2} m", p.first_travel_max_m));
+                            true
+                        } else {
+                            false
+                        }
+                    }
+                    Some(len) => towed >= len,
+                };
+                if signal || elapsed > p.phase_timeout_s {
+                    if !signal {
+                        ev.emit("timeout: towed");
+                    }
+                    if self.towed_len.is_none() {
+                        self.towed_len = Some(towed);
+                        ev.emit(format!("rope length measured: {towed:.3} m"));
+                    }
+                    ev.emit("stop signal sent: digging in");
+                    transition(&mut self.state, PassiveState::DigIn, &mut self.since, t, ev);
+                }
+            }
+            PassiveState::DigIn => {
+                if elapsed >= p.release_delay_s {
+                    self.stop.arm(obs);
+                    transition(&mut self.state, PassiveState::Pull, &mut self.since, t, ev);
+                }
+            }
+            PassiveState::Pull => {
+                if self.stop.update(obs, -p.tow_speed_mps) {
+                    ev.emit(format!(
+                        "stop signal noticed: {:.3} m/s of {:.3} commanded",
+                        obs.forward_velocity_mps.abs(),
+                        p.tow_speed_mps
+                    ));
+                    self.iteration += 1;
+                    let next = if self.iteration >= p.iterations {
+                        PassiveState::Done
+                    } else {
+                        PassiveState::Pause
+                    };
+                    transition(&mut self.state, next, &mut self.since, t, ev);
+                } else if elapsed > p.phase_timeout_s {
+                    ev.emit("timeout: no stop signal while pulling");
+                    self.iteration += 1;
+                    let next = if self.iteration >= p.iterations {
+                        PassiveState::Done
+                    } else {
+                        PassiveState::Pause
+                    };
+                    transition(&mut self.state, next, &mut self.since, t, ev);
+                }
+            }
+            PassiveState::Pause => {
+                if elapsed >= p.pause_s {
+                    ev.emit("tug sent");
+                    transition(&mut self.state, PassiveState::Tug, &mut self.since, t, ev);
+                }
+            }
+            PassiveState::Done => {}
+        }
+        match self.state {
+            PassiveState::Tug => Command::drive(-p.tug_speed_mps, p.tug_power),
+            PassiveState::Towed => Command::translationally_compliant(p.compliance_power),
+            // "Digs its heels in": full power against the motion, Vp → 0.
+            PassiveState::DigIn => Command::DORMANT,
+            PassiveState::Pull => Command::drive(-p.tow_speed_mps, p.slip_power),
+            PassiveState::Pause | PassiveState::Done => {
+                Command::translationally_compliant(p.release_power)
+            }
+        }
+    }
+
+    fn state_name(&self) -> &'static str {
+        match self.state {
+            PassiveState::Tug => "passive: tug",
+            PassiveState::Towed => "passive: towed",
+            PassiveState::DigIn => "passive: dig in",
+            PassiveState::Pull => "passive: pull away",
+            PassiveState::Pause => "passive: pause",
+            PassiveState::Done => "done",
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.state == PassiveState::Done
+    }
+}

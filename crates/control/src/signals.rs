@@ -1,0 +1,100 @@
+//! The paper's signals as a robot notices them with its own sensors: a tug or a drag
+//! noticed by odometry, the stop signal noticed as a speed drop, and timeouts.
+
+use crate::{Observation, OdoPose, STOP_SIGNAL_RATIO};
+
+/// Notices being moved: fires when odometry has moved more than `threshold_m` (m) from
+/// where it was armed. The paper's tug ("just enough for the active robot to notice itself
+/// moving") and Bonnie's "she has moved" are this detector.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MoveDetector {
+    /// Distance that counts as moved, m.
+    pub threshold_m: f64,
+    origin: Option<OdoPose>,
+}
+
+impl MoveDetector {
+    /// A detector that fires beyond `threshold_m` m, not yet armed.
+    pub fn new(threshold_m: f64) -> Self {
+        Self {
+            threshold_m,
+            origin: None,
+        }
+    }
+
+    /// Arms at the current odometry pose.
+    pub fn arm(&mut self, obs: &Observation) {
+        self.origin = Some(obs.odometry);
+    }
+
+    /// Whether armed.
+    pub fn armed(&self) -> bool {
+        self.origin.is_some()
+    }
+
+    /// The distance moved since armed, m (0 when not armed).
+    pub fn moved_m(&self, obs: &Observation) -> f64 {
+        self.origin.map_or(0.0, |o| obs.odometry.distance(&o))
+    }
+
+    /// Whether the robot has moved beyond the threshold since armed.
+    pub fn fired(&self, obs: &Observation) -> bool {
+        self.armed() && self.moved_m(obs) > self.threshold_m
+    }
+}
+
+/// Notices the stop signal: the measured forward speed stays below
+/// [`STOP_SIGNAL_RATIO`] × the commanded speed for `debounce_s` s, once `grace_s` s have
+/// passed since the motion was commanded (the robot needs time to reach its speed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StopDetector {
+    /// Time after arming before the detector listens, s.
+    pub grace_s: f64,
+    /// How long the speed must stay low, s.
+    pub debounce_s: f64,
+    armed_at: f64,
+    low_since: Option<f64>,
+}
+
+impl StopDetector {
+    /// A detector with the given grace and debounce times (s).
+    pub fn new(grace_s: f64, debounce_s: f64) -> Self {
+        Self {
+            grace_s,
+            debounce_s,
+            armed_at: f64::INFINITY,
+            low_since: None,
+        }
+    }
+
+    /// Starts listening at `obs.time_s` + grace.
+    pub fn arm(&mut self, obs: &Observation) {
+        self.armed_at = obs.time_s;
+        self.low_since = None;
+    }
+
+    /// Feeds one observation taken while `commanded_mps` (m/s) was commanded; true once the
+    /// stop signal is noticed.
+    pub fn update(&mut self, obs: &Observation, commanded_mps: f64) -> bool {
+        if obs.time_s < self.armed_at + self.grace_s || commanded_mps == 0.0 {
+            self.low_since = None;
+            return false;
+        }
+        // Speed along the commanded direction; moving the wrong way counts as stopped.
+        let along = obs.forward_velocity_mps * commanded_mps.signum();
+        if along < STOP_SIGNAL_RATIO * commanded_mps.abs() {
+            let since = *self.low_since.get_or_insert(obs.time_s);
+            obs.time_s - since >= self.debounce_s
+        } else {
+            self.low_since = None;
+            false
+        }
+    }
+}
+
+impl StopDetector {
+    /// Whether it was never armed.
+    pub fn armed_at_infinity(&self) -> bool {
+        self.armed_at == f64::INFINITY
+    }
+}

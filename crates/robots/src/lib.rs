@@ -1,0 +1,16 @@
+//! cordon's robots in the planar world: the B14 and Pioneer models ([`model`]), their sensors
+//! ([`sense`]), the drive mapping and the runner ([`rig`]), built-in scenes ([`scenes`]) and
+//! the skills run as tasks with their success measured in the world ([`tasks`]).
+//!
+//! Controllers live in the `control` crate, which cannot see the world; this crate is the
+//! only bridge, and it hands each controller nothing but its own observation.
+
+pub mod metrics;
+pub mod model;
+pub mod rig;
+pub mod scenes;
+pub mod sense;
+pub mod tasks;
+
+pub use model::{RobotKind, RobotSpec};
+pub use rig::{drive_for, Rig, Robot, RunEnd};

@@ -1,0 +1,164 @@
+//! Robot models: shape, mass, drive limits, the drive's own friction, sensors, and where the
+//! rope is tied.
+
+use physics::{BodyDef, DVec2, MassSpec, RopeContact, Shape};
+use serde::{Deserialize, Serialize};
+
+/// The two kinds of robot of the paper.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum RobotKind {
+    /// RWI B14 (Bonnie, Clyde): round, synchro drive, the rope tied on its waist rim.
+    B14,
+    /// RWI Pioneer (Ben): differential drive, a gripper whose tool catches the rope.
+    Pioneer,
+}
+
+/// Everything about a robot that does not change while it runs.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RobotSpec {
+    /// Which kind.
+    pub kind: RobotKind,
+    /// Outline: a disk of this radius (B14), m; 0 for a rectangle.
+    pub radius_m: f64,
+    /// Outline: a rectangle `[length along the heading, width]` (Pioneer), m.
+    pub size_m: [f64; 2],
+    /// Mass, kg.
+    pub mass_kg: f64,
+    /// Forward force of the drive at full power and full battery, N.
+    pub max_force_n: f64,
+    /// Turning torque of the drive at full power and full battery, N·m.
+    pub max_torque_nm: f64,
+    /// Sideways grip of the wheels (they roll only along the heading), N. Not scaled by the
+    /// battery: it is tyre friction, not motor power.
+    pub lateral_grip_n: f64,
+    /// The drive's own friction against turning: the breakaway torque of the steering, N·m.
+    /// Rotational compliance is a turning bias just below it. Not scaled by the battery.
+    pub turn_friction_nm: f64,
+    /// Rolling resistance of the drive train as a floor friction coefficient (static and
+    /// kinetic), dimensionless.
+    pub rolling_coeff: f64,
+    /// Bump ring sectors (0: no bump ring).
+    pub bump_sectors: usize,
+    /// Distance from the outline at which a bump sector closes, m.
+    pub bump_range_m: f64,
+    /// Sonar transducers, evenly around the robot (0: none).
+    pub sonars: usize,
+    /// Sonar range, m.
+    pub sonar_range_m: f64,
+    /// Whether it has a gripper with claw touch sensors (and a tool that catches the rope).
+    pub gripper: bool,
+}
+
+impl RobotSpec {
+    /// The RWI B14: Ø 0.34 m, 30 kg, synchro drive.
+    ///
+    /// Drive: 150 N forward at full power (a B14 pulls a 4–15 lb rope with margin), 8 N·m of
+    /// turning; wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 2 N·m, so a
+    /// tension of 12 N on the 0.17 m rim, square to it, turns a robot biased to just below
+    /// breakaway; rolling resistance μ = 0.02. Bump ring of 8 sectors closing at 1 cm, 16
+    /// sonars to 5 m.
+    pub fn b14() -> Self {
+        Self {
+            kind: RobotKind::B14,
+            radius_m: 0.17,
+            size_m: [0.34, 0.34],
+            mass_kg: 30.0,
+            max_force_n: 150.0,
+            max_torque_nm: 8.0,
+            lateral_grip_n: 0.6 * 30.0 * physics::STANDARD_GRAVITY,
+            turn_friction_nm: 2.0,
+            rolling_coeff: 0.02,
+            bump_sectors: 8,
+            bump_range_m: 0.01,
+            sonars: 16,
+            sonar_range_m: 5.0,
+            gripper: false,
+        }
+    }
+
+    /// The RWI Pioneer with its gripper: 0.45 × 0.38 m, 9 kg, differential drive.
+    ///
+    /// Drive: 60 N forward, 6 N·m turning at full power; sideways grip μ ≈ 0.6 (53 N);
+    /// steering (differential) friction 0.5 N·m; rolling μ = 0.03; no bump ring, 8 sonars
+    /// to 5 m, claw touch sensors on the gripper tool at its front.
+    pub fn pioneer() -> Self {
+        Self {
+            kind: RobotKind::Pioneer,
+            radius_m: 0.0,
+            size_m: [0.45, 0.38],
+            mass_kg: 9.0,
+            max_force_n: 60.0,
+            max_torque_nm: 6.0,
+            lateral_grip_n: 0.6 * 9.0 * physics::STANDARD_GRAVITY,
+            turn_friction_nm: 0.5,
+            rolling_coeff: 0.03,
+            bump_sectors: 0,
+            bump_range_m: 0.01,
+            sonars: 8,
+            sonar_range_m: 5.0,
+            gripper: true,
+        }
+    }
+
+    /// The spec of a kind.
+    pub fn of(kind: RobotKind) -> Self {
+        match kind {
+            RobotKind::B14 => Self::b14(),
+            RobotKind::Pioneer => Self::pioneer(),
+        }
+    }
+
+    /// The physics body at `position` (m) and `heading` (rad). A B14's body meets the rope
+    /// only where the rope is taut (a slack rope lies on the floor under it); the Pioneer's
+    /// gripper tool always catches it.
+    pub fn body_def(&self, position: DVec2, heading: f64) -> BodyDef {
+        let shape = match self.kind {
+            RobotKind::B14 => Shape::Disk {
+                radius: self.radius_m,
+            },
+            RobotKind::Pioneer => Shape::Rectangle {
+                length: self.size_m[0],
+                width: self.size_m[1],
+            },
+        };
+        let mut def = BodyDef::new(shape, MassSpec::Mass(self.mass_kg), position, heading)
+            .with_floor_friction(self.rolling_coeff, self.rolling_coeff);
+        def.rope_contact = if self.gripper {
+            RopeContact::Always
+        } else {
+            RopeContact::WhenTaut
+        };
+        def.contact_friction = 0.3;
+        def
+    }
+
+    /// The point on the waist rim straight ahead, body frame, m (where cordon ties the rope
+    /// for ratcheting and flossing: the robot faces the group and the rope runs to it).
+    pub fn front_rim(&self) -> DVec2 {
+        DVec2::new(self.half_length(), 0.0)
+    }
+
+    /// The point on the waist rim at `angle` rad from straight ahead (counter-clockwise),
+    /// body frame, m (a disk's rim; for a rectangle the point on its outline in that
+    /// direction).
+    pub fn rim_at(&self, angle: f64) -> DVec2 {
+        let d = DVec2::from_angle(angle);
+        match self.kind {
+            RobotKind::B14 => d * self.radius_m,
+            RobotKind::Pioneer => {
+                let sx = 0.5 * self.size_m[0] / d.x.abs().max(1e-12);
+                let sy = 0.5 * self.size_m[1] / d.y.abs().max(1e-12);
+                d * sx.min(sy)
+            }
+        }
+    }
+
+    /// Half the extent along the heading, m.
+    pub fn half_length(&self) -> f64 {
+        match self.kind {
+            RobotKind::B14 => self.radius_m,
+            RobotKind::Pioneer => 0.5 * self.size_m[0],
+        }
+    }
+}

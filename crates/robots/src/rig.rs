@@ -1,0 +1,251 @@
+//! The runner: a world with robots in it, stepped under their controllers.
+//!
+//! Every physics step each robot's encoders are read (odometry); at the control rate each
+//! robot's [`Observation`] is built, its controller (if any) is called, and its [`Command`]
+//! becomes the body's [`BodyDrive`] plus a turning bias torque (see [`drive_for`]). Events
+//! go to the rig's [`EventLog`], stamped with the robot's name and the time.
+
+use crate::model::RobotSpec;
+use crate::sense::Sensors;
+use control::{Axis, Command, Controller, EventLog, Observation};
+use physics::{BodyDrive, DVec2, StepError, World};
+
+/// A robot in a rig.
+#[derive(Debug, Clone)]
+pub struct Robot {
+    /// Name (Bonnie, Clyde, Ben).
+    pub name: String,
+    /// What it is.
+    pub spec: RobotSpec,
+    /// Its body in the world.
+    pub body: usize,
+    /// Battery level, 0–1: scales the drive's force and torque limits.
+    pub battery: f64,
+    /// Its sensors.
+    pub sensors: Sensors,
+    /// Its last observation.
+    pub obs: Observation,
+    /// Its last command.
+    pub cmd: Command,
+    /// Its controller's state name at the last control period.
+    pub state: &'static str,
+}
+
+/// The body drive and turning bias torque (N·m) that carry out `cmd` on a robot of `spec`
+/// with `battery` (0–1).
+///
+/// - Forward [`Axis::Velocity`]: the target with a limit of power × battery × full force
+///   (the motor's net force: the drive train's rolling resistance is the body's floor
+///   friction). [`Axis::Bias`] forward: a constant force of power × battery × full force
+///   (a velocity target of ±1 m/s it never reaches under load).
+/// - Turn [`Axis::Velocity`]: the target with power × battery × full torque.
+///   [`Axis::Bias`]: the steering's own friction (a hold at `turn_friction_nm`, not scaled
+///   by the battery) and a motor torque of power × battery × full torque, so the robot turns
+///   only when the rope adds enough torque to break away: rotational compliance.
+/// - Sideways: held at the wheels' grip.
+pub fn drive_for(spec: &RobotSpec, battery: f64, cmd: &Command) -> (BodyDrive, f64) {
+    let b = battery.clamp(0.0, 1.0);
+    let (vx, fx) = match cmd.forward {
+        Axis::Velocity { target, power } => (target, power.clamp(0.0, 1.0) * b * spec.max_force_n),
+        Axis::Bias { power } => (power.signum(), power.abs().min(1.0) * b * spec.max_force_n),
+    };
+    let (w, tmax, bias) = match cmd.turn {
+        Axis::Velocity { target, power } => {
+            (target, power.clamp(0.0, 1.0) * b * spec.max_torque_nm, 0.0)
+        }
+        Axis::Bias { power } => (
+            0.0,
+            spec.turn_friction_nm,
+            power.clamp(-1.0, 1.0) * b * spec.max_torque_nm,
+        ),
+    };
+    let finite = |x: f64| if x.is_finite() { x } else { 0.0 };
+    (
+        BodyDrive {
+            velocity: DVec2::new(finite(vx), 0.0),
+            angular_velocity: finite(w),
+            max_force: DVec2::new(finite(fx), spec.lateral_grip_n),
+            max_torque: finite(tmax),
+        },
+        finite(bias),
+    )
+}
+
+/// A world with robots, boxes and a rope, and the event log of what the robots did.
+#[derive(Debug, Clone)]
+pub struct Rig {
+    /// The physics.
+    pub world: World,
+    /// The robots.
+    pub robots: Vec<Robot>,
+    /// Bodies that are boxes (the manipulandum).
+    pub boxes: Vec<usize>,
+    /// The rope, if any.
+    pub rope: Option<usize>,
+    /// Control rate, Hz (controllers run at most this often, on physics step boundaries).
+    pub control_rate_hz: f64,
+    /// What the robots signalled and noticed.
+    pub log: EventLog,
+    next_control_s: f64,
+}
+
+/// Why [`Rig::run`] returned.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum RunEnd {
+    /// Every controller reported done.
+    Done,
+    /// The time limit came first.
+    TimedOut,
+}
+
+impl Rig {
+    /// A rig over `world` with `robots`; `boxes` and `rope` name the manipulandum.
+    pub fn new(
+        world: World,
+        robots: Vec<Robot>,
+        boxes: Vec<usize>,
+        rope: Option<usize>,
+        control_rate_hz: f64,
+    ) -> Self {
+        let mut rig = Self {
+            world,
+            robots,
+            boxes,
+            rope,
+            control_rate_hz,
+            log: EventLog::new(),
+            next_control_s: 0.0,
+        };
+        for i in 0..rig.robots.len() {
+            rig.command(i, Command::DORMANT);
+        }
+        rig
+    }
+
+    /// Index of the robot called `name`.
+    pub fn robot(&self, name: &str) -> Option<usize> {
+        self.robots.iter().position(|r| r.name == name)
+    }
+
+    /// Applies `cmd` to robot `i`'s drive.
+    pub fn command(&mut self, i: usize, cmd: Command) {
+        let r = &mut self.robots[i];
+        let (drive, bias) = drive_for(&r.spec, r.battery, &cmd);
+        r.cmd = cmd;
+        self.world.set_body_drive(r.body, Some(drive));
+        self.world.set_body_wrench(r.body, DVec2::ZERO, bias);
+    }
+
+    fn observe(&mut self, i: usize) {
+        let others: Vec<usize> = self
+            .robots
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| *j != i)
+            .map(|(_, r)| r.body)
+            .collect();
+        let r = &mut self.robots[i];
+        r.sensors.observe(
+            &self.world,
+            r.body,
+            &r.spec,
+            r.battery,
+            &self.boxes,
+            &others,
+            self.rope,
+            &mut r.obs,
+        );
+    }
+
+    /// Steps the world under `controllers` (one slot per robot, `None`: dormant) until all
+    /// given controllers are done or `max_s` s of simulated time have passed; `frame` is
+    /// called after every physics step.
+    pub fn run(
+        &mut self,
+        controllers: &mut [Option<&mut dyn Controller>],
+        max_s: f64,
+        frame: &mut dyn FnMut(&Rig),
+    ) -> Result<RunEnd, StepError> {
+        let dt = self.world.model().params.timestep;
+        let period = 1.0 / self.control_rate_hz.max(1e-6);
+        let t_end = self.world.time() + max_s;
+        self.next_control_s = self.world.time();
+        loop {
+            if self.world.time() + 1e-9 >= self.next_control_s {
+                self.next_control_s += period;
+                if self.next_control_s < self.world.time() {
+                    self.next_control_s = self.world.time() + period;
+                }
+                for i in 0..self.robots.len() {
+                    self.observe(i);
+                    let cmd = match controllers.get_mut(i).and_then(|c| c.as_mut()) {
+                        Some(c) => {
+                            let r = &self.robots[i];
+                            let mut sink = self.log.sink(&r.name, r.obs.time_s);
+                            let cmd = c.step(&r.obs, &mut sink);
+                            self.robots[i].state = c.state_name();
+                            cmd
+                        }
+                        None => {
+                            self.robots[i].state = "dormant";
+                            Command::DORMANT
+                        }
+                    };
+                    self.command(i, cmd);
+                }
+                let all_done = controllers.iter().flatten().all(|c| c.done());
+                if all_done {
+                    return Ok(RunEnd::Done);
+                }
+            }
+            if self.world.time() >= t_end {
+                return Ok(RunEnd::TimedOut);
+            }
+            self.world.step()?;
+            for r in &mut self.robots {
+                r.sensors.integrate(&self.world, r.body, dt);
+            }
+            frame(self);
+        }
+    }
+
+    /// The group's pose: the mean of the box centres (m) and the mean of the box headings
+    /// (rad, unwrapped), world frame.
+    pub fn group_pose(&self) -> (DVec2, f64) {
+        let s = self.world.state();
+        let n = self.boxes.len().max(1) as f64;
+        let c = self
+            .boxes
+            .iter()
+            .map(|&b| s.body_position[b])
+            .fold(DVec2::ZERO, |a, b| a + b)
+            / n;
+        let a = self.boxes.iter().map(|&b| s.body_angle[b]).sum::<f64>() / n;
+        (c, a)
+    }
+
+    /// Whether the rope crosses itself and the loop so formed encloses every box (every box
+    /// corner inside the loop polygon or touching it, [`crate::metrics::encloses`]); `None` when the rope does not cross itself.
+    pub fn loop_encloses_boxes(&self) -> Option<bool> {
+        let rope = self.rope?;
+        let nodes = self.world.rope_nodes(rope);
+        let lp = crate::metrics::first_loop(nodes)?;
+        let rm = &self.world.model().ropes[rope];
+        let tol = 0.5 * rm.segment_length + rm.radius;
+        Some(
+            self.boxes
+                .iter()
+                .all(|&b| crate::metrics::encloses(&self.world, &lp, b, tol)),
+        )
+    }
+
+    /// Largest segment tension of the rope, N (for reports and checks, never controllers).
+    pub fn max_tension(&self) -> f64 {
+        self.rope.map_or(0.0, |r| {
+            self.world
+                .segment_tension(r)
+                .iter()
+                .fold(0.0_f64, |a, &b| a.max(b))
+        })
+    }
+}

@@ -1,0 +1,270 @@
+//! Sensors: what each robot's [`Observation`] is made of, built from the world but holding
+//! only what the robot's own hardware would measure.
+//!
+//! - **Odometry**: the wheel encoders measure the body's forward speed and turn rate (the
+//!   wheels roll only along the heading, so sideways skid is invisible: odometry is blind to
+//!   slip), each with a per-robot scale error drawn once (σ 1 % forward, 2 % turning: the
+//!   drift) and white noise per reading (σ 5 mm/s, 0.005 rad/s); the pose is integrated from
+//!   them every physics step, in the robot's own frame (start = origin, heading 0).
+//! - **Bump ring**: a sector closes when a box or another robot is within `bump_range_m` of
+//!   the outline in that sector's direction.
+//! - **Claw touch** (gripper only): left or right closes when a rope node touches the front
+//!   of the tool within 1 cm, on that side.
+//! - **Sonar**: rays from the centre against boxes and other robots, up to the range.
+//!
+//! Noise is drawn from a ChaCha8 stream seeded from the scenario seed and the robot's index,
+//! so a run is deterministic for a seed.
+
+use crate::model::{RobotKind, RobotSpec};
+use control::{Observation, OdoPose};
+use physics::{DVec2, Shape, World};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+/// Standard deviations of the encoder noise.
+const FORWARD_NOISE_MPS: f64 = 0.005;
+const TURN_NOISE_RADPS: f64 = 0.005;
+const FORWARD_SCALE_SIGMA: f64 = 0.01;
+const TURN_SCALE_SIGMA: f64 = 0.02;
+
+/// One robot's sensor state: its odometry integrator and noise stream.
+#[derive(Debug, Clone)]
+pub struct Sensors {
+    rng: ChaCha8Rng,
+    forward_scale: f64,
+    turn_scale: f64,
+    pose: OdoPose,
+    /// Encoder readings summed over the current control period, and their count.
+    sum_forward: f64,
+    sum_turn: f64,
+    samples: u32,
+    last_forward: f64,
+    last_turn: f64,
+}
+
+fn normal(rng: &mut ChaCha8Rng) -> f64 {
+    // Box–Muller.
+    let u1: f64 = rng.gen_range(f64::MIN_POSITIVE..1.0);
+    let u2: f64 = rng.gen::<f64>();
+    (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
+}
+
+impl Sensors {
+    /// Sensors for robot number `index` of a run seeded with `seed`.
+    pub fn new(seed: u64, index: usize) -> Self {
+        let mut rng = ChaCha8Rng::seed_from_u64(
+            seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(index as u64 + 1)),
+        );
+        let forward_scale = 1.0 + FORWARD_SCALE_SIGMA * normal(&mut rng);
+        let turn_scale = 1.0 + TURN_SCALE_SIGMA * normal(&mut rng);
+        Self {
+            rng,
+            forward_scale,
+            turn_scale,
+            pose: OdoPose::default(),
+            sum_forward: 0.0,
+            sum_turn: 0.0,
+            samples: 0,
+            last_forward: 0.0,
+            last_turn: 0.0,
+        }
+    }
+
+    /// The odometry pose now.
+    pub fn odometry(&self) -> OdoPose {
+        self.pose
+    }
+
+    /// Reads the encoders of body `body` after a physics step of `dt` s and integrates.
+    pub fn integrate(&mut self, world: &World, body: usize, dt: f64) {
+        let s = world.state();
+        let a = s.body_angle[body];
+        let v = s.body_velocity[body];
+        let forward = v.x * a.cos() + v.y * a.sin();
+        let f = forward * self.forward_scale + FORWARD_NOISE_MPS * normal(&mut self.rng);
+        let w = s.body_angular_velocity[body] * self.turn_scale
+            + TURN_NOISE_RADPS * normal(&mut self.rng);
+        let mid = self.pose.heading + 0.5 * w * dt;
+        self.pose.x += f * dt * mid.cos();
+        self.pose.y += f * dt * mid.sin();
+        self.pose.heading += w * dt;
+        self.sum_forward += f;
+        self.sum_turn += w;
+        self.samples += 1;
+    }
+
+    /// The measured speeds over the control period now ending (mean of its readings), and
+    /// starts the next period.
+    fn take_speeds(&mut self) -> (f64, f64) {
+        if self.samples > 0 {
+            self.last_forward = self.sum_forward / self.samples as f64;
+            self.last_turn = self.sum_turn / self.samples as f64;
+        }
+        self.sum_forward = 0.0;
+        self.sum_turn = 0.0;
+        self.samples = 0;
+        (self.last_forward, self.last_turn)
+    }
+
+    /// Builds the observation of robot `me` (body `body`, spec `spec`, `battery` 0–1) into
+    /// `obs`, reusing its buffers. `others` are the bodies of the other robots.
+    #[allow(clippy::too_many_arguments)]
+    pub fn observe(
+        &mut self,
+        world: &World,
+        body: usize,
+        spec: &RobotSpec,
+        battery: f64,
+        boxes: &[usize],
+        others: &[usize],
+        rope: Option<usize>,
+        obs: &mut Observation,
+    ) {
+        let (f, w) = self.take_speeds();
+        let s = world.state();
+        let c = s.body_position[body];
+        let a = s.body_angle[body];
+        obs.time_s = world.time();
+        obs.odometry = self.pose;
+        obs.forward_velocity_mps = f;
+        obs.lateral_velocity_mps = 0.0;
+        obs.turn_rate_radps = w;
+        obs.battery = battery;
+        // Bump ring.
+        obs.bump.clear();
+        obs.bump.resize(spec.bump_sectors, false);
+        if spec.bump_sectors > 0 {
+            for &o in boxes.iter().chain(others) {
+                let (d, dir) = distance_to_body(world, o, c);
+                if d.is_finite() && d - spec.radius_m <= spec.bump_range_m {
+                    let local = (dir.to_angle() - a).rem_euclid(std::f64::consts::TAU);
+                    let width = std::f64::consts::TAU / spec.bump_sectors as f64;
+                    let k = ((local + 0.5 * width) / width).floor() as usize % spec.bump_sectors;
+                    obs.bump[k] = true;
+                }
+            }
+        }
+        // Claw touch: rope nodes at the tool's front face.
+        obs.claw_touch = [false, false];
+        if spec.gripper {
+            if let Some(r) = rope {
+                let rot = DVec2::from_angle(-a);
+                let front = 0.5 * spec.size_m[0];
+                for &p in world.rope_nodes(r) {
+                    let l = rot.rotate(p - c);
+                    if l.x >= front - 0.002
+                        && l.x <= front + 0.01
+                        && l.y.abs() <= 0.5 * spec.size_m[1]
+                    {
+                        obs.claw_touch[if l.y >= 0.0 { 0 } else { 1 }] = true;
+                    }
+                }
+            }
+        }
+        // Sonar.
+        obs.sonar_m.clear();
+        for k in 0..spec.sonars {
+            let dir = DVec2::from_angle(a + k as f64 * std::f64::consts::TAU / spec.sonars as f64);
+            let mut best = f64::INFINITY;
+            for &o in boxes.iter().chain(others) {
+                best = best.min(ray_to_body(world, o, c, dir));
+            }
+            let start = match spec.kind {
+                RobotKind::B14 => spec.radius_m,
+                RobotKind::Pioneer => 0.0,
+            };
+            let r = best - start;
+            obs.sonar_m.push(if r <= spec.sonar_range_m {
+                r.max(0.0)
+            } else {
+                f64::INFINITY
+            });
+        }
+    }
+}
+
+/// World corners of a rectangle body, counter-clockwise.
+fn corners(world: &World, body: usize) -> Option<[DVec2; 4]> {
+    let s = world.state();
+    let Shape::Rectangle { length, width } = world.model().bodies[body].shape else {
+        return None;
+    };
+    let (c, rot) = (s.body_position[body], DVec2::from_angle(s.body_angle[body]));
+    let (hx, hy) = (0.5 * length, 0.5 * width);
+    Some([
+        c + rot.rotate(DVec2::new(hx, hy)),
+        c + rot.rotate(DVec2::new(-hx, hy)),
+        c + rot.rotate(DVec2::new(-hx, -hy)),
+        c + rot.rotate(DVec2::new(hx, -hy)),
+    ])
+}
+
+/// Distance (m) from point `p` to body `body`'s outline and the unit direction from `p`
+/// towards its nearest point.
+fn distance_to_body(world: &World, body: usize, p: DVec2) -> (f64, DVec2) {
+    let s = world.state();
+    match world.model().bodies[body].shape {
+        Shape::Disk { radius } => {
+            let d = s.body_position[body] - p;
+            let l = d.length();
+            (l - radius, if l > 0.0 { d / l } else { DVec2::X })
+        }
+        Shape::Rectangle { .. } => {
+            let q = corners(world, body).expect("rectangle");
+            let mut best = (f64::INFINITY, DVec2::X);
+            for i in 0..4 {
+                let (a, b) = (q[i], q[(i + 1) % 4]);
+                let ab = b - a;
+                let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
+                let n = a + ab * t - p;
+                let l = n.length();
+                if l < best.0 {
+                    best = (l, if l > 0.0 { n / l } else { DVec2::X });
+                }
+            }
+            best
+        }
+        Shape::Polygon(_) => (f64::INFINITY, DVec2::X),
+    }
+}
+
+/// Distance (m) along the unit ray `p + t·dir` to body `body`, or infinity.
+fn ray_to_body(world: &World, body: usize, p: DVec2, dir: DVec2) -> f64 {
+    let s = world.state();
+    match world.model().bodies[body].shape {
+        Shape::Disk { radius } => {
+            let m = p - s.body_position[body];
+            let b = m.dot(dir);
+            let c = m.length_squared() - radius * radius;
+            let disc = b * b - c;
+            if disc < 0.0 {
+                return f64::INFINITY;
+            }
+            let t = -b - disc.sqrt();
+            if t >= 0.0 {
+                t
+            } else {
+                f64::INFINITY
+            }
+        }
+        Shape::Rectangle { .. } => {
+            let q = corners(world, body).expect("rectangle");
+            let mut best = f64::INFINITY;
+            for i in 0..4 {
+                let (a, b) = (q[i], q[(i + 1) % 4]);
+                let e = b - a;
+                let den = geom::cross(dir, e);
+                if den.abs() < 1e-12 {
+                    continue;
+                }
+                let t = geom::cross(a - p, e) / den;
+                let u = geom::cross(a - p, dir) / den;
+                if t >= 0.0 && (0.0..=1.0).contains(&u) {
+                    best = best.min(t);
+                }
+            }
+            best
+        }
+        Shape::Polygon(_) => f64::INFINITY,
+    }
+}
