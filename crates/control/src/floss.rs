@@ -55,7 +55,7 @@ impl Default for FlossParams {
             pull_speed_mps: 0.15,
             pull_power: 0.8,
             compliance_power: 0.3,
-            wait_power: 0.3,
+            wait_power: 0.2,
             stroke_m: 0.4,
             tug_speed_mps: 0.1,
             tug_power: 0.6,

@@ -66,6 +66,10 @@ pub struct RatchetParams {
     pub first_travel_max_m: f64,
     /// Safety limit on the duration of one phase, s.
     pub phase_timeout_s: f64,
+    /// The passive robot tugs again when it has not been towed (moved more than the tug
+    /// threshold) this long after its tug, s: a tug lost in the rope (slack taken up, the
+    /// rope slipping round the group) is retried rather than waited out.
+    pub tug_retry_s: f64,
 }
 
 impl Default for RatchetParams {
@@ -75,12 +79,12 @@ impl Default for RatchetParams {
             tow_speed_mps: 0.15,
             tow_power: 0.8,
             compliance_power: 0.25,
-            slip_power: 0.15,
+            slip_power: 0.3,
             release_power: 0.1,
-            wait_power: 0.3,
+            wait_power: 0.2,
             tug_speed_mps: 0.1,
-            tug_power: 0.8,
-            tug_s: 2.0,
+            tug_power: 0.45,
+            tug_s: 3.0,
             tug_threshold_m: 0.015,
             approach_speed_mps: 0.18,
             approach_power: 0.5,
@@ -89,8 +93,9 @@ impl Default for RatchetParams {
             pause_s: 3.0,
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
-            first_travel_max_m: 0.8,
+            first_travel_max_m: 1.5,
             phase_timeout_s: 40.0,
+            tug_retry_s: 5.0,
         }
     }
 }
@@ -344,6 +349,11 @@ impl Controller for RatchetPassive {
             }
             PassiveState::Towed => {
                 let towed = obs.odometry.distance(&self.mark);
+                if towed <= p.tug_threshold_m && elapsed > p.tug_retry_s {
+                    ev.emit("not towed: tug again");
+                    transition(&mut self.state, PassiveState::Tug, &mut self.since, t, ev);
+                    return Command::drive(-p.tug_speed_mps, p.tug_power);
+                }
                 let signal = match self.towed_len {
                     None => {
                         if obs.bumped_towards(0.0, 1.2) {

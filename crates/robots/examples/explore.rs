@@ -7,6 +7,14 @@ fn main() {
     if args.len() > 1 && args[1] == "stage" {}
     let what = args.get(1).map(String::as_str).unwrap_or("ratchet");
     let mut sc = PreboundScene::default();
+    let mut rp = control::ratchet::RatchetParams {
+        iterations: 3,
+        ..Default::default()
+    };
+    let mut fp = control::floss::FlossParams {
+        strokes: 4,
+        ..Default::default()
+    };
     for kv in args.iter().skip(2) {
         let (k, v) = kv.split_once('=').unwrap();
         let v: f64 = v.parse().unwrap();
@@ -15,6 +23,23 @@ fn main() {
             "mass" => sc.boxes.iter_mut().for_each(|b| b.mass = v),
             "bat0" => sc.battery[0] = v,
             "offset" => sc.robot_offset_m = v,
+            "tugp" => rp.tug_power = v,
+            "comp" => {
+                rp.compliance_power = v;
+                fp.compliance_power = v;
+            }
+            "towp" => {
+                rp.tow_power = v;
+                fp.pull_power = v;
+            }
+            "slip" => rp.slip_power = v,
+            "wait" => {
+                rp.wait_power = v;
+                fp.wait_power = v;
+            }
+            "stroke" => fp.stroke_m = v,
+            "sub" => sc.substeps = v as usize,
+            "seed" => sc.seed = v as u64,
             _ => panic!("{k}"),
         }
     }
@@ -22,7 +47,7 @@ fn main() {
     let t0 = std::time::Instant::now();
     let mut last = -1.0;
     let mut frame = |r: &robots::Rig| {
-        if r.world.time() - last >= 1.0 {
+        if r.world.time() - last >= 1.0 || (r.world.time() > 6.4 && r.world.time() < 7.6) {
             last = r.world.time();
             let (c, a) = r.group_pose();
             let s = r.world.state();
@@ -52,7 +77,7 @@ fn main() {
             );
         }
     };
-    let st = tasks::stage_tension(&mut rig, [0, 1], 0.25, 30.0, &mut frame).unwrap();
+    let st = tasks::stage_tension(&mut rig, [0, 1], 0.15, 30.0, &mut frame).unwrap();
     let nodes = rig.world.rope_nodes(0);
     eprintln!(
         "crossing {:?} of {}",
@@ -84,30 +109,8 @@ fn main() {
         return;
     }
     let res = match what {
-        "ratchet" => tasks::ratchet(
-            &mut rig,
-            c,
-            b,
-            control::ratchet::RatchetParams {
-                iterations: 3,
-                ..Default::default()
-            },
-            300.0,
-            &mut frame,
-        )
-        .unwrap(),
-        _ => tasks::floss(
-            &mut rig,
-            c,
-            b,
-            control::floss::FlossParams {
-                strokes: 4,
-                ..Default::default()
-            },
-            300.0,
-            &mut frame,
-        )
-        .unwrap(),
+        "ratchet" => tasks::ratchet(&mut rig, c, b, rp, 300.0, &mut frame).unwrap(),
+        _ => tasks::floss(&mut rig, c, b, fp, 300.0, &mut frame).unwrap(),
     };
     for r in &res {
         println!(

@@ -11,6 +11,7 @@ pub mod rig;
 pub mod scenes;
 pub mod sense;
 pub mod tasks;
+pub mod testing;
 
 pub use model::{RobotKind, RobotSpec};
 pub use rig::{drive_for, Rig, Robot, RunEnd};

@@ -43,29 +43,31 @@ pub struct PreboundScene {
     pub seed: u64,
     /// Control rate, Hz.
     pub control_rate_hz: f64,
+    /// Physics substeps per 1/60 s step.
+    pub substeps: usize,
 }
 
 impl Default for PreboundScene {
-    /// Three small boxes (0.45 × 0.3, 0.35 × 0.3, 0.4 × 0.3 m, 2 kg each, μs 0.5 / μk 0.4)
-    /// in a 0.82 × 0.64 m group, the loop laid on a 0.6 m circle, the robots 2.2 m from the
-    /// centre, 140 segments, μ_rope 0.3, full batteries, seed 1, 20 Hz.
+    /// Three small boxes (0.45 × 0.3, 0.35 × 0.3, 0.4 × 0.3 m, 3 kg each, μs 0.5 / μk 0.4)
+    /// flush in a 0.8 × 0.6 m group (1 mm gaps; the bound state the paper observes), the loop laid on a 0.6 m circle, the robots 2.2 m from the
+    /// centre, 140 segments, μ_rope 0.3, full batteries, seed 1, 20 Hz, 16 substeps.
     fn default() -> Self {
         Self {
             boxes: vec![
                 BoxSpec {
                     size: [0.45, 0.3],
-                    pose: [-0.2, 0.1, 0.0],
-                    mass: 2.0,
+                    pose: [-0.1755, 0.1505, 0.0],
+                    mass: 3.0,
                 },
                 BoxSpec {
                     size: [0.35, 0.3],
-                    pose: [0.22, 0.12, 0.0],
-                    mass: 2.0,
+                    pose: [0.2255, 0.1505, 0.0],
+                    mass: 3.0,
                 },
                 BoxSpec {
                     size: [0.4, 0.3],
-                    pose: [0.0, -0.22, 0.0],
-                    mass: 2.0,
+                    pose: [0.0, -0.1505, 0.0],
+                    mass: 3.0,
                 },
             ],
             box_floor_friction: (0.5, 0.4),
@@ -77,6 +79,7 @@ impl Default for PreboundScene {
             battery: [1.0, 1.0],
             seed: 1,
             control_rate_hz: 20.0,
+            substeps: 16,
         }
     }
 }
@@ -90,7 +93,10 @@ impl PreboundScene {
     /// loop circle, once clockwise round it, and on to Clyde's front rim, so the strands
     /// cross at the top.
     pub fn build(&self) -> Result<Rig, physics::BuildError> {
-        let mut b = WorldBuilder::new().params(SolverParams::default());
+        let mut b = WorldBuilder::new().params(SolverParams {
+            substeps: self.substeps,
+            ..SolverParams::default()
+        });
         let mut boxes = Vec::new();
         for bx in &self.boxes {
             boxes.push(

@@ -86,8 +86,8 @@ pub fn stage_tension(
     frame: &mut dyn FnMut(&Rig),
 ) -> Result<TaskResult, StepError> {
     let from = snap(rig);
-    let mut a = Tensioner::new(0.1, power, 1.0);
-    let mut b = Tensioner::new(0.1, power, 1.0);
+    let mut a = Tensioner::new(0.1, power, 3.0);
+    let mut b = Tensioner::new(0.1, power, 3.0);
     let mut slots: Vec<Option<&mut dyn Controller>> = (0..rig.robots.len()).map(|_| None).collect();
     slots[robots[0]] = Some(&mut a);
     slots[robots[1]] = Some(&mut b);

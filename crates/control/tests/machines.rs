@@ -1,0 +1,295 @@
+//! The skills' state machines under scripted observations: each test feeds a controller
+//! the sensor readings a robot would get and checks the commands and events it answers with.
+
+use control::floss::{FlossParams, FlossState, Flosser};
+use control::ratchet::{ActiveState, PassiveState, RatchetActive, RatchetParams, RatchetPassive};
+use control::signals::{MoveDetector, StopDetector};
+use control::{Axis, Command, Controller, EventLog, Observation, OdoPose, STOP_SIGNAL_RATIO};
+
+const DT: f64 = 0.05;
+
+fn obs(t: f64, x: f64, v: f64) -> Observation {
+    Observation {
+        time_s: t,
+        odometry: OdoPose {
+            x,
+            y: 0.0,
+            heading: 0.0,
+        },
+        forward_velocity_mps: v,
+        bump: vec![false; 8],
+        battery: 1.0,
+        ..Default::default()
+    }
+}
+
+/// A scripted robot: integrates its own odometry from the speed the script gives it.
+struct Script {
+    t: f64,
+    x: f64,
+    log: EventLog,
+}
+
+impl Script {
+    fn new() -> Self {
+        Self {
+            t: 0.0,
+            x: 0.0,
+            log: EventLog::new(),
+        }
+    }
+    /// One control period at measured speed `v` (m/s), optionally bumped ahead.
+    fn tick(&mut self, c: &mut dyn Controller, v: f64, bump: bool) -> Command {
+        self.x += v * DT;
+        let mut o = obs(self.t, self.x, v);
+        o.bump[0] = bump;
+        let cmd = c.step(&o, &mut self.log.sink("R", self.t));
+        self.t += DT;
+        cmd
+    }
+}
+
+fn forward_target(c: &Command) -> f64 {
+    c.forward.target()
+}
+
+fn forward_power(c: &Command) -> f64 {
+    match c.forward {
+        Axis::Velocity { power, .. } => power,
+        Axis::Bias { power } => power,
+    }
+}
+
+#[test]
+fn move_detector_fires_beyond_threshold_only() {
+    let mut d = MoveDetector::new(0.02);
+    let o0 = obs(0.0, 1.0, 0.0);
+    assert!(!d.fired(&o0), "unarmed detector fired");
+    d.arm(&o0);
+    assert!(!d.fired(&obs(1.0, 1.019, 0.0)));
+    assert!(d.fired(&obs(1.0, 1.021, 0.0)));
+    assert!(
+        d.fired(&obs(1.0, 0.979, 0.0)),
+        "moving backwards is moving too"
+    );
+}
+
+#[test]
+fn stop_detector_uses_the_papers_ratio_after_grace_and_debounce() {
+    let mut d = StopDetector::new(1.0, 0.25);
+    d.arm(&obs(0.0, 0.0, 0.0));
+    let cmd = -0.2;
+    // During the grace period a standing robot is not a stop signal.
+    assert!(!d.update(&obs(0.5, 0.0, 0.0), cmd));
+    // Just above the ratio: never.
+    let above = -(STOP_SIGNAL_RATIO + 0.01) * 0.2;
+    for k in 0..40 {
+        assert!(!d.update(&obs(1.0 + k as f64 * DT, 0.0, above), cmd));
+    }
+    // Just below: after the debounce, not before.
+    let below = -(STOP_SIGNAL_RATIO - 0.01) * 0.2;
+    let t0 = 3.0;
+    assert!(!d.update(&obs(t0, 0.0, below), cmd));
+    assert!(!d.update(&obs(t0 + 0.2, 0.0, below), cmd));
+    assert!(d.update(&obs(t0 + 0.25, 0.0, below), cmd));
+}
+
+#[test]
+fn ratchet_active_waits_for_tug_then_tows_until_stop_signal() {
+    let p = RatchetParams {
+        iterations: 2,
+        ..Default::default()
+    };
+    let mut a = RatchetActive::new(p);
+    let mut s = Script::new();
+    // Standing still: it waits, compliant.
+    for _ in 0..40 {
+        let c = s.tick(&mut a, 0.0, false);
+        assert_eq!(a.state(), ActiveState::WaitTug);
+        assert_eq!(forward_target(&c), 0.0);
+        assert!((forward_power(&c) - p.wait_power).abs() < 1e-12);
+    }
+    // Dragged forward by the tug: it notices and tows backwards.
+    let mut c = Command::DORMANT;
+    for _ in 0..10 {
+        c = s.tick(&mut a, 0.1, false);
+    }
+    assert_eq!(a.state(), ActiveState::Tow);
+    assert!(forward_target(&c) < 0.0, "tows away from the group");
+    assert_eq!(s.log.matching("tug noticed").count(), 1);
+    // Towing at the commanded speed: no stop signal.
+    for _ in 0..100 {
+        s.tick(&mut a, -p.tow_speed_mps, false);
+    }
+    assert_eq!(a.state(), ActiveState::Tow);
+    // The partner digs in: speed drops below 0.65 of the command, noticed after the
+    // debounce.
+    let mut ticks = 0;
+    while a.state() == ActiveState::Tow {
+        s.tick(&mut a, -0.3 * p.tow_speed_mps, false);
+        ticks += 1;
+        assert!(ticks < 100, "stop signal not noticed");
+    }
+    assert!(ticks as f64 * DT >= p.stop_debounce_s);
+    assert_eq!(a.state(), ActiveState::Approach);
+    // Approaching, it bumps the group: that length is measured, and it digs in.
+    for _ in 0..30 {
+        s.tick(&mut a, p.approach_speed_mps, false);
+    }
+    let c = s.tick(&mut a, p.approach_speed_mps, true);
+    assert_eq!(a.state(), ActiveState::DigIn);
+    assert_eq!(c, Command::DORMANT, "digging in holds at full power");
+    let len = a.measured_length_m().expect("length measured");
+    assert!(
+        (len - 31.0 * p.approach_speed_mps * DT).abs() < 1e-9,
+        "{len}"
+    );
+    // After digging in, the next iteration waits for the next tug.
+    for _ in 0..((p.dig_in_s / DT) as usize + 2) {
+        s.tick(&mut a, 0.0, false);
+    }
+    assert_eq!(a.state(), ActiveState::WaitTug);
+    assert_eq!(a.iterations_done(), 1);
+}
+
+#[test]
+fn ratchet_active_uses_measured_length_from_the_second_iteration() {
+    let p = RatchetParams {
+        iterations: 2,
+        stop_grace_s: 0.2,
+        ..Default::default()
+    };
+    let mut a = RatchetActive::new(p);
+    let mut s = Script::new();
+    let mut run_to_approach = |a: &mut RatchetActive, s: &mut Script| {
+        while a.state() != ActiveState::Tow {
+            s.tick(a, 0.1, false);
+        }
+        while a.state() == ActiveState::Tow {
+            s.tick(a, 0.0, false);
+        }
+    };
+    run_to_approach(&mut a, &mut s);
+    let mut n = 0;
+    while a.state() == ActiveState::Approach {
+        s.tick(&mut a, 0.1, n == 20);
+        n += 1;
+    }
+    let len = a.measured_length_m().unwrap();
+    while a.state() != ActiveState::WaitTug {
+        s.tick(&mut a, 0.0, false);
+    }
+    run_to_approach(&mut a, &mut s);
+    // Second approach: no bump; it stops when odometry has covered the measured length.
+    let start = s.x;
+    while a.state() == ActiveState::Approach {
+        s.tick(&mut a, 0.1, false);
+    }
+    let covered = s.x - start;
+    assert!(
+        covered >= len - 1e-9 && covered <= len + 0.1 * DT + 1e-9,
+        "{covered} vs {len}"
+    );
+}
+
+#[test]
+fn ratchet_passive_tugs_is_towed_digs_in_waits_and_pulls_gently() {
+    let p = RatchetParams::default();
+    let mut b = RatchetPassive::new(p);
+    let mut s = Script::new();
+    let c = s.tick(&mut b, 0.0, false);
+    assert_eq!(b.state(), PassiveState::Tug);
+    assert!(
+        forward_target(&c) < 0.0,
+        "the tug pulls away from the group"
+    );
+    assert_eq!(s.log.matching("tug sent").count(), 1);
+    while b.state() == PassiveState::Tug {
+        s.tick(&mut b, -p.tug_speed_mps, false);
+    }
+    assert_eq!(b.state(), PassiveState::Towed);
+    // Towed forward until its bump ring touches a box.
+    for _ in 0..50 {
+        let c = s.tick(&mut b, 0.15, false);
+        assert!((forward_power(&c) - p.compliance_power).abs() < 1e-12);
+    }
+    let c = s.tick(&mut b, 0.15, true);
+    assert_eq!(b.state(), PassiveState::DigIn);
+    assert_eq!(c, Command::DORMANT);
+    assert!(b.measured_length_m().unwrap() > 0.0);
+    // Waits the release delay before pulling away.
+    let t_dig = s.t;
+    while b.state() == PassiveState::DigIn {
+        s.tick(&mut b, 0.0, false);
+    }
+    assert!((s.t - t_dig - p.release_delay_s).abs() <= DT + 1e-9);
+    let c = s.tick(&mut b, -p.tow_speed_mps, false);
+    assert_eq!(b.state(), PassiveState::Pull);
+    assert!(forward_target(&c) < 0.0);
+    assert!(
+        (forward_power(&c) - p.slip_power).abs() < 1e-12,
+        "the pull is gentle"
+    );
+    // Partner digs in: it notices and releases.
+    for _ in 0..40 {
+        s.tick(&mut b, -p.tow_speed_mps, false);
+    }
+    for _ in 0..20 {
+        s.tick(&mut b, 0.0, false);
+    }
+    assert_eq!(b.state(), PassiveState::Done);
+    assert_eq!(s.log.matching("stop signal noticed").count(), 1);
+}
+
+#[test]
+fn flossers_alternate_roles_on_the_stop_signal() {
+    let p = FlossParams {
+        strokes: 3,
+        ..Default::default()
+    };
+    let mut a = Flosser::new(p, true);
+    let mut s = Script::new();
+    // Tugged: it starts pulling.
+    while a.state() == FlossState::WaitTug {
+        s.tick(&mut a, 0.1, false);
+    }
+    assert_eq!(a.state(), FlossState::Pull);
+    for _ in 0..60 {
+        s.tick(&mut a, -p.pull_speed_mps, false);
+    }
+    // Stop signal: it becomes the passive one, towed.
+    for _ in 0..20 {
+        s.tick(&mut a, 0.0, false);
+    }
+    assert_eq!(a.state(), FlossState::Towed);
+    assert_eq!(a.strokes(), 1);
+    // Towed a stroke's length: it digs in, then pulls.
+    let start = s.x;
+    while a.state() == FlossState::Towed {
+        s.tick(&mut a, 0.2, false);
+    }
+    assert!(s.x - start >= p.stroke_m);
+    assert_eq!(a.state(), FlossState::DigIn);
+    while a.state() == FlossState::DigIn {
+        s.tick(&mut a, 0.0, false);
+    }
+    assert_eq!(a.state(), FlossState::Pull);
+    assert_eq!(a.strokes(), 2);
+    for _ in 0..60 {
+        s.tick(&mut a, -p.pull_speed_mps, false);
+    }
+    for _ in 0..20 {
+        s.tick(&mut a, 0.0, false);
+    }
+    assert_eq!(a.state(), FlossState::Done);
+    assert_eq!(a.signals_noticed(), 2);
+}
+
+#[test]
+fn event_sink_stamps_robot_and_time() {
+    let mut log = EventLog::new();
+    log.sink("Clyde", 1.5).emit("x");
+    assert_eq!(log.events[0].robot, "Clyde");
+    assert_eq!(log.events[0].time_s, 1.5);
+    assert_eq!(log.events[0].what, "x");
+}
