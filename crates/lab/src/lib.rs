@@ -7,6 +7,7 @@
 #![warn(missing_docs)]
 
 pub mod figures;
+pub mod replay;
 pub mod scenario;
 pub mod sim;
 pub mod tightening;
