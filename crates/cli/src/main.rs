@@ -40,6 +40,9 @@ enum Command {
     Demo(commands::demo::DemoArgs),
     /// Run a scenario's planar world (boxes, rope, pullers) for its duration and report it.
     Sim(commands::sim::SimArgs),
+    /// Run a task plan (stage, ratchet:N, floss:N) with a scenario's robots, signalling only
+    /// through the rope; report each task's success, motion and events.
+    Run(commands::run::RunArgs),
     /// List the built-in scenarios, or print one.
     Scenarios(commands::scenarios::ScenariosArgs),
     /// Check the physics engine against its analytic laws (friction, capstan, rope stretch,
@@ -76,6 +79,7 @@ fn main() {
         },
         Command::Demo(args) => commands::demo::run(args),
         Command::Sim(args) => commands::sim::run(args),
+        Command::Run(args) => commands::run::run(args),
         Command::Scenarios(args) => commands::scenarios::run(args),
         Command::Validate(args) => commands::validate::run(args),
     };

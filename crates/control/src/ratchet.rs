@@ -76,7 +76,7 @@ impl Default for RatchetParams {
     fn default() -> Self {
         Self {
             iterations: 1,
-            tow_speed_mps: 0.15,
+            tow_speed_mps: 0.1,
             tow_power: 0.8,
             compliance_power: 0.25,
             slip_power: 0.3,
@@ -86,7 +86,7 @@ impl Default for RatchetParams {
             tug_power: 0.45,
             tug_s: 3.0,
             tug_threshold_m: 0.015,
-            approach_speed_mps: 0.18,
+            approach_speed_mps: 0.12,
             approach_power: 0.5,
             release_delay_s: 1.5,
             dig_in_s: 2.0,

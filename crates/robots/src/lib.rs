@@ -7,6 +7,7 @@
 
 pub mod metrics;
 pub mod model;
+pub mod plan;
 pub mod rig;
 pub mod scenes;
 pub mod sense;

@@ -126,7 +126,8 @@ pub fn ratchet(
             stop_after: done_before + 1,
         };
         slots[active] = Some(&mut watch);
-        slots[passive] = Some(&mut b);
+        let mut follow = Follower { inner: &mut b };
+        slots[passive] = Some(&mut follow);
         let end = rig.run(&mut slots, t_end - rig.world.time(), frame)?;
         drop(slots);
         let timed_out = end == RunEnd::TimedOut && a.iterations_done() == done_before;
@@ -139,6 +140,23 @@ pub fn ratchet(
         }
     }
     Ok(out)
+}
+
+/// Wraps a controller so that it never keeps [`Rig::run`] going on its own account.
+struct Follower<'a> {
+    inner: &'a mut dyn Controller,
+}
+
+impl Controller for Follower<'_> {
+    fn step(&mut self, obs: &control::Observation, ev: &mut control::EventSink<'_>) -> control::Command {
+        self.inner.step(obs, ev)
+    }
+    fn state_name(&self) -> &'static str {
+        self.inner.state_name()
+    }
+    fn done(&self) -> bool {
+        true
+    }
 }
 
 /// Wraps the active ratchet robot so that [`Rig::run`] returns after each iteration.

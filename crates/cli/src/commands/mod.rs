@@ -1,6 +1,7 @@
 //! One module per command: its flags (clap) and its `run`.
 
 pub mod demo;
+pub mod run;
 pub mod enumerate;
 pub mod scenarios;
 pub mod settle;

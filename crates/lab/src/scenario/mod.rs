@@ -10,7 +10,10 @@ mod overrides;
 mod schema;
 
 pub use overrides::apply_overrides;
-pub use schema::{BoxSection, EndSpec, PullerSection, RopeSection, ScenarioFile, WorldSection};
+pub use schema::{
+    BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection, RopeSection, ScenarioFile,
+    WorldSection,
+};
 
 use analysis::boxes::{hull_perimeter, BoxDims};
 use geom::{DVec2, Pose};
@@ -43,6 +46,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         include_str!("../../../../scenarios/tightening.toml"),
     ),
     ("lasso", include_str!("../../../../scenarios/lasso.toml")),
+    (
+        "prebound",
+        include_str!("../../../../scenarios/prebound.toml"),
+    ),
 ];
 
 /// The TOML text of a built-in scenario.
@@ -99,6 +106,51 @@ impl Scenario {
 
     /// Builds the physics world.
     pub fn build_world(&self) -> Result<World, ScenarioError> {
+        self.build_parts().map(|(w, _, _)| w)
+    }
+
+    /// Builds the world with its robots as a [`robots::Rig`]: boxes are bodies 1..=n in
+    /// file order, then the robots; each robot's sensor noise is seeded from `seed` and its
+    /// number.
+    pub fn build_rig(&self) -> Result<robots::Rig, ScenarioError> {
+        let (world, bodies, rope) = self.build_parts()?;
+        let f = &self.file;
+        let rigs = f
+            .robots
+            .iter()
+            .zip(&bodies)
+            .enumerate()
+            .map(|(k, (r, &body))| robots::Robot {
+                name: r.name.clone(),
+                spec: robots::RobotSpec::of(r.kind),
+                body,
+                battery: r.battery,
+                sensors: robots::sense::Sensors::new(f.seed, k),
+                obs: Default::default(),
+                cmd: control::Command::DORMANT,
+                state: "dormant",
+            })
+            .collect();
+        Ok(robots::Rig::new(
+            world,
+            rigs,
+            (0..f.boxes.len()).collect(),
+            rope,
+            f.control_rate_hz,
+        ))
+    }
+
+    /// The robot holding the rope's start and the one holding its end (indices among the
+    /// robots), if both exist.
+    pub fn rope_robots(&self) -> Option<(usize, usize)> {
+        let r = &self.file.robots;
+        let s = r.iter().position(|x| x.holds == HoldSpec::Start)?;
+        let e = r.iter().position(|x| x.holds == HoldSpec::End)?;
+        Some((s, e))
+    }
+
+    /// The world, the robots' body indices and the rope's index.
+    fn build_parts(&self) -> Result<(World, Vec<usize>, Option<usize>), ScenarioError> {
         let f = &self.file;
         let mut b = WorldBuilder::new().params(SolverParams {
             timestep: f.world.dt,
@@ -125,6 +177,14 @@ impl Scenario {
             }
             b.add_body(def);
         }
+        let mut robot_bodies = Vec::new();
+        for r in &f.robots {
+            let spec = robots::RobotSpec::of(r.kind);
+            robot_bodies.push(b.add_body(spec.body_def(
+                DVec2::new(r.pose[0], r.pose[1]),
+                r.pose[2].to_radians(),
+            )));
+        }
         for p in &f.pullers {
             let drive = match (p.fixed, p.force, p.velocity) {
                 (true, _, _) => Drive::Fixed,
@@ -141,7 +201,17 @@ impl Scenario {
                 drive,
             });
         }
+        let mut rope = None;
         if let Some(r) = &f.rope {
+            let holder = |which: HoldSpec| {
+                f.robots
+                    .iter()
+                    .position(|x| x.holds == which)
+                    .map(|k| RopeEnd::Body {
+                        body: robot_bodies[k],
+                        local: robots::RobotSpec::of(f.robots[k].kind).front_rim(),
+                    })
+            };
             let end = |e: &EndSpec| match e {
                 EndSpec::Free => RopeEnd::Free,
                 EndSpec::Puller(i) => RopeEnd::Puller(i - 1),
@@ -152,17 +222,21 @@ impl Scenario {
             };
             let mut def =
                 RopeDef::new(r.path.iter().map(|&p| DVec2::from(p)).collect(), r.segments)
-                    .with_ends(end(&r.start), end(&r.end));
+                    .with_ends(
+                        holder(HoldSpec::Start).unwrap_or_else(|| end(&r.start)),
+                        holder(HoldSpec::End).unwrap_or_else(|| end(&r.end)),
+                    );
             def.length = r.length;
             def.linear_density = r.linear_density;
             def.radius = r.radius;
             def.axial_stiffness = r.stiffness;
             def.body_friction = r.friction;
             def.floor_friction = r.floor_friction;
-            b.add_rope(def);
+            rope = Some(b.add_rope(def));
         }
-        b.build().map_err(|e| match e {
+        let world = b.build().map_err(|e| match e {
             physics::BuildError::Invalid { field, reason } => err(field, reason),
-        })
+        })?;
+        Ok((world, robot_bodies, rope))
     }
 }

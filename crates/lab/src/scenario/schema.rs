@@ -28,6 +28,56 @@ pub struct ScenarioFile {
     /// The pullers, `[[puller]]`, numbered from 1.
     #[serde(default, rename = "puller")]
     pub pullers: Vec<PullerSection>,
+    /// The robots, `[[robot]]`, numbered from 1.
+    #[serde(default, rename = "robot")]
+    pub robots: Vec<RobotSection>,
+    /// The task plan for `cordon run`: `"stage"`, `"ratchet:N"`, `"floss:N"`. Default empty.
+    #[serde(default)]
+    pub plan: Vec<String>,
+    /// Rate at which robot controllers run, Hz, in [1, 1000]. Default 20.
+    #[serde(default = "default_control_rate")]
+    pub control_rate_hz: f64,
+}
+
+fn default_control_rate() -> f64 {
+    20.0
+}
+
+/// Which rope end a robot holds (tied at the front of its waist rim).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum HoldSpec {
+    /// None.
+    None,
+    /// The rope's first node (`rope.start` must then be `"free"`).
+    Start,
+    /// The rope's last node (`rope.end` must then be `"free"`).
+    End,
+}
+
+/// `[[robot]]`: a B14 (Bonnie, Clyde) or a Pioneer (Ben).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct RobotSection {
+    /// Name, unique (the event log uses it).
+    pub name: String,
+    /// `"b14"` or `"pioneer"`.
+    pub kind: robots::RobotKind,
+    /// [x m, y m, heading deg].
+    pub pose: [f64; 3],
+    /// Battery level, in [0, 1] (scales the drive's force and torque). Default 1.
+    #[serde(default = "default_battery")]
+    pub battery: f64,
+    /// The rope end tied to its front rim: `"start"`, `"end"` or `"none"`. Default none.
+    #[serde(default = "default_hold")]
+    pub holds: HoldSpec,
+}
+
+fn default_battery() -> f64 {
+    1.0
+}
+fn default_hold() -> HoldSpec {
+    HoldSpec::None
 }
 
 /// `[world]`.
@@ -351,6 +401,7 @@ impl ScenarioFile {
                 }
             }
         }
+        self.check_robots()?;
         if let Some(k) = held.iter().position(|h| !h) {
             return Err(err(
                 format!("puller.{}", k + 1),
@@ -358,6 +409,64 @@ impl ScenarioFile {
             ));
         }
         Ok(Scenario { file: self })
+    }
+
+    fn check_robots(&self) -> Result<(), ScenarioError> {
+        finite_in("control_rate_hz", self.control_rate_hz, 1.0, 1000.0)?;
+        if let Err(e) = robots::plan::parse_plan(&self.plan) {
+            return Err(err("plan", e));
+        }
+        for (k, r) in self.robots.iter().enumerate() {
+            let f = |name: &str| format!("robot.{}.{name}", k + 1);
+            if r.name.trim().is_empty() {
+                return Err(err(f("name"), "must not be empty"));
+            }
+            if self.robots[..k].iter().any(|o| o.name == r.name) {
+                return Err(err(f("name"), format!("`{}` is used by an earlier robot", r.name)));
+            }
+            for v in r.pose {
+                finite_in(&f("pose"), v, -1e4, 1e4)?;
+            }
+            finite_in(&f("battery"), r.battery, 0.0, 1.0)?;
+            if r.holds != HoldSpec::None {
+                let Some(rope) = &self.rope else {
+                    return Err(err(f("holds"), "there is no rope"));
+                };
+                let (spec, point) = match r.holds {
+                    HoldSpec::Start => (&rope.start, rope.path[0]),
+                    _ => (&rope.end, rope.path[rope.path.len() - 1]),
+                };
+                if *spec != EndSpec::Free {
+                    return Err(err(
+                        f("holds"),
+                        "that rope end is already tied elsewhere (set it to \"free\")",
+                    ));
+                }
+                if self.robots[..k].iter().any(|o| o.holds == r.holds) {
+                    return Err(err(f("holds"), "an earlier robot holds that end"));
+                }
+                let rim = robots::RobotSpec::of(r.kind).front_rim();
+                let h = r.pose[2].to_radians();
+                let want = [
+                    r.pose[0] + rim.x * h.cos() - rim.y * h.sin(),
+                    r.pose[1] + rim.x * h.sin() + rim.y * h.cos(),
+                ];
+                let d = ((point[0] - want[0]).powi(2) + (point[1] - want[1]).powi(2)).sqrt();
+                if d > 0.01 {
+                    return Err(err(
+                        "rope.path",
+                        format!(
+                            "its {} point must be at robot {}'s front rim [{:.4}, {:.4}] (it is {d:.3} m away)",
+                            if r.holds == HoldSpec::Start { "first" } else { "last" },
+                            r.name,
+                            want[0],
+                            want[1]
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
     }
 
     fn check_overlaps(&self) -> Result<(), ScenarioError> {
