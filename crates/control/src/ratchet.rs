@@ -86,10 +86,10 @@ impl Default for RatchetParams {
             tug_power: 0.45,
             tug_s: 3.0,
             tug_threshold_m: 0.015,
-            approach_speed_mps: 0.12,
+            approach_speed_mps: 0.1,
             approach_power: 0.5,
             release_delay_s: 1.5,
-            dig_in_s: 2.0,
+            dig_in_s: 4.0,
             pause_s: 3.0,
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
@@ -221,6 +221,7 @@ impl Controller for RatchetActive {
                                 p.first_travel_max_m
                             ));
                             self.approach_len = Some(travelled);
+                            ev.emit(format!("rope length measured: {travelled:.3} m"));
                             true
                         } else {
                             false

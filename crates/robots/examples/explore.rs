@@ -39,7 +39,11 @@ fn main() {
             }
             "stroke" => fp.stroke_m = v,
             "sub" => sc.substeps = v as usize,
-            "speed" => { rp.tow_speed_mps = v; rp.approach_speed_mps = 1.2 * v; fp.pull_speed_mps = v; }
+            "speed" => {
+                rp.tow_speed_mps = v;
+                rp.approach_speed_mps = 1.2 * v;
+                fp.pull_speed_mps = v;
+            }
             "seed" => sc.seed = v as u64,
             _ => panic!("{k}"),
         }

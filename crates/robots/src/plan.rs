@@ -101,9 +101,8 @@ pub fn run_plan(
     let mut error = None;
     for step in steps {
         let r = match *step {
-            PlanStep::Stage => {
-                tasks::stage_tension(rig, [bonnie, clyde], 0.15, STAGE_MAX_S, frame).map(|t| vec![t])
-            }
+            PlanStep::Stage => tasks::stage_tension(rig, [bonnie, clyde], 0.15, STAGE_MAX_S, frame)
+                .map(|t| vec![t]),
             PlanStep::Bind => {
                 error = Some("binding is not implemented yet".to_string());
                 break;

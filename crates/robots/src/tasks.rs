@@ -148,7 +148,11 @@ struct Follower<'a> {
 }
 
 impl Controller for Follower<'_> {
-    fn step(&mut self, obs: &control::Observation, ev: &mut control::EventSink<'_>) -> control::Command {
+    fn step(
+        &mut self,
+        obs: &control::Observation,
+        ev: &mut control::EventSink<'_>,
+    ) -> control::Command {
         self.inner.step(obs, ev)
     }
     fn state_name(&self) -> &'static str {

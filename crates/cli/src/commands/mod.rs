@@ -1,8 +1,8 @@
 //! One module per command: its flags (clap) and its `run`.
 
 pub mod demo;
-pub mod run;
 pub mod enumerate;
+pub mod run;
 pub mod scenarios;
 pub mod settle;
 pub mod sim;

@@ -40,7 +40,10 @@ pub fn run(args: RunArgs) -> CliResult<()> {
         set.push(format!("seed={seed}"));
     }
     if let Some(plan) = &args.plan {
-        let items: Vec<String> = plan.split(',').map(|s| format!("\"{}\"", s.trim())).collect();
+        let items: Vec<String> = plan
+            .split(',')
+            .map(|s| format!("\"{}\"", s.trim()))
+            .collect();
         set.push(format!("plan=[{}]", items.join(", ")));
     }
     let sc = load(&args.scenario, &set).map_err(|e| match (e, &args.plan) {
@@ -158,9 +161,10 @@ fn snapshot(path: &Path, rig: &Rig, what: &str) -> CliResult<()> {
         let n = 16;
         let vertices = (0..n)
             .map(|i| {
-                let p = c + r.spec.rim_at(std::f64::consts::TAU * i as f64 / n as f64).rotate(
-                    physics::DVec2::from_angle(a),
-                );
+                let p = c + r
+                    .spec
+                    .rim_at(std::f64::consts::TAU * i as f64 / n as f64)
+                    .rotate(physics::DVec2::from_angle(a));
                 (p.x, p.y)
             })
             .collect();
@@ -174,7 +178,13 @@ fn snapshot(path: &Path, rig: &Rig, what: &str) -> CliResult<()> {
         lines.push(vec![(c.x, c.y), (tip.x, tip.y)]);
     }
     if let Some(rope) = rig.rope {
-        lines.push(rig.world.rope_nodes(rope).iter().map(|v| (v.x, v.y)).collect());
+        lines.push(
+            rig.world
+                .rope_nodes(rope)
+                .iter()
+                .map(|v| (v.x, v.y))
+                .collect(),
+        );
     }
     let title = format!("{what}, t = {:.1} s", rig.world.time());
     figures::scene(path, &shapes, &lines, &title)

@@ -180,10 +180,9 @@ impl Scenario {
         let mut robot_bodies = Vec::new();
         for r in &f.robots {
             let spec = robots::RobotSpec::of(r.kind);
-            robot_bodies.push(b.add_body(spec.body_def(
-                DVec2::new(r.pose[0], r.pose[1]),
-                r.pose[2].to_radians(),
-            )));
+            robot_bodies.push(
+                b.add_body(spec.body_def(DVec2::new(r.pose[0], r.pose[1]), r.pose[2].to_radians())),
+            );
         }
         for p in &f.pullers {
             let drive = match (p.fixed, p.force, p.velocity) {

@@ -422,7 +422,10 @@ impl ScenarioFile {
                 return Err(err(f("name"), "must not be empty"));
             }
             if self.robots[..k].iter().any(|o| o.name == r.name) {
-                return Err(err(f("name"), format!("`{}` is used by an earlier robot", r.name)));
+                return Err(err(
+                    f("name"),
+                    format!("`{}` is used by an earlier robot", r.name),
+                ));
             }
             for v in r.pose {
                 finite_in(&f("pose"), v, -1e4, 1e4)?;

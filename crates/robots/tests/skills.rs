@@ -1,0 +1,196 @@
+//! Ratcheting and flossing on the pre-bound scene, their success measured in the world, and
+//! the controller boundary. Run in release: `cargo test --release -p robots`.
+
+use control::ratchet::{RatchetActive, RatchetParams};
+use control::{Command, Controller, EventLog, EventSink, Observation};
+use robots::scenes::PreboundScene;
+use robots::tasks::{self, RATCHET_MIN_ADVANCE_M};
+
+fn staged(scene: &PreboundScene) -> robots::Rig {
+    let mut rig = scene.build().expect("scene builds");
+    let st = tasks::stage_tension(&mut rig, [0, 1], 0.15, 30.0, &mut |_| {}).expect("steps");
+    assert!(st.success, "staging failed: {st:?}");
+    rig
+}
+
+#[test]
+fn ratchet_advances_the_group_towards_the_active_robot() {
+    let mut rig = staged(&PreboundScene::default());
+    let p = RatchetParams {
+        iterations: 2,
+        ..Default::default()
+    };
+    let res = tasks::ratchet(&mut rig, 1, 0, p, 240.0, &mut |_| {}).expect("steps");
+    for r in &res {
+        eprintln!(
+            "ratchet: success {} in {:.1} s, moved [{:.3}, {:.3}] m, turned {:.1}°",
+            r.success, r.duration_s, r.displacement_m[0], r.displacement_m[1], r.rotation_deg
+        );
+    }
+    // Measured (seed 1): +0.100 m then +0.040 m along x (the second below the 5 cm success
+    // line), turning −16° and −50°: the group turns as it translates, as the paper says.
+    assert_eq!(res.len(), 2);
+    for r in &res {
+        assert!(r.displacement_m[0] > 0.0, "did not advance: {r:?}");
+        assert_eq!(r.enclosed, Some(true), "a box left the loop: {r:?}");
+    }
+    assert!(res[0].success, "{:?}", res[0]);
+    assert!(res.iter().map(|r| r.displacement_m[0]).sum::<f64>() >= 2.0 * RATCHET_MIN_ADVANCE_M);
+    // The protocol’s signals, as the paper has them, each noticed.
+    let log = &rig.log;
+    assert!(log.matching("tug noticed").count() >= 2);
+    assert!(log.matching("stop signal noticed").count() >= 4);
+    assert_eq!(
+        log.matching("rope length measured").count(),
+        2,
+        "one per robot"
+    );
+}
+
+#[test]
+fn flossing_turns_the_group_back_and_forth() {
+    let mut rig = staged(&PreboundScene::default());
+    let p = control::floss::FlossParams {
+        strokes: 2,
+        ..Default::default()
+    };
+    let res = tasks::floss(&mut rig, 1, 0, p, 80.0, &mut |_| {}).expect("steps");
+    for r in &res {
+        eprintln!(
+            "floss: success {} in {:.1} s, turned {:.1}°, moved [{:.3}, {:.3}] m",
+            r.success, r.duration_s, r.rotation_deg, r.displacement_m[0], r.displacement_m[1]
+        );
+    }
+    assert_eq!(res.len(), 2);
+    assert!(res[0].rotation_deg.abs() >= tasks::FLOSS_MIN_TURN_DEG);
+    assert!(res[1].rotation_deg.abs() >= tasks::FLOSS_MIN_TURN_DEG);
+    assert!(
+        res[0].rotation_deg.signum() != res[1].rotation_deg.signum(),
+        "the strokes turned the same way"
+    );
+    assert!(res.iter().all(|r| r.success));
+}
+
+#[test]
+fn a_low_battery_passive_robot_signals_too_weakly_to_be_noticed() {
+    // At 60 % battery Bonnie's tug (45 % power) pulls 41 N: the rope slips round the group
+    // before Clyde's waiting compliance (30 N + rolling) gives, so he never starts; at full
+    // battery the same tug starts him (see the ratchet test).
+    let scene = PreboundScene {
+        battery: [0.6, 1.0],
+        ..Default::default()
+    };
+    let mut rig = staged(&scene);
+    let p = RatchetParams {
+        iterations: 1,
+        ..Default::default()
+    };
+    let res = tasks::ratchet(&mut rig, 1, 0, p, 60.0, &mut |_| {}).expect("steps");
+    let noticed = rig
+        .log
+        .events
+        .iter()
+        .filter(|e| e.robot == "Clyde" && e.what.contains("noticed"))
+        .count();
+    eprintln!("{:?}", rig.log.matching("tug").count());
+    assert_eq!(noticed, 0, "Clyde noticed a signal: {:?}", rig.log.events);
+    assert!(
+        rig.log.matching("tug again").count() >= 3,
+        "Bonnie did not retry"
+    );
+    assert!(!res[0].success);
+    assert!(res[0].displacement_m[0] < RATCHET_MIN_ADVANCE_M);
+}
+
+/// Records every observation and command of the controller it wraps.
+struct Recorder<C> {
+    inner: C,
+    trace: Vec<(Observation, Command)>,
+}
+
+impl<C: Controller> Controller for Recorder<C> {
+    fn step(&mut self, obs: &Observation, ev: &mut EventSink<'_>) -> Command {
+        let c = self.inner.step(obs, ev);
+        self.trace.push((obs.clone(), c));
+        c
+    }
+    fn state_name(&self) -> &'static str {
+        self.inner.state_name()
+    }
+    fn done(&self) -> bool {
+        self.inner.done()
+    }
+}
+
+#[test]
+fn a_controller_sees_only_its_observations() {
+    // Clyde's active ratchet controller in the pre-bound world, recorded for 40 s.
+    let mut rig = staged(&PreboundScene::default());
+    let p = RatchetParams::default();
+    let mut clyde = Recorder {
+        inner: RatchetActive::new(p),
+        trace: vec![],
+    };
+    let mut bonnie = control::ratchet::RatchetPassive::new(p);
+    let first_event = rig.log.events.len();
+    {
+        let mut slots: Vec<Option<&mut dyn Controller>> = vec![Some(&mut bonnie), Some(&mut clyde)];
+        rig.run(&mut slots, 40.0, &mut |_| {}).expect("steps");
+    }
+    assert!(clyde.trace.len() > 400, "{}", clyde.trace.len());
+    let moved = clyde.trace.iter().any(|(_, c)| c.forward.target() != 0.0);
+    assert!(moved, "the recording never left the first state");
+    // A different world: no boxes, no partner, only a fixed script of observations (the
+    // recording). A fresh controller given the same observations commands the same, bit for
+    // bit, and logs the same events: nothing else reaches it.
+    let mut fresh = RatchetActive::new(p);
+    let mut log = EventLog::new();
+    for (obs, cmd) in &clyde.trace {
+        let c = fresh.step(obs, &mut log.sink("Clyde", obs.time_s));
+        assert_eq!(c, *cmd, "at t = {}", obs.time_s);
+    }
+    let original: Vec<_> = rig.log.events[first_event..]
+        .iter()
+        .filter(|e| e.robot == "Clyde")
+        .map(|e| (e.time_s, e.what.clone()))
+        .collect();
+    let replayed: Vec<_> = log
+        .events
+        .iter()
+        .map(|e| (e.time_s, e.what.clone()))
+        .collect();
+    assert_eq!(original, replayed);
+    // And the world under it can be swapped: the same controller state machine driven in a
+    // two-robot world with no boxes still reads only observations (it compiles against
+    // `control`, which has no physics in scope) and runs there.
+    let mut other = robots::testing::two_b14_on_a_rope(2.0, 0.05, [1.0, 1.0], 3);
+    let mut c2 = RatchetActive::new(p);
+    let mut b2 = control::ratchet::RatchetPassive::new(p);
+    {
+        let mut slots: Vec<Option<&mut dyn Controller>> = vec![Some(&mut b2), Some(&mut c2)];
+        other.run(&mut slots, 10.0, &mut |_| {}).expect("steps");
+    }
+    assert!(other.log.matching("tug noticed").count() == 1);
+}
+
+/// With a frictionless rope the paper expects no advance (the rope slides round the group).
+/// Measured today (issue 4 report): at μ = 0 the world blows up 8 s into the first tow at 32
+/// substeps (a box at 64 m/s, t = 18.9 s); at 64 substeps the first tow still moved the group
+/// +0.48 m and turned it −188° — the rope drags the boxes by their corners even without
+/// friction — before a rope node exploded at t = 113.7 s.
+#[test]
+#[ignore = "the world blows up at μ = 0 (physics, crates/physics contact); see the doc comment"]
+fn without_rope_friction_ratcheting_no_longer_advances() {
+    let scene = PreboundScene {
+        rope_friction: 0.0,
+        ..Default::default()
+    };
+    let mut rig = staged(&scene);
+    let res = tasks::ratchet(&mut rig, 1, 0, RatchetParams::default(), 120.0, &mut |_| {})
+        .expect("steps");
+    assert!(
+        res[0].displacement_m[0] < RATCHET_MIN_ADVANCE_M,
+        "{:?}",
+        res[0]
+    );
+}
