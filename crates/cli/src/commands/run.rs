@@ -4,6 +4,7 @@ use crate::commands::sim::load;
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
 use lab::figures::{self, Shape};
+use lab::replay;
 use robots::plan::{parse_plan, run_plan, PlanReport};
 use robots::Rig;
 use std::path::{Path, PathBuf};
@@ -31,6 +32,72 @@ pub struct RunArgs {
     /// Write an SVG snapshot of the scene at the start and after each plan item here.
     #[arg(long, value_name = "DIR")]
     pub svg_dir: Option<PathBuf>,
+    /// Write a self-contained HTML replay of the run (30 frames/s: boxes, robots with their
+    /// states, the rope coloured by tension, the events on a timeline) to this file.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
+}
+
+/// The replay's scene for a rig: its boxes, robots and rope.
+fn replay_scene(rig: &Rig, title: &str) -> replay::Scene {
+    let m = rig.world.model();
+    replay::Scene {
+        title: title.to_string(),
+        boxes: rig
+            .boxes
+            .iter()
+            .enumerate()
+            .map(|(k, &b)| match m.bodies[b].shape {
+                physics::Shape::Rectangle { length, width } => {
+                    replay::BoxShape::new(format!("box {}", k + 1), length, width)
+                }
+                _ => replay::BoxShape::new(format!("box {}", k + 1), 0.1, 0.1),
+            })
+            .collect(),
+        robots: rig
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(k, r)| match r.spec.kind {
+                robots::RobotKind::B14 => {
+                    replay::RobotShape::disk(&r.name, r.spec.radius_m, replay::robot_colour(k))
+                }
+                robots::RobotKind::Pioneer => replay::RobotShape::rect(
+                    &r.name,
+                    r.spec.size_m[0],
+                    r.spec.size_m[1],
+                    replay::robot_colour(k),
+                ),
+            })
+            .collect(),
+        rope_segments: rig
+            .rope
+            .map(|r| vec![m.ropes[r].segments])
+            .unwrap_or_default(),
+    }
+}
+
+/// Pushes the rig's current state as a replay frame if one is due.
+fn record(rec: &mut replay::Recorder, rig: &Rig, force: bool) -> Result<(), replay::ReplayError> {
+    let s = rig.world.state();
+    let pose = |b: usize| geom::Pose {
+        position: s.body_position[b],
+        heading: s.body_angle[b],
+    };
+    let boxes: Vec<geom::Pose> = rig.boxes.iter().map(|&b| pose(b)).collect();
+    let robots: Vec<geom::Pose> = rig.robots.iter().map(|r| pose(r.body)).collect();
+    let states: Vec<&str> = rig.robots.iter().map(|r| r.state).collect();
+    let (nodes, tensions): (&[physics::DVec2], &[f64]) = match rig.rope {
+        Some(r) => (rig.world.rope_nodes(r), rig.world.segment_tension(r)),
+        None => (&[], &[]),
+    };
+    let t = rig.world.time();
+    if force {
+        rec.force_frame(t, &boxes, &robots, &states, nodes, tensions)?;
+    } else if rec.is_due(t) {
+        rec.push_frame(t, &boxes, &robots, &states, nodes, tensions)?;
+    }
+    Ok(())
 }
 
 /// Runs `run`.
@@ -68,6 +135,19 @@ pub fn run(args: RunArgs) -> CliResult<()> {
     let mut rig = sc
         .build_rig()
         .map_err(|e| CliError::input(format!("{}: {}", args.scenario, e.field), e.reason))?;
+    let mut recorder = match &args.html {
+        Some(_) => Some(
+            replay::Recorder::new(replay_scene(&rig, &sc.file.name), 30.0)
+                .map_err(|e| CliError::Failed(format!("replay: {e}")))?,
+        ),
+        None => None,
+    };
+    let mut replay_error: Option<replay::ReplayError> = None;
+    if let Some(rec) = recorder.as_mut() {
+        if let Err(e) = record(rec, &rig, true) {
+            replay_error = Some(e);
+        }
+    }
     if let Some(dir) = &args.svg_dir {
         std::fs::create_dir_all(dir)
             .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
@@ -89,7 +169,13 @@ pub fn run(args: RunArgs) -> CliResult<()> {
             clyde,
             Default::default(),
             Default::default(),
-            &mut |_| {},
+            &mut |r: &Rig| {
+                if let (Some(rec), None) = (recorder.as_mut(), replay_error.as_ref()) {
+                    if let Err(e) = record(rec, r, false) {
+                        replay_error = Some(e);
+                    }
+                }
+            },
         );
         total.success &= r.success;
         total.sim_seconds += r.sim_seconds;
@@ -104,6 +190,19 @@ pub fn run(args: RunArgs) -> CliResult<()> {
             total.error = r.error;
             break;
         }
+    }
+    if let (Some(path), Some(mut rec)) = (&args.html, recorder) {
+        if let Some(e) = replay_error {
+            return Err(CliError::Failed(format!("replay: {e}")));
+        }
+        let fail = |e: replay::ReplayError| CliError::Failed(format!("replay: {e}"));
+        record(&mut rec, &rig, true).map_err(fail)?;
+        for e in &rig.log.events {
+            rec.push_event(e.time_s, &e.robot, &e.what).map_err(fail)?;
+        }
+        let rp = rec.finish().map_err(fail)?;
+        replay::write_html(&rp, path)
+            .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))?;
     }
     total.real_time_factor = if total.wall_seconds > 0.0 {
         total.sim_seconds / total.wall_seconds
