@@ -15,6 +15,8 @@
 //! Units: SI throughout (m, s, rad, m/s, rad/s); powers are fractions of the drive's limit
 //! at full battery, in [0, 1] (the paper's "power levels").
 
+#![warn(missing_docs)]
+
 pub mod floss;
 pub mod ratchet;
 pub mod signals;

@@ -161,7 +161,7 @@ fn ratchet_active_uses_measured_length_from_the_second_iteration() {
     };
     let mut a = RatchetActive::new(p);
     let mut s = Script::new();
-    let mut run_to_approach = |a: &mut RatchetActive, s: &mut Script| {
+    let run_to_approach = |a: &mut RatchetActive, s: &mut Script| {
         while a.state() != ActiveState::Tow {
             s.tick(a, 0.1, false);
         }

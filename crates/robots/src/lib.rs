@@ -5,6 +5,8 @@
 //! Controllers live in the `control` crate, which cannot see the world; this crate is the
 //! only bridge, and it hands each controller nothing but its own observation.
 
+#![warn(missing_docs)]
+
 pub mod metrics;
 pub mod model;
 pub mod plan;
