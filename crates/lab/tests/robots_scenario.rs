@@ -1,0 +1,64 @@
+//! Scenario robots (`[[robot]]`, `plan`, `control_rate_hz`): the built-in `prebound` loads into
+//! the same rig as `robots::scenes::PreboundScene`, and bad robot fields are refused by name.
+
+use lab::scenario::{built_in, load};
+
+fn prebound() -> &'static str {
+    built_in("prebound").expect("built-in")
+}
+
+fn refused(overrides: &[&str], field: &str) {
+    let set: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
+    match load(prebound(), &set) {
+        Ok(_) => panic!("{overrides:?} was accepted"),
+        Err(e) => assert!(
+            e.field.contains(field),
+            "{overrides:?}: `{e}` does not name {field}"
+        ),
+    }
+}
+
+#[test]
+fn prebound_file_is_the_prebound_scene() {
+    let sc = load(prebound(), &[]).unwrap();
+    assert_eq!(sc.rope_robots(), Some((0, 1)));
+    let mut a = sc.build_rig().unwrap();
+    let mut b = robots::scenes::PreboundScene::default().build().unwrap();
+    assert_eq!(a.robots.len(), 2);
+    assert_eq!(a.boxes, b.boxes);
+    for rig in [&mut a, &mut b] {
+        rig.world.step_n(30).unwrap();
+    }
+    // The file's rope path is the scene's rounded to 0.1 mm, so the two worlds agree to that.
+    let (sa, sb) = (a.world.state(), b.world.state());
+    for (p, q) in sa.body_position.iter().zip(&sb.body_position) {
+        assert!(p.distance(*q) < 1e-3, "{p} vs {q}");
+    }
+    assert_eq!(a.control_rate_hz, b.control_rate_hz);
+    assert_eq!(a.robots[1].name, "Clyde");
+}
+
+#[test]
+fn robot_fields_are_validated() {
+    refused(&["robot.1.battery=1.5"], "robot.1.battery");
+    refused(&["robot.2.name=\"Bonnie\""], "robot.2.name");
+    refused(&["robot.2.holds=\"start\""], "robot.2.holds");
+    refused(&["robot.1.pose=[-2.0, 0.0, 0.0]"], "rope.path");
+    refused(&["robot.1.kind=\"rwi\""], "file");
+    refused(&["control_rate_hz=0"], "control_rate_hz");
+    refused(&["plan=[\"bind\"]"], "plan");
+    refused(&["plan=[\"ratchet:0\"]"], "plan");
+    refused(&["plan=[\"jump\"]"], "plan");
+    refused(&["rope.start={ box = { index = 1, at = [0.0, 0.0] } }"], "robot.1.holds");
+}
+
+#[test]
+fn plans_and_batteries_override() {
+    let sc = load(
+        prebound(),
+        &["plan=[\"floss:3\"]".into(), "robot.1.battery=0.5".into()],
+    )
+    .unwrap();
+    assert_eq!(sc.file.plan, vec!["floss:3".to_string()]);
+    assert_eq!(sc.build_rig().unwrap().robots[0].battery, 0.5);
+}
