@@ -1,0 +1,43 @@
+//! `cordon run`: bad input exits 2 naming the flag or field, and a short plan reports its
+//! tasks, events and timing in JSON.
+
+use std::process::{Command, Output};
+
+fn cordon(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_cordon"))
+        .args(args)
+        .output()
+        .expect("cordon runs")
+}
+
+#[test]
+fn bad_input_exits_2_and_names_it() {
+    for (args, needle) in [
+        (vec!["run", "--plan", "bind"], "--plan"),
+        (vec!["run", "--plan", "ratchet:0"], "--plan"),
+        (vec!["run", "--set", "robot.1.battery=2"], "robot.1.battery"),
+        (vec!["run", "no-such-scenario"], "SCENARIO"),
+        (vec!["run", "tightening"], "--plan"),
+    ] {
+        let out = cordon(&args);
+        assert_eq!(out.status.code(), Some(2), "{args:?}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(needle), "{args:?}: {err}");
+        assert!(out.stdout.is_empty(), "{args:?} printed on stdout");
+    }
+}
+
+#[test]
+fn a_staged_plan_reports_json() {
+    let out = cordon(&["run", "--plan", "stage", "--json"]);
+    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let t = &v["tasks"][0];
+    assert_eq!(t["skill"], "stage");
+    assert_eq!(t["success"], true);
+    assert_eq!(t["enclosed"], true);
+    assert!(t["events"].as_array().unwrap().len() >= 2);
+    assert!(v["sim_seconds"].as_f64().unwrap() > 1.0);
+    assert!(v["real_time_factor"].as_f64().unwrap() > 0.0);
+    assert!(v["wall_seconds"].as_f64().unwrap() > 0.0);
+}
