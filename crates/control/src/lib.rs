@@ -17,6 +17,7 @@
 
 #![warn(missing_docs)]
 
+pub mod bind;
 pub mod floss;
 pub mod ratchet;
 pub mod signals;
