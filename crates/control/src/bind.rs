@@ -270,3 +270,91 @@ impl Controller for Calibrate {
         self.state == CalibrateState::Done
     }
 }
+
+/// Clyde's rotationally compliant walk round the group (binding, phase 1): a turning bias
+/// of the calibrated power (just under breakaway), driving forward; the rope's pull on his
+/// waist rim adds the torque that turns him, so he follows a (piecewise) circle round the
+/// group. He stops when his odometry says his torso has turned `turn_rad` (the paper: 180°
+/// for the first phase, 45° for the crossing).
+#[derive(Debug, Clone)]
+pub struct CompliantArc {
+    bias: f64,
+    speed_mps: f64,
+    power: f64,
+    turn_rad: f64,
+    timeout_s: f64,
+    start: Option<(f64, f64)>,
+    done: bool,
+    completed: bool,
+}
+
+impl CompliantArc {
+    /// Drive at `speed_mps` (m/s) with `power` (fraction of full force), turning bias
+    /// `bias` (signed fraction of full torque, from [`Calibrate::power`]), until the heading
+    /// changed by `turn_rad` (rad, magnitude) or `timeout_s` s passed.
+    pub fn new(bias: f64, speed_mps: f64, power: f64, turn_rad: f64, timeout_s: f64) -> Self {
+        Self {
+            bias,
+            speed_mps,
+            power,
+            turn_rad,
+            timeout_s,
+            start: None,
+            done: false,
+            completed: false,
+        }
+    }
+
+    /// Whether the turn was completed (false while running, and after a timeout).
+    pub fn turned(&self) -> bool {
+        self.completed
+    }
+}
+
+impl Controller for CompliantArc {
+    fn step(&mut self, obs: &Observation, ev: &mut EventSink<'_>) -> Command {
+        let (h0, t0) = *self.start.get_or_insert_with(|| {
+            ev.emit(format!(
+                "rotational compliance at {:.2}: moving forward",
+                self.bias
+            ));
+            (obs.odometry.heading, obs.time_s)
+        });
+        if !self.done {
+            let turned = (obs.odometry.heading - h0).abs();
+            if turned >= self.turn_rad {
+                self.done = true;
+                self.completed = true;
+                ev.emit(format!("turned {:.0}°: stopping", turned.to_degrees()));
+            } else if obs.time_s - t0 > self.timeout_s {
+                self.done = true;
+                ev.emit(format!(
+                    "timeout: turned only {:.0}°",
+                    turned.to_degrees()
+                ));
+            }
+        }
+        if self.done {
+            return Command::DORMANT;
+        }
+        Command {
+            forward: Axis::Velocity {
+                target: self.speed_mps,
+                power: self.power,
+            },
+            turn: Axis::Bias { power: self.bias },
+        }
+    }
+
+    fn state_name(&self) -> &'static str {
+        if self.done {
+            "dormant"
+        } else {
+            "rotationally compliant"
+        }
+    }
+
+    fn done(&self) -> bool {
+        self.done
+    }
+}
