@@ -61,7 +61,7 @@ impl Default for FlossParams {
             tug_power: 0.6,
             tug_s: 0.8,
             tug_threshold_m: 0.015,
-            dig_in_s: 1.5,
+            dig_in_s: 3.0,
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
             stroke_timeout_s: 40.0,
