@@ -6,7 +6,10 @@ use physics::{DVec2, RopeDef, RopeEnd, WorldBuilder};
 use robots::{Rig, Robot, RobotSpec};
 
 fn main() {
-    let a: Vec<f64> = std::env::args().skip(1).filter_map(|s| s.parse().ok()).collect();
+    let a: Vec<f64> = std::env::args()
+        .skip(1)
+        .filter_map(|s| s.parse().ok())
+        .collect();
     let bias = a.first().copied().unwrap_or(0.32);
     let power = a.get(1).copied().unwrap_or(0.15);
     let slack = a.get(2).copied().unwrap_or(0.0);
@@ -18,10 +21,18 @@ fn main() {
     });
     let mut boxes = vec![];
     for bx in &scene.boxes {
-        boxes.push(b.add_body(
-            physics::BodyDef::rectangle(bx.size[0], bx.size[1], bx.mass, DVec2::new(bx.pose[0], bx.pose[1]), 0.0)
+        boxes.push(
+            b.add_body(
+                physics::BodyDef::rectangle(
+                    bx.size[0],
+                    bx.size[1],
+                    bx.mass,
+                    DVec2::new(bx.pose[0], bx.pose[1]),
+                    0.0,
+                )
                 .with_floor_friction(0.5, 0.4),
-        ));
+            ),
+        );
     }
     let y = -0.55;
     let bonnie = b.add_body(spec.body_def(DVec2::new(-1.2, y), 0.0));
@@ -30,8 +41,14 @@ fn main() {
     let p0 = DVec2::new(-1.2 + spec.radius_m, y);
     let p1 = DVec2::new(1.2 - spec.radius_m, y);
     let mut rope = RopeDef::new(vec![p0, p1], 80).with_ends(
-        RopeEnd::Body { body: bonnie, local: spec.front_rim() },
-        RopeEnd::Body { body: clyde, local: left },
+        RopeEnd::Body {
+            body: bonnie,
+            local: spec.front_rim(),
+        },
+        RopeEnd::Body {
+            body: clyde,
+            local: left,
+        },
     );
     rope.length = Some(p0.distance(p1) + slack);
     let rope = b.add_rope(rope);
