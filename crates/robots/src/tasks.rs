@@ -27,6 +27,10 @@ pub struct TaskResult {
     pub success: bool,
     /// Simulated duration, s.
     pub duration_s: f64,
+    /// Wall time it took, s.
+    pub wall_seconds: f64,
+    /// Simulated seconds per wall second.
+    pub real_time_factor: f64,
     /// The group's centre displacement [dx, dy], m.
     pub displacement_m: [f64; 2],
     /// The group's turn (mean of the boxes' heading changes), degrees.
@@ -38,6 +42,7 @@ pub struct TaskResult {
 }
 
 struct Snap {
+    wall: std::time::Instant,
     t: f64,
     c: DVec2,
     a: f64,
@@ -47,6 +52,7 @@ struct Snap {
 fn snap(rig: &Rig) -> Snap {
     let (c, a) = rig.group_pose();
     Snap {
+        wall: std::time::Instant::now(),
         t: rig.world.time(),
         c,
         a,
@@ -64,7 +70,14 @@ fn result(
     let d = to.c - from.c;
     let rot = (to.a - from.a).to_degrees();
     let enclosed = rig.loop_encloses_boxes();
+    let wall = from.wall.elapsed().as_secs_f64();
     TaskResult {
+        wall_seconds: wall,
+        real_time_factor: if wall > 0.0 {
+            (to.t - from.t) / wall
+        } else {
+            0.0
+        },
         skill: skill.to_string(),
         success: success(d, rot, enclosed),
         duration_s: to.t - from.t,
