@@ -49,7 +49,10 @@ fn robot_fields_are_validated() {
     refused(&["plan=[\"bind\"]"], "plan");
     refused(&["plan=[\"ratchet:0\"]"], "plan");
     refused(&["plan=[\"jump\"]"], "plan");
-    refused(&["rope.start={ box = { index = 1, at = [0.0, 0.0] } }"], "robot.1.holds");
+    refused(
+        &["rope.start={ box = { index = 1, at = [0.0, 0.0] } }"],
+        "robot.1.holds",
+    );
 }
 
 #[test]
