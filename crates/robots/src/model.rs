@@ -36,7 +36,12 @@ pub struct RobotSpec {
     /// Rotational compliance is a turning bias just below it. Not scaled by the battery.
     pub turn_friction_nm: f64,
     /// Rolling resistance of the drive train as a floor friction coefficient (static and
-    /// kinetic), dimensionless.
+    /// kinetic), dimensionless. 0 for both kinds: the floor's support-point friction couples
+    /// sliding and turning (a body sliding forward turns easily), so as floor friction it would
+    /// lower a moving robot's turning breakaway below the bias calibrated at rest, and a
+    /// rotationally compliant robot would spin (measured at μ = 0.02: Clyde biased at the
+    /// calibrated 0.32 turned 183° in 3.8 s on a slack rope). The drive's own friction acts on
+    /// the turn axis alone (`turn_friction_nm`); forward, the motor's limit is net of it.
     pub rolling_coeff: f64,
     /// Bump ring sectors (0: no bump ring).
     pub bump_sectors: usize,
@@ -56,7 +61,7 @@ impl RobotSpec {
     /// Drive: 150 N forward at full power (a B14 pulls a 4–15 lb rope with margin), 8 N·m of
     /// turning; wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 2 N·m, so a
     /// tension of 12 N on the 0.17 m rim, square to it, turns a robot biased to just below
-    /// breakaway; rolling resistance μ = 0.02. Bump ring of 8 sectors closing at 1 cm, 16
+    /// breakaway; no rolling resistance (see `rolling_coeff`). Bump ring of 8 sectors closing at 1 cm, 16
     /// sonars to 5 m.
     pub fn b14() -> Self {
         Self {
@@ -68,7 +73,7 @@ impl RobotSpec {
             max_torque_nm: 8.0,
             lateral_grip_n: 0.6 * 30.0 * physics::STANDARD_GRAVITY,
             turn_friction_nm: 2.0,
-            rolling_coeff: 0.02,
+            rolling_coeff: 0.0,
             bump_sectors: 8,
             bump_range_m: 0.01,
             sonars: 16,
@@ -80,7 +85,7 @@ impl RobotSpec {
     /// The RWI Pioneer with its gripper: 0.45 × 0.38 m, 9 kg, differential drive.
     ///
     /// Drive: 60 N forward, 6 N·m turning at full power; sideways grip μ ≈ 0.6 (53 N);
-    /// steering (differential) friction 0.5 N·m; rolling μ = 0.03; no bump ring, 8 sonars
+    /// steering (differential) friction 0.5 N·m; no rolling resistance; no bump ring, 8 sonars
     /// to 5 m, claw touch sensors on the gripper tool at its front.
     pub fn pioneer() -> Self {
         Self {
@@ -92,7 +97,7 @@ impl RobotSpec {
             max_torque_nm: 6.0,
             lateral_grip_n: 0.6 * 9.0 * physics::STANDARD_GRAVITY,
             turn_friction_nm: 0.5,
-            rolling_coeff: 0.03,
+            rolling_coeff: 0.0,
             bump_sectors: 0,
             bump_range_m: 0.01,
             sonars: 8,

@@ -52,9 +52,10 @@ fn b14_in_translational_compliance_is_towed_by_the_rope() {
         "a compliant partner gave a stop signal"
     );
     // While towed at constant speed the rope holds her compliance (12 % of 150 N) plus her
-    // rolling resistance (0.02 × 30 kg × g): 23.9 N; the rope's own floor drag adds a
-    // little (2 m × 0.05 kg/m × g × 0.3 = 0.3 N).
-    let expected = 0.12 * 150.0 + 0.02 * 30.0 * 9.81;
+    // rolling resistance (μ_roll × 30 kg × g); the rope's own floor drag adds a little
+    // (2 m × 0.05 kg/m × g × 0.3 = 0.3 N).
+    let spec = robots::RobotSpec::b14();
+    let expected = 0.12 * spec.max_force_n + spec.rolling_coeff * spec.mass_kg * 9.81;
     assert!(
         (tmax - expected).abs() < 0.1 * expected,
         "tension {tmax:.1} N vs {expected:.1}"

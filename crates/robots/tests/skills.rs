@@ -72,10 +72,10 @@ fn flossing_turns_the_group_back_and_forth() {
 }
 
 #[test]
-fn a_low_battery_passive_robot_signals_too_weakly_to_be_noticed() {
-    // At 60 % battery Bonnie's tug (45 % power) pulls 41 N: the rope slips round the group
-    // before Clyde's waiting compliance (30 N + rolling) gives, so he never starts; at full
-    // battery the same tug starts him (see the ratchet test).
+fn a_low_battery_passive_robots_stop_signal_is_missed() {
+    // At 60 % battery Bonnie digs in with 90 N against Clyde's 120 N tow: Clyde does not slow
+    // below 0.65 of his command while she digs in, so he misses her stop signal and tows on
+    // (at full battery she holds 150 N and he notices within a second: see the ratchet test).
     let scene = PreboundScene {
         battery: [0.6, 1.0],
         ..Default::default()
@@ -85,21 +85,29 @@ fn a_low_battery_passive_robot_signals_too_weakly_to_be_noticed() {
         iterations: 1,
         ..Default::default()
     };
-    let res = tasks::ratchet(&mut rig, 1, 0, p, 60.0, &mut |_| {}).expect("steps");
-    let noticed = rig
-        .log
-        .events
+    let res = tasks::ratchet(&mut rig, 1, 0, p, 120.0, &mut |_| {}).expect("steps");
+    let log = &rig.log.events;
+    let sent = log
         .iter()
-        .filter(|e| e.robot == "Clyde" && e.what.contains("noticed"))
-        .count();
-    eprintln!("{:?}", rig.log.matching("tug").count());
-    assert_eq!(noticed, 0, "Clyde noticed a signal: {:?}", rig.log.events);
+        .find(|e| e.robot == "Bonnie" && e.what.starts_with("stop signal sent"))
+        .expect("Bonnie never dug in")
+        .time_s;
+    // Her dig-in lasts the release delay; Clyde's detector needs its debounce on top.
+    let window = sent + p.release_delay_s + p.stop_debounce_s;
+    let noticed_in_time = log.iter().any(|e| {
+        e.robot == "Clyde"
+            && e.what.starts_with("stop signal noticed")
+            && e.time_s >= sent
+            && e.time_s <= window
+    });
+    assert!(!noticed_in_time, "Clyde noticed the weak stop signal");
+    // He tows on until his phase timeout instead.
     assert!(
-        rig.log.matching("tug again").count() >= 3,
-        "Bonnie did not retry"
+        log.iter()
+            .any(|e| e.robot == "Clyde" && e.what == "timeout: no stop signal while towing"),
+        "Clyde's tow did not run into its timeout"
     );
-    assert!(!res[0].success);
-    assert!(res[0].displacement_m[0] < RATCHET_MIN_ADVANCE_M);
+    assert_eq!(res.len(), 1);
 }
 
 /// Records every observation and command of the controller it wraps.
