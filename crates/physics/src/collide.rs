@@ -43,6 +43,168 @@ impl Collider {
     }
 }
 
+impl Collider {
+    /// The outline's vertices, counter-clockwise, body frame (None for a disk).
+    fn vertices(&self) -> Option<PolygonVertices<'_>> {
+        match self {
+            Collider::Cuboid(c) => {
+                let h = c.half_extents;
+                Some(PolygonVertices::Box([
+                    DVec2::new(-h.x, -h.y),
+                    DVec2::new(h.x, -h.y),
+                    DVec2::new(h.x, h.y),
+                    DVec2::new(-h.x, h.y),
+                ]))
+            }
+            Collider::Polygon(p) => Some(PolygonVertices::Slice(p.points())),
+            Collider::Ball(_) => None,
+        }
+    }
+}
+
+/// A polygon's vertices without allocating: a box's four, or a polygon's own.
+enum PolygonVertices<'a> {
+    Box([DVec2; 4]),
+    Slice(&'a [DVec2]),
+}
+
+impl PolygonVertices<'_> {
+    fn as_slice(&self) -> &[DVec2] {
+        match self {
+            PolygonVertices::Box(v) => v,
+            PolygonVertices::Slice(v) => v,
+        }
+    }
+}
+
+/// Up to two contact points between two polygons sharing one normal (a face contact has
+/// two, so that a box pressed flat against another cannot see-saw about a single point).
+pub(crate) struct Manifold {
+    /// Normal in body 1's frame, from body 1 to body 2.
+    pub normal1: DVec2,
+    /// Contact points, each in its own body's frame, with their signed distance (m).
+    pub points: [(DVec2, DVec2, f64); 2],
+    /// How many of `points` are used (1 or 2).
+    pub count: usize,
+}
+
+/// The edge of `poly` (vertices in its own frame) with the largest separation from the
+/// points `other` (already in `poly`'s frame): (separation, edge index).
+fn max_separation(
+    poly: &[DVec2],
+    other: impl Fn(usize) -> DVec2,
+    other_len: usize,
+) -> (f64, usize) {
+    let n = poly.len();
+    let mut best = (f64::NEG_INFINITY, 0);
+    for i in 0..n {
+        let (a, b) = (poly[i], poly[(i + 1) % n]);
+        let normal = (b - a).perp().normalize_or_zero() * -1.0;
+        let mut sep = f64::INFINITY;
+        for j in 0..other_len {
+            sep = sep.min(normal.dot(other(j) - a));
+        }
+        if sep > best.0 {
+            best = (sep, i);
+        }
+    }
+    best
+}
+
+/// Contact manifold of two convex polygons (Box2D's reference/incident face clipping):
+/// `pos12` is polygon 2's pose in polygon 1's frame. None when they are farther apart than
+/// `prediction` (m).
+fn polygon_manifold(pos12: &Pose, v1: &[DVec2], v2: &[DVec2], prediction: f64) -> Option<Manifold> {
+    let to1 = |p: DVec2| pos12.transform_point(p);
+    let inv = pos12.inverse();
+    let to2 = |p: DVec2| inv.transform_point(p);
+    let (sep1, e1) = max_separation(v1, |j| to1(v2[j]), v2.len());
+    if sep1 > prediction {
+        return None;
+    }
+    let (sep2, e2) = max_separation(v2, |j| to2(v1[j]), v1.len());
+    if sep2 > prediction {
+        return None;
+    }
+    // Prefer polygon 1's face unless polygon 2's separates clearly more (a small bias keeps
+    // the choice from flickering between two nearly equal faces).
+    let flip = sep2 > sep1 + 1e-4;
+    // Work in the reference polygon's frame.
+    let (rv, iv, edge, to_ref): (&[DVec2], &[DVec2], usize, Pose) = if flip {
+        (v2, v1, e2, inv)
+    } else {
+        (v1, v2, e1, *pos12)
+    };
+    let n_r = rv.len();
+    let (a, b) = (rv[edge], rv[(edge + 1) % n_r]);
+    let tangent = (b - a).normalize_or_zero();
+    let normal = -tangent.perp();
+    // Incident edge: the other polygon's edge whose normal is most against the reference one.
+    let n_i = iv.len();
+    let mut inc = 0;
+    let mut most = f64::INFINITY;
+    for i in 0..n_i {
+        let (p, q) = (
+            to_ref.transform_point(iv[i]),
+            to_ref.transform_point(iv[(i + 1) % n_i]),
+        );
+        let d = (-(q - p).perp()).normalize_or_zero().dot(normal);
+        if d < most {
+            most = d;
+            inc = i;
+        }
+    }
+    let mut w = [
+        to_ref.transform_point(iv[inc]),
+        to_ref.transform_point(iv[(inc + 1) % n_i]),
+    ];
+    // Clip the incident edge to the reference edge's extent along its tangent.
+    let (lo, hi) = (0.0, tangent.dot(b - a));
+    let (s0, s1) = (tangent.dot(w[0] - a), tangent.dot(w[1] - a));
+    if (s0 < lo && s1 < lo) || (s0 > hi && s1 > hi) {
+        return None;
+    }
+    let lerp =
+        |p: DVec2, q: DVec2, sp: f64, sq: f64, at: f64| p + (q - p) * ((at - sp) / (sq - sp));
+    let (w0, w1) = (w[0], w[1]);
+    if s0 < lo {
+        w[0] = lerp(w0, w1, s0, s1, lo);
+    } else if s0 > hi {
+        w[0] = lerp(w0, w1, s0, s1, hi);
+    }
+    if s1 < lo {
+        w[1] = lerp(w0, w1, s0, s1, lo);
+    } else if s1 > hi {
+        w[1] = lerp(w0, w1, s0, s1, hi);
+    }
+    let from_ref = to_ref.inverse();
+    let mut m = Manifold {
+        normal1: if flip {
+            -pos12.rotation.transform_vector(normal)
+        } else {
+            normal
+        },
+        points: [(DVec2::ZERO, DVec2::ZERO, 0.0); 2],
+        count: 0,
+    };
+    for p in w {
+        let sep = normal.dot(p - a);
+        if sep > prediction {
+            continue;
+        }
+        // On the reference face, and on the incident polygon, each in its own frame.
+        let on_ref = p - normal * sep;
+        let on_inc = from_ref.transform_point(p);
+        m.points[m.count] = if flip {
+            (on_inc, on_ref, sep)
+        } else {
+            (on_ref, on_inc, sep)
+        };
+        m.count += 1;
+    }
+    (m.count > 0).then_some(m)
+}
+
 /// Reusable GJK/EPA state.
 pub(crate) struct Narrowphase {
     simplex: VoronoiSimplex,
@@ -167,6 +329,28 @@ impl Narrowphase {
         }
     }
 
+    /// Contact points between two bodies whose relative pose is `pos12`, if closer than
+    /// `prediction` (m): two for polygon pairs in face contact, one otherwise.
+    pub fn manifold(
+        &mut self,
+        pos12: &Pose,
+        c1: &Collider,
+        c2: &Collider,
+        prediction: f64,
+    ) -> Option<Manifold> {
+        if let (Some(v1), Some(v2)) = (c1.vertices(), c2.vertices()) {
+            return polygon_manifold(pos12, v1.as_slice(), v2.as_slice(), prediction);
+        }
+        self.contact(pos12, c1, c2, prediction).map(|c| Manifold {
+            normal1: c.normal1,
+            points: [
+                (c.point1, c.point2, c.dist),
+                (DVec2::ZERO, DVec2::ZERO, 0.0),
+            ],
+            count: 1,
+        })
+    }
+
     /// Contact of a disk of `radius` (m) at `local` (m, in the body's frame) with the body,
     /// if they overlap: (point on the body, outward normal, signed distance), body frame.
     pub fn particle_contact(
@@ -182,5 +366,88 @@ impl Narrowphase {
             other => details::contact_convex_polyhedron_ball(&pos12, other.shape(), &ball, 0.0),
         }?;
         Some(c.into())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn boxes(a: (f64, f64), b: (f64, f64)) -> (Collider, Collider) {
+        let r = |(l, w): (f64, f64)| {
+            Collider::new(&Shape::Rectangle {
+                length: l,
+                width: w,
+            })
+        };
+        (r(a), r(b))
+    }
+
+    /// Two boxes overlapping face to face touch at two points, each as deep as the overlap.
+    #[test]
+    fn a_face_contact_has_two_points() {
+        let (a, b) = boxes((1.0, 1.0), (0.5, 0.5));
+        let pos12 = Pose::new(DVec2::new(0.749, 0.1), 0.0);
+        let m = Narrowphase::new().manifold(&pos12, &a, &b, 0.0).unwrap();
+        assert_eq!(m.count, 2);
+        assert!((m.normal1 - DVec2::X).length() < 1e-12);
+        for (p1, p2, d) in &m.points[..2] {
+            assert!((d + 0.001).abs() < 1e-12, "depth {d}");
+            assert!((p1.x - 0.5).abs() < 1e-12, "on box 1's face: {p1}");
+            assert!((p2.x + 0.25).abs() < 1e-12, "on box 2's face: {p2}");
+        }
+    }
+
+    /// A corner pressed into a face touches at one point.
+    #[test]
+    fn a_corner_contact_has_one_point() {
+        let (a, b) = boxes((1.0, 1.0), (0.5, 0.5));
+        let pos12 = Pose::new(DVec2::new(0.85, 0.0), std::f64::consts::FRAC_PI_4);
+        let m = Narrowphase::new().manifold(&pos12, &a, &b, 0.0).unwrap();
+        assert_eq!(m.count, 1);
+        let depth = 0.85 - 0.25 * 2f64.sqrt() - 0.5;
+        assert!(
+            (m.points[0].2 - depth).abs() < 1e-12,
+            "{} vs {depth}",
+            m.points[0].2
+        );
+    }
+
+    proptest! {
+        /// For boxes overlapping as they do in a step (shallower than a fifth of the smaller
+        /// box), the manifold finds the overlap and its push-out: moving box 2 out along the
+        /// normal by the deepest point's depth (plus 1 µm) separates the boxes (parry's
+        /// intersection test), and its points lie on the two outlines.
+        #[test]
+        fn the_manifold_resolves_the_overlap(
+            l1 in 0.2f64..1.5, w1 in 0.2f64..1.5, l2 in 0.2f64..1.5, w2 in 0.2f64..1.5,
+            x in -1.5f64..1.5, y in -1.5f64..1.5, angle in -3.2f64..3.2,
+        ) {
+            let (a, b) = boxes((l1, w1), (l2, w2));
+            let pos12 = Pose::new(DVec2::new(x, y), angle);
+            let mut np = Narrowphase::new();
+            let meets = |p: &Pose| parry2d_f64::query::intersection_test(&Pose::IDENTITY, a.shape(), p, b.shape()).unwrap().intersecting;
+            let overlap = meets(&pos12);
+            let m = np.manifold(&pos12, &a, &b, 0.0);
+            let Some(m) = m else {
+                prop_assert!(!overlap, "overlapping boxes must touch");
+                return Ok(());
+            };
+            let deepest = m.points[..m.count].iter().map(|p| p.2).fold(f64::INFINITY, f64::min);
+            prop_assume!(deepest < -1e-6 && deepest > -0.2 * l1.min(w1).min(l2).min(w2));
+            let out = Pose::new(pos12.translation + m.normal1 * (-deepest + 1e-6), angle);
+            let still = meets(&out);
+            prop_assert!(!still, "pushed out by {} along {} they still overlap", -deepest, m.normal1);
+            let on_outline = |p: DVec2, half: DVec2| {
+                let q = p.abs();
+                q.x <= half.x + 1e-9 && q.y <= half.y + 1e-9
+                    && ((q.x - half.x).abs() < 1e-9 || (q.y - half.y).abs() < 1e-9)
+            };
+            for &(p1, p2, _) in &m.points[..m.count] {
+                prop_assert!(on_outline(p1, DVec2::new(l1, w1) * 0.5), "p1 {}", p1);
+                prop_assert!(on_outline(p2, DVec2::new(l2, w2) * 0.5), "p2 {}", p2);
+            }
+        }
     }
 }

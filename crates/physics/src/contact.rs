@@ -7,10 +7,10 @@
 //! T_high/T_low = e^(μφ). Static and kinetic friction share one coefficient for the rope
 //! (μ_rope) and for body pairs (the geometric mean of the two bodies' coefficients).
 //!
-//! Body pairs use a single contact point per pair per substep (parry's deepest point).
-//! After a projection the pair is exactly touching. Target tolerance 0.1 mm; measured 0.3 mm
-//! for a box pushed flat into a wall at 100 N, which also rocks (one point per pair lets a
-//! face contact see-saw): a two-point manifold is the known fix (ignored test in laws.rs).
+//! Polygon pairs (boxes) touch at up to two points per substep, clipped from the reference
+//! and incident faces (as Box2D does), so that a box pressed flat against another cannot
+//! see-saw about one point; pairs with a disk touch at parry's single closest point. Each
+//! point is projected in turn.
 
 use crate::model::{Model, RopeContact, RopeEnd};
 use crate::state::State;
@@ -46,6 +46,8 @@ pub(crate) struct BodyContact {
     /// Normal positional impulse, kg·m.
     lambda: f64,
     mu: f64,
+    /// Friction impulse applied so far in this substep, N·s.
+    friction: f64,
 }
 
 /// Projects overlapping bodies apart along the contact normal.
@@ -67,7 +69,7 @@ pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mu
             let pose_i = Pose::new(xi, ai);
             let pose_j = Pose::new(xj, aj);
             let pos12 = pose_i.inv_mul(&pose_j);
-            let Some(c) = scratch.narrowphase.contact(
+            let Some(m) = scratch.narrowphase.manifold(
                 &pos12,
                 &scratch.colliders[i],
                 &scratch.colliders[j],
@@ -75,29 +77,83 @@ pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mu
             ) else {
                 continue;
             };
-            if c.dist >= 0.0 {
+            let n = DVec2::from_angle(ai).rotate(m.normal1);
+            let mu = (bi.contact_friction * bj.contact_friction).sqrt();
+            // Each point in turn, its separation measured again along the shared normal
+            // after the points before it moved the bodies (Gauss–Seidel).
+            // Friction acts once per pair, at the points' centre with their summed normal
+            // impulse.
+            let rot_i = DVec2::from_angle(state.body_angle[i]);
+            let rot_j = DVec2::from_angle(state.body_angle[j]);
+            let mut arms = [(DVec2::ZERO, DVec2::ZERO); 2];
+            let mut gaps = [0.0; 2];
+            for (k, &(p1, p2, _)) in m.points[..m.count].iter().enumerate() {
+                let (oi, oj) = (rot_i.rotate(p1), rot_j.rotate(p2));
+                arms[k] = (oi, oj);
+                gaps[k] = n.dot((state.body_position[j] + oj) - (state.body_position[i] + oi));
+            }
+            // K[a][b]: how much point b's gap closes per unit impulse at point a.
+            let k_ab = |a: usize, b: usize| {
+                let (ia, ja) = arms[a];
+                let (ib, jb) = arms[b];
+                bi.inv_mass
+                    + bi.inv_inertia * geom::cross(ia, n) * geom::cross(ib, n)
+                    + bj.inv_mass
+                    + bj.inv_inertia * geom::cross(ja, n) * geom::cross(jb, n)
+            };
+            // Both points at once (a 2 × 2 solve, as Box2D's block solver): projected one
+            // after the other, the second undoes part of the first and leaves the pair turned
+            // a little each substep, which friction then turns into a creep along the face.
+            let mut lambdas = [0.0; 2];
+            let mut solved = false;
+            if m.count == 2 && gaps[0] < 0.0 && gaps[1] < 0.0 {
+                let (k11, k12, k22) = (k_ab(0, 0), k_ab(0, 1), k_ab(1, 1));
+                let det = k11 * k22 - k12 * k12;
+                if det > 1e-12 * k11 * k22 {
+                    let l0 = (-gaps[0] * k22 + gaps[1] * k12) / det;
+                    let l1 = (-gaps[1] * k11 + gaps[0] * k12) / det;
+                    if l0 >= 0.0 && l1 >= 0.0 {
+                        lambdas = [l0, l1];
+                        solved = true;
+                    }
+                }
+            }
+            if !solved {
+                // One point: the deepest (the other then clears, or is met next substep).
+                let deepest = if m.count == 2 && gaps[1] < gaps[0] {
+                    1
+                } else {
+                    0
+                };
+                let w = k_ab(deepest, deepest);
+                if gaps[deepest] < 0.0 && w > 0.0 {
+                    lambdas[deepest] = -gaps[deepest] / w;
+                }
+            }
+            let mut sum = (DVec2::ZERO, DVec2::ZERO, 0.0, 0.0);
+            for (k, &(p1, p2, _)) in m.points[..m.count].iter().enumerate() {
+                let lambda = lambdas[k];
+                if lambda <= 0.0 {
+                    continue;
+                }
+                let (oi, oj) = arms[k];
+                body_shift(model, state, i, -n * lambda, oi);
+                body_shift(model, state, j, n * lambda, oj);
+                sum = (sum.0 + p1, sum.1 + p2, sum.2 + lambda, sum.3 + 1.0);
+            }
+            if sum.3 == 0.0 {
                 continue;
             }
-            let (ri, rj) = (DVec2::from_angle(ai), DVec2::from_angle(aj));
-            let n = ri.rotate(c.normal1);
-            let oi = ri.rotate(c.point1);
-            let oj = rj.rotate(c.point2);
-            let w = body_mobility(bi, oi, n) + body_mobility(bj, oj, n);
-            if w <= 0.0 {
-                continue;
-            }
-            let lambda = -c.dist / w;
-            body_shift(model, state, i, -n * lambda, oi);
-            body_shift(model, state, j, n * lambda, oj);
             if scratch.body_contacts.len() < scratch.body_contacts.capacity() {
                 scratch.body_contacts.push(BodyContact {
                     a: i,
                     b: j,
-                    local_a: c.point1,
-                    local_b: c.point2,
+                    local_a: sum.0 / sum.3,
+                    local_b: sum.1 / sum.3,
                     normal: n,
-                    lambda,
-                    mu: (bi.contact_friction * bj.contact_friction).sqrt(),
+                    lambda: sum.2,
+                    mu,
+                    friction: 0.0,
                 });
             } else {
                 scratch.dropped_contacts += 1;
@@ -232,9 +288,26 @@ pub(crate) fn solve_particle_contacts(
 /// Coulomb friction on every contact found in this substep, on velocities (positions follow
 /// the velocity change × h). Static and kinetic in one: the tangential impulse that would
 /// stop the relative sliding, clamped to μ·λₙ/h.
-pub(crate) fn solve_contact_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
+pub(crate) fn solve_contact_friction(
+    model: &Model,
+    state: &mut State,
+    scratch: &mut Scratch,
+    h: f64,
+) {
+    solve_body_friction(model, state, &mut scratch.body_contacts, h);
+    solve_particle_friction(model, state, scratch, h);
+}
+
+/// Coulomb friction of the body pairs, one more pass: each contact's friction impulse
+/// accumulates over the passes of a substep and its total stays within μ·λₙ/h.
+pub(crate) fn solve_body_friction(
+    model: &Model,
+    state: &mut State,
+    contacts: &mut [BodyContact],
+    h: f64,
+) {
     let inv_h = 1.0 / h;
-    for c in &scratch.body_contacts {
+    for c in contacts {
         let (a, b) = (c.a, c.b);
         let oa = DVec2::from_angle(state.body_angle[a]).rotate(c.local_a);
         let ob = DVec2::from_angle(state.body_angle[b]).rotate(c.local_b);
@@ -246,10 +319,17 @@ pub(crate) fn solve_contact_friction(model: &Model, state: &mut State, scratch: 
             continue;
         }
         let limit = c.mu * c.lambda * inv_h;
-        let j = (-vt / w).clamp(-limit, limit);
+        let total = (c.friction - vt / w).clamp(-limit, limit);
+        let j = total - c.friction;
+        c.friction = total;
         body_kick(model, state, b, t * j, ob, h);
         body_kick(model, state, a, -t * j, oa, h);
     }
+}
+
+/// Coulomb friction of rope particles on bodies, one pass.
+fn solve_particle_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
+    let inv_h = 1.0 / h;
     for c in &scratch.particle_contacts {
         let (i, b) = (c.particle, c.body);
         let bm = &model.bodies[b];

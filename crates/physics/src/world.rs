@@ -258,7 +258,8 @@ impl World {
     /// 8. **velocities** from the positions' change over the substep;
     /// 9. **drives**: velocity pullers' force-limited motors;
     /// 10. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h;
-    /// 11. **floor friction**: every body's support points and every rope particle;
+    /// 11. **floor friction**: every body's support points and every rope particle, then
+    ///     a second pass of the body pairs' friction (their total still within μ·λₙ/h);
     /// 12. **body drives**: robot wheels, force-limited, after the floor;
     /// 13. **tied nodes** follow their anchors.
     ///
@@ -289,8 +290,17 @@ impl World {
             );
             self.update_velocities(h);
             self.solve_drives(h);
-            contact::solve_contact_friction(&self.model, &mut self.state, &self.scratch, h);
+            // Body-pair friction before and after the floor's: a box pressed against
+            // another and sliding on the floor needs both to stop (one pass each left a box
+            // pressed on a wall creeping along it at 4.5 mm/s).
+            contact::solve_contact_friction(&self.model, &mut self.state, &mut self.scratch, h);
             floor::solve_floor_friction(&self.model, &mut self.state, &mut self.scratch, h);
+            contact::solve_body_friction(
+                &self.model,
+                &mut self.state,
+                &mut self.scratch.body_contacts,
+                h,
+            );
             self.solve_body_drives(h);
             rope::end_substep(&mut self.scratch, h);
             self.sync_tied_nodes();
