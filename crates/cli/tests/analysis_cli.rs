@@ -258,6 +258,7 @@ fn sim_reports_and_refuses_bad_input() {
     let dir = std::env::temp_dir().join(format!("cordon-sim-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let trace = dir.join("run.jsonl");
+    let html = dir.join("run.html");
     let v = json(&cordon(&[
         "sim",
         "tightening",
@@ -266,7 +267,18 @@ fn sim_reports_and_refuses_bad_input() {
         "--json",
         "--trace",
         trace.to_str().unwrap(),
+        "--html",
+        html.to_str().unwrap(),
     ]));
+    // The replay holds the run: 1 s at 30 frames/s, plus the first frame.
+    let page = std::fs::read_to_string(&html).unwrap();
+    let data = lab::replay::embedded_json(&page).expect("the page embeds its data");
+    let replay: serde_json::Value = serde_json::from_str(data).unwrap();
+    assert_eq!(replay["frames"].as_array().unwrap().len(), 31);
+    refused(
+        &["sim", "tightening", "--html", dir.join("run.htm").to_str().unwrap()],
+        "--html",
+    );
     for f in [
         "sim_seconds",
         "wall_seconds",

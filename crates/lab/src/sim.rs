@@ -44,6 +44,9 @@ pub enum SimError {
     /// The numerics failed (NaN, explosion): when and where.
     #[error("the simulation failed: {0}")]
     Step(#[from] physics::StepError),
+    /// The replay could not be recorded or written.
+    #[error("{0}")]
+    Replay(#[from] crate::replay::ReplayError),
     /// The trace could not be written.
     #[error("cannot write the trace {path}: {source}")]
     Trace {
@@ -64,6 +67,9 @@ struct TraceLine<'a> {
     max_tension: f64,
 }
 
+/// Frames per simulated second of the HTML replay of `cordon sim --html`.
+pub const REPLAY_FRAME_RATE_HZ: f64 = 30.0;
+
 /// Runs `scenario` for its duration. With `trace`, writes a JSON line every `trace_every`
 /// steps to a temporary file that replaces `trace` only when the run succeeds.
 pub fn run(
@@ -71,7 +77,31 @@ pub fn run(
     trace: Option<&std::path::Path>,
     trace_every: u64,
 ) -> Result<(SimReport, physics::World), SimError> {
+    run_with_replay(scenario, trace, trace_every, None)
+}
+
+/// [`run`], and with `html` also a self-contained HTML replay of the run
+/// ([`crate::replay`], [`REPLAY_FRAME_RATE_HZ`] frames per simulated second), written only
+/// when the run succeeds.
+pub fn run_with_replay(
+    scenario: &Scenario,
+    trace: Option<&std::path::Path>,
+    trace_every: u64,
+    html: Option<&std::path::Path>,
+) -> Result<(SimReport, physics::World), SimError> {
     let mut world = scenario.build_world()?;
+    let mut recorder = match html {
+        Some(_) => {
+            let mut r = crate::replay::WorldRecorder::new(
+                &world,
+                scenario.file.name.clone(),
+                REPLAY_FRAME_RATE_HZ,
+            )?;
+            r.record(&world)?;
+            Some(r)
+        }
+        None => None,
+    };
     let dt = scenario.file.world.dt;
     let steps = (scenario.duration() / dt).round().max(1.0) as u64;
     let rest = world.model().ropes.first().map(|r| r.length);
@@ -91,6 +121,9 @@ pub fn run(
     let result: Result<(), SimError> = (|| {
         for step in 0..steps {
             world.step()?;
+            if let Some(r) = recorder.as_mut() {
+                r.record(&world)?;
+            }
             if let Some(rest) = rest {
                 max_stretch = max_stretch.max(world.rope_length(0) / rest - 1.0);
             }
@@ -133,6 +166,10 @@ pub fn run(
         }
     }
     result?;
+    if let (Some(r), Some(path)) = (recorder, html) {
+        let replay = r.finish(&world)?;
+        crate::replay::write_html(&replay, path)?;
+    }
     let s = world.state();
     let dims = scenario.box_dims();
     let poses: Vec<Pose> = (0..dims.len())

@@ -4,7 +4,7 @@ use crate::error::{CliError, CliResult};
 use crate::output::print_json;
 use lab::figures::{self, Shape};
 use lab::scenario::{self, Scenario};
-use lab::sim::{run as simulate, SimError};
+use lab::sim::{run_with_replay as simulate, SimError};
 use std::path::{Path, PathBuf};
 
 /// Flags of `sim`.
@@ -27,6 +27,10 @@ pub struct SimArgs {
     /// Draw the final scene to this .svg or .png file.
     #[arg(long, value_name = "FILE")]
     pub svg: Option<PathBuf>,
+    /// Write a self-contained HTML replay of the run (play, pause, scrub, the rope coloured
+    /// by tension) to this .html file; it appears only if the run succeeds.
+    #[arg(long, value_name = "FILE")]
+    pub html: Option<PathBuf>,
     /// Print the report as JSON on stdout.
     #[arg(long)]
     pub json: bool,
@@ -59,16 +63,29 @@ pub fn run(args: SimArgs) -> CliResult<()> {
     if let Some(p) = &args.svg {
         figures::Format::from_path(p).map_err(|e| CliError::input("--svg", e.to_string()))?;
     }
+    if let Some(p) = &args.html {
+        if p.extension().and_then(|e| e.to_str()) != Some("html") {
+            return Err(CliError::input(
+                "--html",
+                "the replay file must end in .html",
+            ));
+        }
+    }
     if args.trace_every == 0 {
         return Err(CliError::input("--trace-every", "must be at least 1"));
     }
-    let (report, world) =
-        simulate(&sc, args.trace.as_deref(), args.trace_every).map_err(|e| match e {
-            SimError::Scenario(s) => {
-                CliError::input(format!("{}: {}", args.scenario, s.field), s.reason)
-            }
-            other => CliError::Failed(other.to_string()),
-        })?;
+    let (report, world) = simulate(
+        &sc,
+        args.trace.as_deref(),
+        args.trace_every,
+        args.html.as_deref(),
+    )
+    .map_err(|e| match e {
+        SimError::Scenario(s) => {
+            CliError::input(format!("{}: {}", args.scenario, s.field), s.reason)
+        }
+        other => CliError::Failed(other.to_string()),
+    })?;
     if let Some(p) = &args.svg {
         draw(p, &sc, &world)?;
     }
