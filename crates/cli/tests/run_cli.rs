@@ -30,7 +30,12 @@ fn bad_input_exits_2_and_names_it() {
 #[test]
 fn a_staged_plan_reports_json() {
     let out = cordon(&["run", "--plan", "stage", "--json"]);
-    assert_eq!(out.status.code(), Some(0), "{}", String::from_utf8_lossy(&out.stderr));
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let t = &v["tasks"][0];
     assert_eq!(t["skill"], "stage");

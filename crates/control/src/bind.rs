@@ -328,10 +328,7 @@ impl Controller for CompliantArc {
                 ev.emit(format!("turned {:.0}°: stopping", turned.to_degrees()));
             } else if obs.time_s - t0 > self.timeout_s {
                 self.done = true;
-                ev.emit(format!(
-                    "timeout: turned only {:.0}°",
-                    turned.to_degrees()
-                ));
+                ev.emit(format!("timeout: turned only {:.0}°", turned.to_degrees()));
             }
         }
         if self.done {
