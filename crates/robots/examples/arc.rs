@@ -1,5 +1,5 @@
 //! Clyde's rotationally compliant arc round the group (binding, phase 1), printed once a
-//! simulated second: `cargo run --release -p robots --example arc -- [bias] [power] [slack_m]`.
+//! simulated second: `cargo run --release -p robots --example arc -- [bias] [power] [slack_m] [half_distance_m] [y_m]`.
 use control::bind::CompliantArc;
 use control::{Command, Controller};
 use physics::{DVec2, RopeDef, RopeEnd, WorldBuilder};
@@ -13,6 +13,8 @@ fn main() {
     let bias = a.first().copied().unwrap_or(0.32);
     let power = a.get(1).copied().unwrap_or(0.15);
     let slack = a.get(2).copied().unwrap_or(0.0);
+    let half = a.get(3).copied().unwrap_or(1.2);
+    let y = a.get(4).copied().unwrap_or(-0.55);
     let scene = robots::scenes::PreboundScene::default();
     let spec = RobotSpec::b14();
     let mut b = WorldBuilder::new().params(physics::SolverParams {
@@ -34,12 +36,11 @@ fn main() {
             ),
         );
     }
-    let y = -0.55;
-    let bonnie = b.add_body(spec.body_def(DVec2::new(-1.2, y), 0.0));
-    let clyde = b.add_body(spec.body_def(DVec2::new(1.2, y), std::f64::consts::FRAC_PI_2));
+    let bonnie = b.add_body(spec.body_def(DVec2::new(-half, y), 0.0));
+    let clyde = b.add_body(spec.body_def(DVec2::new(half, y), std::f64::consts::FRAC_PI_2));
     let left = spec.rim_at(std::f64::consts::FRAC_PI_2);
-    let p0 = DVec2::new(-1.2 + spec.radius_m, y);
-    let p1 = DVec2::new(1.2 - spec.radius_m, y);
+    let p0 = DVec2::new(-half + spec.radius_m, y);
+    let p1 = DVec2::new(half - spec.radius_m, y);
     let mut rope = RopeDef::new(vec![p0, p1], 80).with_ends(
         RopeEnd::Body {
             body: bonnie,

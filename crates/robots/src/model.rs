@@ -59,9 +59,11 @@ impl RobotSpec {
     /// The RWI B14: Ø 0.34 m, 30 kg, synchro drive.
     ///
     /// Drive: 150 N forward at full power (a B14 pulls a 4–15 lb rope with margin), 8 N·m of
-    /// turning; wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 2 N·m, so a
-    /// tension of 12 N on the 0.17 m rim, square to it, turns a robot biased to just below
-    /// breakaway; no rolling resistance (see `rolling_coeff`). Bump ring of 8 sectors closing at 1 cm, 16
+    /// turning; wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 1.9 N·m (23.75 %
+    /// of full torque: not a round power level, as on a real drive; at exactly 25 % the
+    /// calibration's 1 % search lands on breakaway itself, and a robot biased there turns on
+    /// its own), so a few newtons on the 0.17 m rim turn a robot biased just below it; no
+    /// rolling resistance (see `rolling_coeff`). Bump ring of 8 sectors closing at 1 cm, 16
     /// sonars to 5 m.
     pub fn b14() -> Self {
         Self {
@@ -72,7 +74,7 @@ impl RobotSpec {
             max_force_n: 150.0,
             max_torque_nm: 8.0,
             lateral_grip_n: 0.6 * 30.0 * physics::STANDARD_GRAVITY,
-            turn_friction_nm: 2.0,
+            turn_friction_nm: 1.9,
             rolling_coeff: 0.0,
             bump_sectors: 8,
             bump_range_m: 0.01,
