@@ -279,6 +279,7 @@ impl WorldBuilder {
             body_drive_torque: vec![0.0; nb],
             particle_position,
             particle_velocity: vec![DVec2::ZERO; np],
+            particle_friction: vec![DVec2::ZERO; np],
             puller_position: self.pullers.iter().map(|p| p.position).collect(),
             puller_velocity: vec![DVec2::ZERO; nl],
             puller_drive: self.pullers.iter().map(|p| p.drive).collect(),

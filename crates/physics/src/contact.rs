@@ -1,11 +1,13 @@
 //! Contacts: body–body and rope particle–body, each a non-penetration projection in the
 //! position solve (XPBD, zero compliance) followed by a Coulomb friction solve on velocities.
 //!
-//! Friction is bounded by μ·λₙ/h, the normal impulse the projection just applied: a rope
-//! pressed against a body by its own tension (normal load per particle ≈ T·Δφ) can resist
-//! sliding by at most μ·T·Δφ, which, node after node around the wrap, is the capstan law
-//! T_high/T_low = e^(μφ). Static and kinetic friction share one coefficient for the rope
-//! (μ_rope) and for body pairs (the geometric mean of the two bodies' coefficients).
+//! Friction is bounded by μ·λₙ/h, the normal impulse the projection just applied. Rope
+//! particles that rest on a body (within a quarter of the rope's radius at the start of the
+//! substep) instead carry a friction force that the chain solve sees, bounded by μ times the
+//! chain's own push into the body (≈ T·Δφ per particle), which, node after node around the
+//! wrap, is the capstan law T_high/T_low = e^(μφ): see `rope::update_rope_friction`. Static
+//! and kinetic friction share one coefficient for the rope (μ_rope) and for body pairs (the
+//! geometric mean of the two bodies' coefficients).
 //!
 //! Polygon pairs (boxes) touch at up to two points per substep, clipped from the reference
 //! and incident faces (as Box2D does), so that a box pressed flat against another cannot
@@ -184,8 +186,7 @@ pub(crate) fn solve_particle_contacts(
     for (ri, r) in model.ropes.iter().enumerate() {
         if rest {
             for i in r.first..r.first + r.nodes() {
-                scratch.chain.lock_normal[i] = DVec2::ZERO;
-                scratch.chain.lock_full[i] = false;
+                scratch.chain.rest_normal[i] = DVec2::ZERO;
             }
         }
         let margin = if rest { REST_MARGIN * r.radius } else { 0.0 };
@@ -262,12 +263,9 @@ pub(crate) fn solve_particle_contacts(
                 }
                 if scratch.particle_contacts.len() < scratch.particle_contacts.capacity() {
                     let ch = &mut scratch.chain;
-                    if !rest {
-                    } else if ch.lock_normal[i] == DVec2::ZERO {
-                        ch.lock_normal[i] = nrm;
-                        ch.lock_contact[i] = scratch.particle_contacts.len();
-                    } else {
-                        ch.lock_full[i] = true;
+                    if rest && ch.rest_normal[i] == DVec2::ZERO {
+                        ch.rest_normal[i] = nrm;
+                        ch.rest_contact[i] = scratch.particle_contacts.len();
                     }
                     scratch.particle_contacts.push(ParticleContact {
                         particle: i,
@@ -327,11 +325,15 @@ pub(crate) fn solve_body_friction(
     }
 }
 
-/// Coulomb friction of rope particles on bodies, one pass.
+/// Coulomb friction of rope particles on bodies, one pass, as for body pairs. Particles resting on a body since the start
+/// of the substep are left to `rope::update_rope_friction`.
 fn solve_particle_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
     let inv_h = 1.0 / h;
     for c in &scratch.particle_contacts {
         let (i, b) = (c.particle, c.body);
+        if scratch.chain.rest_normal[i] != DVec2::ZERO {
+            continue;
+        }
         let bm = &model.bodies[b];
         let off = DVec2::from_angle(state.body_angle[b]).rotate(c.local);
         let t = perp(c.normal);

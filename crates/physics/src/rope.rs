@@ -21,7 +21,7 @@
 
 use crate::model::{Model, RopeEnd};
 use crate::state::State;
-use crate::world::{body_mobility, body_point_velocity, body_shift, Scratch};
+use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Scratch};
 use crate::DVec2;
 
 /// Fraction of a segment's remaining stretch the velocity solve closes per substep
@@ -50,15 +50,13 @@ pub(crate) struct ChainScratch {
     /// Inverse of each particle's stabilised mass in the chain solve, 1/kg (flat over
     /// particles).
     node_w: Vec<f64>,
-    /// Per particle: the outward normal of the body it rests on (zero if none). A resting
-    /// particle cannot move along it during the chain solve (see [`solve_chains`]).
-    pub lock_normal: Vec<DVec2>,
-    /// Per particle: index of its contact in the substep's contact list.
-    pub lock_contact: Vec<usize>,
-    /// Per particle: resting on two bodies at once (then it does not move in the solve).
-    pub lock_full: Vec<bool>,
     /// Per particle: the chain's positional impulse on it in this pass, kg·m.
     impulse: Vec<DVec2>,
+    /// Per particle: the outward normal of the body it rests on at the start of the substep
+    /// (within a quarter of the rope's radius of it), zero if none; see [`update_rope_friction`].
+    pub rest_normal: Vec<DVec2>,
+    /// Per particle: index of that rest in the substep's contact list.
+    pub rest_contact: Vec<usize>,
 }
 
 impl ChainScratch {
@@ -67,10 +65,9 @@ impl ChainScratch {
             active: vec![false; segments],
             tension_prev: vec![0.0; segments],
             node_w: vec![0.0; particles],
-            lock_normal: vec![DVec2::ZERO; particles],
-            lock_contact: vec![0; particles],
-            lock_full: vec![false; particles],
             impulse: vec![DVec2::ZERO; particles],
+            rest_normal: vec![DVec2::ZERO; particles],
+            rest_contact: vec![0; particles],
             dir: vec![DVec2::ZERO; segments],
             diag: vec![0.0; segments],
             cp: vec![0.0; segments],
@@ -124,15 +121,7 @@ fn node_position(state: &State, node: Node) -> DVec2 {
 #[inline(always)]
 fn node_mobility(model: &Model, ch: &ChainScratch, node: Node, n: DVec2) -> f64 {
     match node {
-        Node::Particle(i) => {
-            let ln = ch.lock_normal[i];
-            if ch.lock_full[i] {
-                0.0
-            } else {
-                let c = n.dot(ln);
-                ch.node_w[i] * (1.0 - c * c)
-            }
-        }
+        Node::Particle(i) => ch.node_w[i],
         Node::Body { body, offset } => body_mobility(&model.bodies[body], offset, n),
         Node::Puller(p) => model.pullers[p].inv_mass,
     }
@@ -166,12 +155,7 @@ fn node_kick(model: &Model, ch: &mut ChainScratch, state: &mut State, node: Node
 #[inline(always)]
 fn node_shift(model: &Model, ch: &ChainScratch, state: &mut State, node: Node, p: DVec2) {
     match node {
-        Node::Particle(i) => {
-            if !ch.lock_full[i] {
-                let ln = ch.lock_normal[i];
-                state.particle_position[i] += (p - ln * p.dot(ln)) * ch.node_w[i];
-            }
-        }
+        Node::Particle(i) => state.particle_position[i] += p * ch.node_w[i],
         Node::Body { body, offset } => body_shift(model, state, body, p, offset),
         Node::Puller(k) => state.puller_position[k] += p * model.pullers[k].inv_mass,
     }
@@ -208,6 +192,29 @@ pub(crate) fn solve_chain_velocities(
         }
         for k in [0, n] {
             ch.node_w[first + k] = model.particle_inv_mass[first + k];
+        }
+        // The friction each resting particle carries (see [`update_rope_friction`]) acts in
+        // this substep's solve, so that the chain's tensions feel it: T changes across the
+        // particle by as much as its friction holds. Its reaction goes to the body.
+        for k in 0..=n {
+            let i = first + k;
+            let f = state.particle_friction[i];
+            if f == DVec2::ZERO {
+                continue;
+            }
+            if ch.rest_normal[i] == DVec2::ZERO || model.particle_inv_mass[i] == 0.0 {
+                state.particle_friction[i] = DVec2::ZERO;
+                continue;
+            }
+            state.particle_velocity[i] += f * (h * ch.node_w[i]);
+            let c = &scratch.particle_contacts[ch.rest_contact[i]];
+            let bm = &model.bodies[c.body];
+            if !bm.is_fixed() {
+                let off = DVec2::from_angle(state.body_angle[c.body]).rotate(c.local);
+                let p = -f * h;
+                state.body_velocity[c.body] += p * bm.inv_mass;
+                state.body_angular_velocity[c.body] += bm.inv_inertia * geom::cross(off, p);
+            }
         }
         for k in 0..=n {
             ch.impulse[first + k] = DVec2::ZERO;
@@ -255,13 +262,7 @@ pub(crate) fn solve_chain_velocities(
             let m = ch.diag[s0 + k] - prev_off * prev_c;
             let off = if k + 1 < n && ch.active[s0 + k] && ch.active[s0 + k + 1] {
                 let i = first + k + 1;
-                let (a, b) = (ch.dir[s0 + k], ch.dir[s0 + k + 1]);
-                if ch.lock_full[i] {
-                    0.0
-                } else {
-                    let ln = ch.lock_normal[i];
-                    -ch.node_w[i] * (a.dot(b) - a.dot(ln) * b.dot(ln))
-                }
+                -ch.node_w[i] * ch.dir[s0 + k].dot(ch.dir[s0 + k + 1])
             } else {
                 0.0
             };
@@ -290,52 +291,22 @@ pub(crate) fn solve_chain_velocities(
         // along −dₙ₋₁.
         scratch.start_force_sum[ri] -= ch.dir[s0] * (ch.dp[s0] * inv_h);
         scratch.end_force_sum[ri] += ch.dir[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
-        apply_particle_impulses(model, state, scratch, first, n, h);
+        apply_particle_impulses(model, state, scratch, first, n);
     }
 }
 
-/// Gives the rope's particles their chain impulses. A particle resting on a body keeps its
-/// normal velocity; the normal part of its impulse, when it presses the particle into the
-/// body, is the contact's normal load: it is added to the contact's λₙ (bounding its
-/// friction) and passed on to the body. When it pulls the particle away, the particle
-/// simply follows it.
+/// Gives the rope's particles their chain impulses.
 fn apply_particle_impulses(
     model: &Model,
     state: &mut State,
-    scratch: &mut Scratch,
+    scratch: &Scratch,
     first: usize,
     n: usize,
-    h: f64,
 ) {
+    let ch = &scratch.chain;
     for i in first..=first + n {
-        let ch = &scratch.chain;
-        let p = ch.impulse[i];
-        let w = ch.node_w[i];
-        if w == 0.0 || model.particle_inv_mass[i] == 0.0 {
-            continue;
-        }
-        let ln = ch.lock_normal[i];
-        if ln == DVec2::ZERO {
-            state.particle_velocity[i] += p * w;
-            continue;
-        }
-        let pn = p.dot(ln);
-        let c = &mut scratch.particle_contacts[ch.lock_contact[i]];
-        if pn < 0.0 {
-            c.lambda += -pn * h;
-            let body = c.body;
-            let bm = &model.bodies[body];
-            if !bm.is_fixed() {
-                let off = DVec2::from_angle(state.body_angle[body]).rotate(c.local);
-                let q = ln * pn;
-                state.body_velocity[body] += q * bm.inv_mass;
-                state.body_angular_velocity[body] += bm.inv_inertia * geom::cross(off, q);
-            }
-            if !ch.lock_full[i] {
-                state.particle_velocity[i] += (p - ln * pn) * w;
-            }
-        } else if !ch.lock_full[i] {
-            state.particle_velocity[i] += p * w;
+        if model.particle_inv_mass[i] > 0.0 {
+            state.particle_velocity[i] += ch.impulse[i] * ch.node_w[i];
         }
     }
 }
@@ -381,5 +352,85 @@ pub(crate) fn end_substep(scratch: &mut Scratch, h: f64) {
     let ch = &mut scratch.chain;
     for (t, l) in ch.tension_prev.iter_mut().zip(&ch.lambda) {
         *t = (-l / h).max(0.0);
+    }
+}
+
+/// Friction of rope particles resting on bodies, as a force each carries from substep to
+/// substep (an integral controller on their sliding). Applied after the contacts.
+///
+/// Why not the contact friction every other contact gets (the impulse that stops the
+/// particle, clamped to μ·λₙ/h)? A particle weighs grams and the rope's tension comes from
+/// 10–30 kg ends: stopping the particle stops a few grams, and the next chain solve sets it
+/// moving again with the whole rope. The rope then slips long before the capstan law says
+/// (measured: T_high/T_low = 1.25, 1.29, 1.89 against e^(μφ) = 1.60, 2.57, 6.59 at μ = 0.3).
+/// A force that the chain solve sees changes the tensions instead, as friction does on a
+/// real wrap: each substep it grows by what would stop the rope's sliding at the particle,
+/// with the mass the particle moves with (the rope and what its ends are tied to, shared by
+/// the resting particles), and it is clamped to μ·N, with N the chain's own push of the
+/// particle into the body. Stuck, the forces settle to a distribution that holds; sliding,
+/// they sit at μ·N against the motion; the rope slips as a whole when every one is at its
+/// bound, which is the capstan law.
+pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
+    let inv_h = 1.0 / h;
+    for (ri, r) in model.ropes.iter().enumerate() {
+        let n = r.segments;
+        let s0 = scratch.segment_first[ri];
+        let first = r.first;
+        let ch = &scratch.chain;
+        let resting = (first..=first + n)
+            .filter(|&i| ch.rest_normal[i] != DVec2::ZERO && model.particle_inv_mass[i] > 0.0)
+            .count();
+        if resting == 0 {
+            continue;
+        }
+        // The mass the rope slides with: its own, and its ends' unless they are fixed.
+        let end_mass = |end: RopeEnd| match end {
+            RopeEnd::Free => 0.0,
+            RopeEnd::Body { body, .. } => {
+                let b = &model.bodies[body];
+                if b.is_fixed() {
+                    0.0
+                } else {
+                    b.mass
+                }
+            }
+            RopeEnd::Puller(p) => {
+                let m = &model.pullers[p];
+                if m.inv_mass == 0.0 {
+                    0.0
+                } else {
+                    m.mass
+                }
+            }
+        };
+        let sliding_mass = r.length * r.linear_density + end_mass(r.start) + end_mass(r.end);
+        let share = sliding_mass / resting as f64 * 0.25;
+        for k in 1..n {
+            let i = first + k;
+            let nrm = ch.rest_normal[i];
+            if nrm == DVec2::ZERO || model.particle_inv_mass[i] == 0.0 {
+                continue;
+            }
+            let c = &scratch.particle_contacts[ch.rest_contact[i]];
+            let b = c.body;
+            let bm = &model.bodies[b];
+            // The chain's pull on the particle, N, and its part into the body.
+            let pull = (ch.dir[s0 + k] * ch.lambda[s0 + k]
+                - ch.dir[s0 + k - 1] * ch.lambda[s0 + k - 1])
+                * -inv_h;
+            let load = (-pull.dot(nrm)).max(0.0);
+            let t = perp(nrm);
+            let off = DVec2::from_angle(state.body_angle[b]).rotate(c.local);
+            let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
+            // The share of mass this particle stops, against the body's if it moves.
+            let m = if bm.is_fixed() {
+                share
+            } else {
+                1.0 / (1.0 / share + bm.inv_mass)
+            };
+            let bound = r.body_friction * load;
+            let f = (state.particle_friction[i].dot(t) - vt * m * inv_h).clamp(-bound, bound);
+            state.particle_friction[i] = t * f;
+        }
     }
 }

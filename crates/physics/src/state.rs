@@ -41,6 +41,9 @@ pub struct State {
     pub particle_position: Vec<DVec2>,
     /// Rope particle velocities, m/s.
     pub particle_velocity: Vec<DVec2>,
+    /// Static-or-kinetic friction force each rope particle resting on a body carries from
+    /// it, N, world frame (the solver's memory of the friction it needs; zero off a body).
+    pub particle_friction: Vec<DVec2>,
 
     /// Puller positions, m.
     pub puller_position: Vec<DVec2>,
@@ -75,6 +78,7 @@ impl State {
             .chain(&self.body_velocity)
             .chain(&self.particle_position)
             .chain(&self.particle_velocity)
+            .chain(&self.particle_friction)
             .chain(&self.puller_position)
             .chain(&self.puller_velocity)
             .chain(&self.rope_start_force)

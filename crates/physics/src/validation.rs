@@ -24,8 +24,8 @@
 //! # Known gaps
 //!
 //! Rows that fail today, with their measured values, are the engine's open problems, not
-//! tolerances to widen: the capstan law at μ = 0.3 (the rope slips early) and the elastic
-//! strain T/EA (a residual stretch rides on it). See the ignored tests in `tests/laws.rs`.
+//! tolerances to widen: the elastic strain T/EA (the steady stretch is 5× the elastic one,
+//! 1/DRIFT_RATE; see `rope`). See the ignored tests in `tests/laws.rs`.
 
 use crate::{
     scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, World,
@@ -339,7 +339,12 @@ fn capstan_onset(mu: f64, phi: f64) -> Result<(f64, f64), String> {
     let rate = 0.004;
     let mut f_low = f_high;
     let n = w.model().ropes[0].segments;
-    // The last three steps' (T_low, T_high): the onset is the step before the rope moved.
+    // Onset of slip: the high end has slid `SLID` along its pull since the lowering began
+    // (gross slip: the rope's elastic give over this range is under 0.5 mm). A speed
+    // threshold (1 mm/s) was crossed by tension noise of ±0.1 N on the 1 kg rig before any
+    // slip. The measurement is the (T_low, T_high) of two steps before.
+    const SLID: f64 = 0.005;
+    let start = w.state().puller_position[high];
     let mut recent = [(f64::NAN, f64::NAN); 3];
     for k in 0..6000 {
         f_low *= 1.0 - rate;
@@ -348,8 +353,8 @@ fn capstan_onset(mu: f64, phi: f64) -> Result<(f64, f64), String> {
         let t = w.segment_tension(0);
         recent.rotate_left(1);
         recent[2] = (t[0], t[n - 1]);
-        let v = w.state().puller_velocity[high].dot(tangent);
-        if v > 1e-3 {
+        let slid = (w.state().puller_position[high] - start).dot(tangent);
+        if slid > SLID {
             // Two steps back (or the first step, if the rope slipped at once).
             return Ok(if k >= 2 { recent[0] } else { recent[2 - k] });
         }
@@ -370,7 +375,7 @@ pub fn capstan(mu: f64, phi_deg: f64) -> LawRow {
             t_high / t_low,
             format!(
                 "drum R = 0.25 m, 50 N high side, low side lowered 0.4 %/step; at onset \
-                 T_high = {t_high:.3} N, T_low = {t_low:.3} N"
+                 (the high end slid 5 mm) T_high = {t_high:.3} N, T_low = {t_low:.3} N"
             ),
         )
     });

@@ -8,12 +8,6 @@ use crate::model::{BodyDrive, BodyModel, Drive, Model, RopeEnd};
 use crate::state::State;
 use crate::{contact, floor, rope, DVec2};
 
-/// Whether the chain's velocity solve holds particles resting on bodies at their normal
-/// position (and takes their normal load from it). Off: in the capstan scene it made the
-/// solve noisy (particle speeds ~3 m/s in a static wrap) where the plain position-level
-/// contact projection converges; kept, switched off, for the next round of work.
-const REST_LOCKS: bool = false;
-
 /// A planar world: model, state and solver scratch. Built by [`crate::WorldBuilder`].
 #[derive(Debug, Clone)]
 pub struct World {
@@ -270,14 +264,7 @@ impl World {
         for _ in 0..self.model.params.substeps {
             self.integrate_velocities(h);
             self.scratch.particle_contacts.clear();
-            if REST_LOCKS {
-                contact::solve_particle_contacts(
-                    &self.model,
-                    &mut self.state,
-                    &mut self.scratch,
-                    true,
-                );
-            }
+            contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch, true);
             rope::solve_chain_velocities(&self.model, &mut self.state, &mut self.scratch, h);
             self.predict_positions(h);
             rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch);
@@ -294,6 +281,7 @@ impl World {
             // another and sliding on the floor needs both to stop (one pass each left a box
             // pressed on a wall creeping along it at 4.5 mm/s).
             contact::solve_contact_friction(&self.model, &mut self.state, &mut self.scratch, h);
+            rope::update_rope_friction(&self.model, &mut self.state, &self.scratch, h);
             floor::solve_floor_friction(&self.model, &mut self.state, &mut self.scratch, h);
             contact::solve_body_friction(
                 &self.model,

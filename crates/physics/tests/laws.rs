@@ -96,17 +96,10 @@ fn b_capstan_law_mu_0_1() {
     check_capstan(0.1);
 }
 
-/// (b) The capstan law at μ = 0.3. NOT YET REPRODUCED: the rope slips early. Measured
-/// ratios at the onset of slip: 1.253 vs 1.602 (90°, −22 %), 1.294 vs 2.566 (180°, −50 %),
-/// 1.887 vs 6.586 (360°, −71 %). A first guess (the friction bound misses the chain's inward
-/// pull) was measured wrong: per particle the bound already matches μ·T·Δφ. What the logs
-/// show instead: the rope starts slack, so friction freezes a tension dip into the wrap while
-/// settling (38.5 N mid-wrap vs 49.8 N at the ends), and the chain solve treats wrapped
-/// particles as free, so the low half of the wrap drops together and slip starts when T_low
-/// reaches the dip (≈ 36 N). Holding stuck particles inside the chain solve (tried, reverted)
-/// gave 1.25 / 1.03 / 1.62 and cost 20 % of the real-time factor.
+/// (b) The capstan law at μ = 0.3. Measured: −0.2 % (90°), −1.0 % (180°), −2.4 % (360°).
+/// (Before the resting particles carried their friction force into the chain solve:
+/// −22 %, −50 %, −71 %; see `physics::rope::update_rope_friction`.)
 #[test]
-#[ignore = "capstan at μ = 0.3 off by −22 % to −71 %: see the comment"]
 fn b_capstan_law_mu_0_3() {
     check_capstan(0.3);
 }
@@ -206,7 +199,11 @@ fn validation_rows_are_consistent() {
     }
 }
 
-/// The three-box scene does what it should: the pullers drag the bound group in +y.
+/// The three-box scene does what it should: the pullers drag the bound group in +y. The rope
+/// turns 90° round each of the outer boxes' four corners on its way, so the bottom strand
+/// that pushes the middle box pulls with 40 N / e^(0.3·π) ≈ 15.6 N at most, under the
+/// 24.5 N that box needs to slide (μs·m·g): the outer boxes move, the middle one barely
+/// (measured after 10 s: 0.20, 0.04, 0.19 m).
 #[test]
 fn pullers_drag_the_bound_group() {
     let mut w = scenes::three_boxes_loop(110, 0.2, 40.0);
@@ -221,14 +218,15 @@ fn pullers_drag_the_bound_group() {
         100.0 * (w.rope_length(0) / w.model().ropes[0].length - 1.0),
         w.dropped_contacts()
     );
-    assert!(ys.iter().all(|&y| y > 0.05), "the group did not move");
+    assert!(ys[0] > 0.1 && ys[2] > 0.1, "the outer boxes did not move");
+    assert!(ys.iter().sum::<f64>() / 3.0 > 0.1, "the group did not move");
 }
 
 /// The rope bound around the three boxes stays under 1 % stretch. NOT YET REPRODUCED:
-/// measured 1.71 % after 10 s at ≈ 53 N peak tension (110 segments, 0.2 m/s, 40 N pullers),
+/// measured 1.56 % after 10 s at ≈ 46 N peak tension (110 segments, 0.2 m/s, 40 N pullers),
 /// for the reason given at `c_rope_strain_is_elastic` (residual stretch with contacts).
 #[test]
-#[ignore = "loop-scene strain 1.71 % > 1 %: see the comment"]
+#[ignore = "loop-scene strain 1.56 % > 1 %: see the comment"]
 fn bound_rope_stretches_under_one_percent() {
     let mut w = scenes::three_boxes_loop(110, 0.2, 40.0);
     w.step_n(600).unwrap();
