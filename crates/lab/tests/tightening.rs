@@ -1,18 +1,16 @@
 //! The tightening check of the physics issue: a lasso around three boxes, pulled from both
 //! ends, from 10 random starts, against `analysis::settle` from the same starts.
 
-/// NOT YET REPRODUCED. The issue asks for the simulated end state to agree with the
-/// potential's descent (same touching pairs, perimeters within 2 %) in at least 8 of 10
-/// starts. Measured on 2026-12-13 (seed 1): 0 of 10. The potential's descent always ends
-/// with all three boxes touching (perimeters 3.35-3.59 m); the simulated runs end with the
-/// pullers stalled at their 40 N limit, the boxes still, and the loop's far side slack,
-/// held by friction at the boxes' corners: touching pairs are fewer (none in 3 starts), and
-/// the perimeter falls by at most 0.3 m, or even rises (3.87 -> 3.92 m) when the taut strands
-/// turn the boxes. Friction that the potential does not model is the paper's own explanation
-/// for such runs, but with the capstan law not yet reproduced at μ = 0.3 (see
-/// `cordon validate`) the engine's rope-corner friction is not yet trustworthy enough to
-/// call this the paper's effect. `cargo test --release -p lab --test tightening -- --ignored
-/// --nocapture` prints each trial.
+/// NOT REPRODUCED, for the paper's reason. The issue asks for the simulated end state to
+/// agree with the potential's descent (same touching pairs, perimeters within 2 %) in at
+/// least 8 of 10 starts. Measured on 2026-12-13 (seed 1), with the capstan law reproduced
+/// (`cordon validate`): 0 of 10. The descent always ends with all three boxes touching
+/// (3.35-3.59 m). The simulated loops end with the pullers stalled at their 40 N limit and
+/// the loop's far side held by friction at the boxes' corners (10 N against 40 N from the
+/// built-in start): 3 of 10 end with all three touching, perimeters 0.3-2.8 % from the
+/// descent's; 7 with one or two pairs touching; in 2 the group ends below the descent's
+/// minimum (3.47 vs 3.55 m, 3.45 vs 3.57 m). `cargo test --release -p lab --test tightening
+/// -- --ignored --nocapture` prints each trial.
 #[test]
 #[ignore]
 fn lasso_ends_where_the_potential_settles() {
