@@ -66,10 +66,13 @@ pub struct RatchetParams {
     pub first_travel_max_m: f64,
     /// Safety limit on the duration of one phase, s.
     pub phase_timeout_s: f64,
-    /// The passive robot tugs again when it has not been towed (moved more than the tug
-    /// threshold) this long after its tug, s: a tug lost in the rope (slack taken up, the
+    /// The passive robot tugs again when it has not been towed (moved more than
+    /// `towed_min_m`) this long after its tug, s: a tug lost in the rope (slack taken up, the
     /// rope slipping round the group) is retried rather than waited out.
     pub tug_retry_s: f64,
+    /// Travel that counts as being towed for the tug retry, m (a tow at 0.1 m/s covers it in
+    /// half a second; the rope's recoil after a tug moves the robot 1-3 cm).
+    pub towed_min_m: f64,
 }
 
 impl Default for RatchetParams {
@@ -96,6 +99,7 @@ impl Default for RatchetParams {
             first_travel_max_m: 1.5,
             phase_timeout_s: 40.0,
             tug_retry_s: 5.0,
+            towed_min_m: 0.05,
         }
     }
 }
@@ -350,7 +354,7 @@ impl Controller for RatchetPassive {
             }
             PassiveState::Towed => {
                 let towed = obs.odometry.distance(&self.mark);
-                if towed <= p.tug_threshold_m && elapsed > p.tug_retry_s {
+                if towed <= p.towed_min_m && elapsed > p.tug_retry_s {
                     ev.emit("not towed: tug again");
                     transition(&mut self.state, PassiveState::Tug, &mut self.since, t, ev);
                     return Command::drive(-p.tug_speed_mps, p.tug_power);
