@@ -276,7 +276,12 @@ fn sim_reports_and_refuses_bad_input() {
     let replay: serde_json::Value = serde_json::from_str(data).unwrap();
     assert_eq!(replay["frames"].as_array().unwrap().len(), 31);
     refused(
-        &["sim", "tightening", "--html", dir.join("run.htm").to_str().unwrap()],
+        &[
+            "sim",
+            "tightening",
+            "--html",
+            dir.join("run.htm").to_str().unwrap(),
+        ],
         "--html",
     );
     for f in [
