@@ -182,12 +182,13 @@ fn a_controller_sees_only_its_observations() {
 }
 
 /// With a frictionless rope the paper expects no advance (the rope slides round the group).
-/// Measured today (issue 4 report): at μ = 0 the world blows up 8 s into the first tow at 32
-/// substeps (a box at 64 m/s, t = 18.9 s); at 64 substeps the first tow still moved the group
-/// +0.48 m and turned it −188° — the rope drags the boxes by their corners even without
-/// friction — before a rope node exploded at t = 113.7 s.
+/// Not so here. Measured with the physics at f9e3a9e (the capstan law reproduced, two-point
+/// box contacts): at μ = 0 the first iteration advanced the group +0.189 m (−0.338 m sideways,
+/// −27°), more than at μ = 0.3 (+0.143 m): the loop, pulled tight round three boxes, drags
+/// them by their corners without any friction. Before f9e3a9e the world blew up at μ = 0
+/// (a box at 64 m/s 8 s into the first tow). Ignored: the paper's claim is not reproduced.
 #[test]
-#[ignore = "the world blows up at μ = 0 (physics, crates/physics contact); see the doc comment"]
+#[ignore = "not reproduced: at μ = 0 the loop drags the group by its corners (+0.189 m); see the doc comment"]
 fn without_rope_friction_ratcheting_no_longer_advances() {
     let scene = PreboundScene {
         rope_friction: 0.0,
