@@ -1,11 +1,14 @@
-//! cordon laboratory: figures.
+//! cordon laboratory: scenarios, runs, figures and replays.
 //!
-//! [`figures`] writes publication-quality plots (heat maps of potential slices, line plots,
-//! scenes of box arrangements) as SVG or PNG, with an embedded font so PNG text renders on a
-//! machine without any system font.
+//! [`scenario`] reads and validates scenario files; [`sim`] runs one; [`tightening`] is the
+//! lasso-against-settle experiment; [`figures`] writes publication-quality plots (heat maps
+//! of potential slices, line plots, scenes of box arrangements) as SVG or PNG, with an
+//! embedded font so PNG text renders on a machine without any system font; [`replay`] writes
+//! self-contained HTML replays.
 
 #![warn(missing_docs)]
 
+mod atomic;
 pub mod figures;
 pub mod replay;
 pub mod scenario;

@@ -5,10 +5,7 @@
 //! files, so an editor checks them); they are compiled in with `include_str!`.
 
 use super::{Replay, ReplayError};
-use std::fs;
-use std::io::Write;
-use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
+use std::path::Path;
 
 const TEMPLATE: &str = include_str!("viewer.html");
 const CSS: &str = include_str!("viewer.css");
@@ -84,38 +81,12 @@ fn escape_html(s: &str) -> String {
     out
 }
 
-/// Writes `bytes` to a temporary file next to `path`, then renames it over `path`; on error
-/// the temporary file is removed and `path` is untouched.
+/// [`crate::atomic::write_atomic`], with this module's error.
 fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), ReplayError> {
-    static COUNTER: AtomicU64 = AtomicU64::new(0);
-    let dir = match path.parent() {
-        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
-        _ => PathBuf::from("."),
-    };
-    let name = path
-        .file_name()
-        .map(|n| n.to_string_lossy().into_owned())
-        .unwrap_or_else(|| "replay.html".to_owned());
-    let tmp = dir.join(format!(
-        ".{name}.{}.{}.tmp",
-        std::process::id(),
-        COUNTER.fetch_add(1, Ordering::Relaxed)
-    ));
-    let io = |path: &Path| {
-        let path = path.to_path_buf();
-        move |source| ReplayError::Io { path, source }
-    };
-    let result = (|| {
-        let mut f = fs::File::create(&tmp).map_err(io(&tmp))?;
-        f.write_all(bytes).map_err(io(&tmp))?;
-        f.sync_all().map_err(io(&tmp))?;
-        drop(f);
-        fs::rename(&tmp, path).map_err(io(path))
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result
+    crate::atomic::write_atomic(path, bytes).map_err(|e| ReplayError::Io {
+        path: e.path,
+        source: e.source,
+    })
 }
 
 #[cfg(test)]
