@@ -171,25 +171,17 @@ const UNDER_DEPTH: f64 = 0.02;
 /// A particle closer than this fraction of the rope radius to a body rests on it.
 const REST_MARGIN: f64 = 0.25;
 
-/// Rope particle–body contacts (the particle is a disk of the rope's radius).
-///
-/// With `rest = true` (before the chain's velocity solve) it marks every particle touching
-/// or within `REST_MARGIN`·radius of a body as resting on it, moving nothing. With
-/// `rest = false` (after the positions are predicted) it projects particles out of the
-/// bodies they overlap.
-pub(crate) fn solve_particle_contacts(
-    model: &Model,
-    state: &mut State,
-    scratch: &mut Scratch,
-    rest: bool,
-) {
+/// Rope particle–body contacts (the particle is a disk of the rope's radius), after the
+/// positions are predicted: projects particles out of the bodies they overlap, and marks
+/// every particle touching or within `REST_MARGIN`·radius of a body as resting on it (for
+/// this substep's friction update and the next substep's chain solve; one query serves
+/// both, where a separate pass before the chain solve cost a fifth of the step).
+pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch: &mut Scratch) {
     for (ri, r) in model.ropes.iter().enumerate() {
-        if rest {
-            for i in r.first..r.first + r.nodes() {
-                scratch.chain.rest_normal[i] = DVec2::ZERO;
-            }
+        for i in r.first..r.first + r.nodes() {
+            scratch.chain.rest_normal[i] = DVec2::ZERO;
         }
-        let margin = if rest { REST_MARGIN * r.radius } else { 0.0 };
+        let margin = REST_MARGIN * r.radius;
         let n = r.segments;
         // Particles next to a node tied to a body do not collide with that body.
         let tied_start = match r.start {
@@ -249,24 +241,22 @@ pub(crate) fn solve_particle_contacts(
                 }
                 let nrm = rot.rotate(c.normal1);
                 let off = rot.rotate(c.point1);
-                let mut lambda = 0.0;
-                if !rest {
-                    if dist >= 0.0 {
-                        continue;
-                    }
-                    let w = wp + body_mobility(bm, off, nrm);
-                    lambda = -dist / w;
-                    state.particle_position[i] += nrm * (lambda * wp);
-                    if !bm.is_fixed() {
-                        body_shift(model, state, b, -nrm * lambda, off);
-                    }
+                let ch = &mut scratch.chain;
+                if ch.rest_normal[i] == DVec2::ZERO {
+                    ch.rest_normal[i] = nrm;
+                    ch.rest_body[i] = b;
+                    ch.rest_local[i] = c.point1;
+                }
+                if dist >= 0.0 {
+                    continue;
+                }
+                let w = wp + body_mobility(bm, off, nrm);
+                let lambda = -dist / w;
+                state.particle_position[i] += nrm * (lambda * wp);
+                if !bm.is_fixed() {
+                    body_shift(model, state, b, -nrm * lambda, off);
                 }
                 if scratch.particle_contacts.len() < scratch.particle_contacts.capacity() {
-                    let ch = &mut scratch.chain;
-                    if rest && ch.rest_normal[i] == DVec2::ZERO {
-                        ch.rest_normal[i] = nrm;
-                        ch.rest_contact[i] = scratch.particle_contacts.len();
-                    }
                     scratch.particle_contacts.push(ParticleContact {
                         particle: i,
                         body: b,

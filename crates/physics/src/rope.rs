@@ -52,11 +52,13 @@ pub(crate) struct ChainScratch {
     node_w: Vec<f64>,
     /// Per particle: the chain's positional impulse on it in this pass, kg·m.
     impulse: Vec<DVec2>,
-    /// Per particle: the outward normal of the body it rests on at the start of the substep
-    /// (within a quarter of the rope's radius of it), zero if none; see [`update_rope_friction`].
+    /// Per particle: the outward normal of the body it rested on (within a quarter of the
+    /// rope's radius of it) after the last contact projection, zero if none; see
+    /// [`update_rope_friction`].
     pub rest_normal: Vec<DVec2>,
-    /// Per particle: index of that rest in the substep's contact list.
-    pub rest_contact: Vec<usize>,
+    /// Per particle: the body it rests on, and the contact point in the body's frame, m.
+    pub rest_body: Vec<usize>,
+    pub rest_local: Vec<DVec2>,
 }
 
 impl ChainScratch {
@@ -67,7 +69,8 @@ impl ChainScratch {
             node_w: vec![0.0; particles],
             impulse: vec![DVec2::ZERO; particles],
             rest_normal: vec![DVec2::ZERO; particles],
-            rest_contact: vec![0; particles],
+            rest_body: vec![0; particles],
+            rest_local: vec![DVec2::ZERO; particles],
             dir: vec![DVec2::ZERO; segments],
             diag: vec![0.0; segments],
             cp: vec![0.0; segments],
@@ -207,13 +210,13 @@ pub(crate) fn solve_chain_velocities(
                 continue;
             }
             state.particle_velocity[i] += f * (h * ch.node_w[i]);
-            let c = &scratch.particle_contacts[ch.rest_contact[i]];
-            let bm = &model.bodies[c.body];
+            let body = ch.rest_body[i];
+            let bm = &model.bodies[body];
             if !bm.is_fixed() {
-                let off = DVec2::from_angle(state.body_angle[c.body]).rotate(c.local);
+                let off = DVec2::from_angle(state.body_angle[body]).rotate(ch.rest_local[i]);
                 let p = -f * h;
-                state.body_velocity[c.body] += p * bm.inv_mass;
-                state.body_angular_velocity[c.body] += bm.inv_inertia * geom::cross(off, p);
+                state.body_velocity[body] += p * bm.inv_mass;
+                state.body_angular_velocity[body] += bm.inv_inertia * geom::cross(off, p);
             }
         }
         for k in 0..=n {
@@ -411,8 +414,7 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
             if nrm == DVec2::ZERO || model.particle_inv_mass[i] == 0.0 {
                 continue;
             }
-            let c = &scratch.particle_contacts[ch.rest_contact[i]];
-            let b = c.body;
+            let b = ch.rest_body[i];
             let bm = &model.bodies[b];
             // The chain's pull on the particle, N, and its part into the body.
             let pull = (ch.dir[s0 + k] * ch.lambda[s0 + k]
@@ -420,7 +422,7 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
                 * -inv_h;
             let load = (-pull.dot(nrm)).max(0.0);
             let t = perp(nrm);
-            let off = DVec2::from_angle(state.body_angle[b]).rotate(c.local);
+            let off = DVec2::from_angle(state.body_angle[b]).rotate(ch.rest_local[i]);
             let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
             // The share of mass this particle stops, against the body's if it moves.
             let m = if bm.is_fixed() {

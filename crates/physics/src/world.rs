@@ -120,9 +120,8 @@ impl World {
             drive_force_sum: vec![DVec2::ZERO; model.pullers.len()],
             body_drive_force_sum: vec![DVec2::ZERO; nb],
             body_drive_torque_sum: vec![0.0; nb],
-            // A particle touches at most a couple of bodies at once; room for four each,
-            // twice (rest marking and projection).
-            particle_contacts: Vec::with_capacity(2 * np * rope_bodies.min(4) + 1),
+            // A particle touches at most a couple of bodies at once; room for four each.
+            particle_contacts: Vec::with_capacity(np * rope_bodies.min(4) + 1),
             body_contacts: Vec::with_capacity(nb * nb.saturating_sub(1) / 2 + 1),
             dropped_contacts: 0,
         };
@@ -241,21 +240,22 @@ impl World {
     ///
     /// Each of the `substeps` substeps of length h runs, in order:
     /// 1. **integrate**: external forces into velocities;
-    /// 2. **rope rest**: rope particles resting on bodies are found;
-    /// 3. **rope velocities**: the direct (tridiagonal) velocity solve of every rope, in
-    ///    which resting particles cannot move into their bodies and press on them instead;
-    /// 4. **predict** positions from velocities;
-    /// 5. **rope drift**: one nonlinear projection sweep removes the chain's second-order
+    /// 2. **rope velocities**: the direct (tridiagonal) velocity solve of every rope, with
+    ///    the friction force each particle resting on a body carries;
+    /// 3. **predict** positions from velocities;
+    /// 4. **rope drift**: one nonlinear projection sweep removes the chain's second-order
     ///    stretch;
-    /// 6. **body contacts**: body–body penetration projected out (parry narrow phase);
-    /// 7. **rope contacts**: particles projected out of bodies;
-    /// 8. **velocities** from the positions' change over the substep;
-    /// 9. **drives**: velocity pullers' force-limited motors;
-    /// 10. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h;
-    /// 11. **floor friction**: every body's support points and every rope particle, then
+    /// 5. **body contacts**: body–body penetration projected out, two points per face;
+    /// 6. **rope contacts**: particles projected out of bodies, and those resting on one
+    ///    found;
+    /// 7. **velocities** from the positions' change over the substep;
+    /// 8. **drives**: velocity pullers' force-limited motors;
+    /// 9. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h; resting
+    ///    rope particles update the friction force they carry (bounded by μ·N);
+    /// 10. **floor friction**: every body's support points and every rope particle, then
     ///     a second pass of the body pairs' friction (their total still within μ·λₙ/h);
-    /// 12. **body drives**: robot wheels, force-limited, after the floor;
-    /// 13. **tied nodes** follow their anchors.
+    /// 11. **body drives**: robot wheels, force-limited, after the floor;
+    /// 12. **tied nodes** follow their anchors.
     ///
     /// Then the step's forces are averaged and the state is checked for numerical trouble.
     pub fn step(&mut self) -> Result<(), StepError> {
@@ -264,17 +264,11 @@ impl World {
         for _ in 0..self.model.params.substeps {
             self.integrate_velocities(h);
             self.scratch.particle_contacts.clear();
-            contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch, true);
             rope::solve_chain_velocities(&self.model, &mut self.state, &mut self.scratch, h);
             self.predict_positions(h);
             rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch);
             contact::solve_body_contacts(&self.model, &mut self.state, &mut self.scratch);
-            contact::solve_particle_contacts(
-                &self.model,
-                &mut self.state,
-                &mut self.scratch,
-                false,
-            );
+            contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch);
             self.update_velocities(h);
             self.solve_drives(h);
             // Body-pair friction before and after the floor's: a box pressed against
