@@ -6,10 +6,9 @@
 /// least 8 of 10 starts. Measured on 2026-12-13 (seed 1), with the capstan law reproduced
 /// (`cordon validate`): 0 of 10. The descent always ends with all three boxes touching
 /// (3.35-3.59 m). The simulated loops end with the pullers stalled at their 40 N limit and
-/// the loop's far side held by friction at the boxes' corners (10 N against 40 N from the
-/// built-in start): 3 of 10 end with all three touching, perimeters 0.3-2.8 % from the
-/// descent's; 7 with one or two pairs touching; in 2 the group ends below the descent's
-/// minimum (3.47 vs 3.55 m, 3.45 vs 3.57 m). `cargo test --release -p lab --test tightening
+/// the loop's far side held by friction at the boxes' corners (12 N against 40 N from the
+/// built-in start): 2 of 10 end with all three touching, both below the descent's minimum
+/// (3.47 vs 3.55 m, 3.46 vs 3.57 m); 7 with one or two pairs touching; 1 with none. `cargo test --release -p lab --test tightening
 /// -- --ignored --nocapture` prints each trial.
 #[test]
 #[ignore]
