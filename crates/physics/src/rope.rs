@@ -19,7 +19,7 @@
 //! The one coupling left out: when both ends are tied to the *same* body the system is
 //! cyclic (corner entries through that body); the solver drops those two entries.
 
-use crate::model::{Model, RopeEnd};
+use crate::model::{Model, RopeEnd, RopeModel};
 use crate::state::State;
 use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Scratch};
 use crate::DVec2;
@@ -80,15 +80,21 @@ impl ChainScratch {
     }
 }
 
-/// Node `k` (0..=segments) of one rope: its ends as tied, the interior as particles.
+/// Node `k` (0..=segments) of rope `r`: its ends as tied (at their anchors' current poses),
+/// the interior as particles.
 #[inline(always)]
-fn rope_node(k: usize, n: usize, first: usize, start: Node, end: Node) -> Node {
-    if k == 0 {
-        start
-    } else if k == n {
-        end
-    } else {
-        Node::Particle(first + k)
+fn rope_nodes(state: &State, r: &RopeModel) -> impl Fn(usize) -> Node + Copy {
+    let (n, first) = (r.segments, r.first);
+    let start = end_node(state, r.start, first);
+    let end = end_node(state, r.end, first + n);
+    move |k| {
+        if k == 0 {
+            start
+        } else if k == n {
+            end
+        } else {
+            Node::Particle(first + k)
+        }
     }
 }
 
@@ -178,9 +184,7 @@ pub(crate) fn solve_chain_velocities(
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
         let first = r.first;
-        let start = end_node(state, r.start, first);
-        let end = end_node(state, r.end, first + n);
-        let node = |k: usize| rope_node(k, n, first, start, end);
+        let node = rope_nodes(state, r);
         let alpha = r.segment_compliance * inv_h * inv_h;
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
@@ -223,8 +227,8 @@ pub(crate) fn solve_chain_velocities(
             ch.impulse[first + k] = DVec2::ZERO;
         }
         // Directions, diagonal and right-hand side.
-        let mut pa = node_position(state, start);
-        let mut va = node_velocity(state, start);
+        let mut pa = node_position(state, node(0));
+        let mut va = node_velocity(state, node(0));
         for k in 0..n {
             let pb = node_position(state, node(k + 1));
             let vb = node_velocity(state, node(k + 1));
@@ -321,10 +325,7 @@ pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mu
     for (ri, r) in model.ropes.iter().enumerate() {
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
-        let first = r.first;
-        let start = end_node(state, r.start, first);
-        let end = end_node(state, r.end, first + n);
-        let node = |k: usize| rope_node(k, n, first, start, end);
+        let node = rope_nodes(state, r);
         let ch = &scratch.chain;
         for k in 0..n {
             let (a, b) = (node(k), node(k + 1));
