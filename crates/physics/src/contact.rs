@@ -207,7 +207,8 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
                 let touches = match bm.rope_contact {
                     RopeContact::Never => false,
                     RopeContact::Always => true,
-                    RopeContact::WhenTaut => taut,
+                    // A slack particle is still tested, to know whether it lies under.
+                    RopeContact::WhenTaut => true,
                 };
                 if !touches
                     || (k <= 1 && tied_start == Some(b))
@@ -232,12 +233,24 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
                 };
                 let dist = c.dist + margin;
                 if dist >= margin {
+                    if scratch.chain.under_body[i] == b && dist > 0.0 {
+                        scratch.chain.under_body[i] = usize::MAX;
+                    }
                     continue;
                 }
-                // A rope that was already under a robot when it went taut stays under it
-                // (projecting it out across the body would fling it).
-                if bm.rope_contact == RopeContact::WhenTaut && dist < -UNDER_DEPTH {
-                    continue;
+                if bm.rope_contact == RopeContact::WhenTaut {
+                    // A rope that was under a robot when it went taut stays under it until it
+                    // is clear of the outline (projecting it out across the body would fling
+                    // it).
+                    if !taut && dist < 0.0 {
+                        scratch.chain.under_body[i] = b;
+                    }
+                    if !taut || scratch.chain.under_body[i] == b || dist < -UNDER_DEPTH {
+                        if dist > 0.0 && scratch.chain.under_body[i] == b {
+                            scratch.chain.under_body[i] = usize::MAX;
+                        }
+                        continue;
+                    }
                 }
                 let nrm = rot.rotate(c.normal1);
                 let off = rot.rotate(c.point1);

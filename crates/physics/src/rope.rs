@@ -59,6 +59,11 @@ pub(crate) struct ChainScratch {
     /// Per particle: the body it rests on, and the contact point in the body's frame, m.
     pub rest_body: Vec<usize>,
     pub rest_local: Vec<DVec2>,
+    /// Per particle: the [`crate::RopeContact::WhenTaut`] body it lies under (it was
+    /// inside that body's outline while slack), `usize::MAX` if none. It stays under until
+    /// it is clear of the outline, so a strand that tautens under a robot is not snapped
+    /// out across the body.
+    pub under_body: Vec<usize>,
 }
 
 impl ChainScratch {
@@ -70,6 +75,7 @@ impl ChainScratch {
             impulse: vec![DVec2::ZERO; particles],
             rest_normal: vec![DVec2::ZERO; particles],
             rest_body: vec![0; particles],
+            under_body: vec![usize::MAX; particles],
             rest_local: vec![DVec2::ZERO; particles],
             dir: vec![DVec2::ZERO; segments],
             diag: vec![0.0; segments],

@@ -163,3 +163,176 @@ impl PreboundScene {
         ))
     }
 }
+
+/// A robot of the paper scene: where it starts and where the rope is tied to it.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Placement {
+    /// [x m, y m, heading deg].
+    pub pose: [f64; 3],
+    /// Battery, 0–1.
+    pub battery: f64,
+    /// Where the rope's end is tied on its waist rim, degrees from straight ahead
+    /// (counter-clockwise); `None`: not tied.
+    pub tie_deg: Option<f64>,
+}
+
+/// The paper's experiment (section 2, Figure 1): three boxes, Bonnie and Clyde at the ends
+/// of a 5.5 m rope that runs straight past the group's south side, Ben (the Pioneer helper)
+/// waiting south-west of the group.
+///
+/// The paper gives no box sizes. cordon uses the pre-bound scene's group (0.45 × 0.3,
+/// 0.35 × 0.3 and 0.4 × 0.3 m, flush in a 0.8 × 0.6 m block, hull perimeter 2.8 m): a
+/// 5.5 m rope wrapped three sides round it (2.2 m) leaves 3.3 m for the two strands, so
+/// Clyde's arc stays within about 1.5 m of the group and the crossing within reach.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PaperScene {
+    /// The boxes.
+    pub boxes: Vec<BoxSpec>,
+    /// Floor friction of the boxes (μs, μk).
+    pub box_floor_friction: (f64, f64),
+    /// Rope length, m.
+    pub rope_length_m: f64,
+    /// Rope segments.
+    pub segments: usize,
+    /// Points the rope's initial path runs through between Bonnie and Clyde, [x, y] m.
+    pub rope_via: Vec<[f64; 2]>,
+    /// Rope–box friction μ.
+    pub rope_friction: f64,
+    /// Bonnie (holds the rope's start), Clyde (its end), Ben (the helper, not tied).
+    pub robots: [Placement; 3],
+    /// Seed of the sensor noise.
+    pub seed: u64,
+    /// Control rate, Hz.
+    pub control_rate_hz: f64,
+    /// Physics substeps per 1/60 s step.
+    pub substeps: usize,
+}
+
+/// Names of the paper scene's robots, in order.
+pub const PAPER_ROBOTS: [&str; 3] = ["Bonnie", "Clyde", "Ben"];
+
+impl Default for PaperScene {
+    /// The pre-bound scene's boxes; Bonnie at (−2.4, −0.45) facing east, the rope tied at
+    /// her front rim; Clyde facing north at the rope's other end, tied at his left rim, with
+    /// 0.3 m of slack (his calibration's quarter turn swings the tie point round his back,
+    /// which a taut rope would not allow); Ben at (−1.0, −1.5) facing north.
+    fn default() -> Self {
+        let pre = PreboundScene::default();
+        let (slack, length) = (0.3, 5.5);
+        let r = RobotSpec::b14().radius_m;
+        let bonnie = [-2.8, -0.15];
+        let via = vec![[-0.3, -0.42], [0.3, -0.42]];
+        // Clyde where the rope, run Bonnie → via → Clyde's left rim, is `slack` short of
+        // its length.
+        let first = (bonnie[0] + r - via[0][0]).hypot(bonnie[1] - via[0][1]);
+        let clyde_x = via[1][0] + (length - slack - first - (via[1][0] - via[0][0])) + r;
+        Self {
+            boxes: pre.boxes,
+            box_floor_friction: pre.box_floor_friction,
+            rope_length_m: length,
+            segments: 140,
+            rope_via: via.clone(),
+            rope_friction: pre.rope_friction,
+            robots: [
+                Placement {
+                    pose: [bonnie[0], bonnie[1], 0.0],
+                    battery: 1.0,
+                    tie_deg: Some(0.0),
+                },
+                Placement {
+                    pose: [clyde_x, via[1][1], 90.0],
+                    battery: 1.0,
+                    tie_deg: Some(90.0),
+                },
+                Placement {
+                    pose: [-1.0, -1.5, 90.0],
+                    battery: 1.0,
+                    tie_deg: None,
+                },
+            ],
+            seed: 1,
+            control_rate_hz: 20.0,
+            substeps: 32,
+        }
+    }
+}
+
+impl PaperScene {
+    /// Builds the rig: boxes are bodies 0..n, then Bonnie, Clyde, Ben (robots 0, 1, 2). The
+    /// rope runs straight from Bonnie's tie point to Clyde's, its length `rope_length_m`.
+    pub fn build(&self) -> Result<Rig, physics::BuildError> {
+        let mut b = WorldBuilder::new().params(SolverParams {
+            substeps: self.substeps,
+            ..SolverParams::default()
+        });
+        let mut boxes = Vec::new();
+        for bx in &self.boxes {
+            boxes.push(
+                b.add_body(
+                    BodyDef::rectangle(
+                        bx.size[0],
+                        bx.size[1],
+                        bx.mass,
+                        DVec2::new(bx.pose[0], bx.pose[1]),
+                        bx.pose[2].to_radians(),
+                    )
+                    .with_floor_friction(self.box_floor_friction.0, self.box_floor_friction.1),
+                ),
+            );
+        }
+        let specs = [RobotSpec::b14(), RobotSpec::b14(), RobotSpec::pioneer()];
+        let bodies: Vec<usize> = self
+            .robots
+            .iter()
+            .zip(&specs)
+            .map(|(p, spec)| {
+                b.add_body(spec.body_def(DVec2::new(p.pose[0], p.pose[1]), p.pose[2].to_radians()))
+            })
+            .collect();
+        let tie = |k: usize| {
+            let p = &self.robots[k];
+            let local = specs[k].rim_at(p.tie_deg.unwrap_or(0.0).to_radians());
+            let world = DVec2::new(p.pose[0], p.pose[1])
+                + local.rotate(DVec2::from_angle(p.pose[2].to_radians()));
+            (local, world)
+        };
+        let (l0, w0) = tie(0);
+        let (l1, w1) = tie(1);
+        let mut path = vec![w0];
+        path.extend(self.rope_via.iter().map(|v| DVec2::new(v[0], v[1])));
+        path.push(w1);
+        let mut rope = RopeDef::new(path, self.segments).with_ends(
+            RopeEnd::Body {
+                body: bodies[0],
+                local: l0,
+            },
+            RopeEnd::Body {
+                body: bodies[1],
+                local: l1,
+            },
+        );
+        rope.length = Some(self.rope_length_m);
+        rope.body_friction = self.rope_friction;
+        let rope = b.add_rope(rope);
+        let world = b.build()?;
+        let robots = (0..3)
+            .map(|k| Robot {
+                name: PAPER_ROBOTS[k].to_string(),
+                spec: specs[k],
+                body: bodies[k],
+                battery: self.robots[k].battery,
+                sensors: Sensors::new(self.seed, k),
+                obs: Default::default(),
+                cmd: Command::DORMANT,
+                state: "dormant",
+            })
+            .collect();
+        Ok(Rig::new(
+            world,
+            robots,
+            boxes,
+            Some(rope),
+            self.control_rate_hz,
+        ))
+    }
+}

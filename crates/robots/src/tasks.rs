@@ -7,6 +7,10 @@
 //!   during it, with the sign opposite to the previous stroke's (the first stroke: either).
 
 use crate::rig::{Rig, RunEnd};
+use control::bind::{
+    BenBind, BenParams, BenState, BonnieBind, BonnieParams, BonnieState, ClydeBind, ClydeParams,
+    ClydeState,
+};
 use control::floss::{FlossParams, Flosser};
 use control::ratchet::{RatchetActive, RatchetParams, RatchetPassive};
 use control::{Controller, Event, Tensioner};
@@ -286,4 +290,118 @@ impl Controller for StrokeWatch<'_> {
             None => true,
         }
     }
+}
+
+/// Numbers of binding: each robot's, and when Bonnie and Ben wake.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BindParams {
+    /// Clyde's.
+    pub clyde: ClydeParams,
+    /// Bonnie's.
+    pub bonnie: BonnieParams,
+    /// Ben's (the approach point and heading are filled in when he wakes).
+    pub ben: BenParams,
+    /// When Bonnie and Ben wake, s after binding starts (the paper's timing delay: Clyde's
+    /// calibration and first arc are over by then).
+    pub wake_s: f64,
+    /// How far from the corner, along the diagonal, Ben's front stops before creeping, m.
+    pub approach_m: f64,
+}
+
+impl Default for BindParams {
+    fn default() -> Self {
+        Self {
+            clyde: ClydeParams::default(),
+            bonnie: BonnieParams::default(),
+            ben: BenParams::default(),
+            wake_s: 120.0,
+            approach_m: 0.3,
+        }
+    }
+}
+
+/// The corner Ben goes for: of the box corners the rope touches (within 5 cm), the one
+/// nearest Bonnie (`bonnie_body`); with the unit diagonal of its box pointing out through
+/// it. `None` when the rope touches no box.
+pub fn ben_corner(rig: &Rig, bonnie_body: usize) -> Option<(DVec2, DVec2)> {
+    let rope = rig.rope?;
+    let nodes = rig.world.rope_nodes(rope);
+    let s = rig.world.state();
+    let bonnie = s.body_position[bonnie_body];
+    let mut best: Option<(f64, DVec2, DVec2)> = None;
+    for &b in &rig.boxes {
+        let centre = s.body_position[b];
+        for c in crate::metrics::body_corners(&rig.world, b) {
+            let near_rope = nodes.iter().any(|n| n.distance(c) < 0.05);
+            let d = c.distance(bonnie);
+            if near_rope && best.is_none_or(|(bd, _, _)| d < bd) {
+                best = Some((d, c, (c - centre).normalize_or_zero()));
+            }
+        }
+    }
+    best.map(|(_, c, d)| (c, d))
+}
+
+/// Binding (paper Figure 1) with robots `bonnie`, `clyde`, `ben` (rig indices). Clyde
+/// starts alone; at `p.wake_s` Bonnie and Ben wake (the paper's timing delay), Ben given
+/// the approach point of [`ben_corner`] in his own odometry frame (the perception the
+/// paper does not detail). Succeeds when the rope crosses itself and the loop so formed
+/// encloses every box, every robot's part finished, within `max_s` s.
+pub fn bind(
+    rig: &mut Rig,
+    [bonnie, clyde, ben]: [usize; 3],
+    p: BindParams,
+    max_s: f64,
+    frame: &mut dyn FnMut(&Rig),
+) -> Result<TaskResult, StepError> {
+    let from = snap(rig);
+    let t_end = rig.world.time() + max_s;
+    let mut c = ClydeBind::new(p.clyde);
+    {
+        let mut slots: Vec<Option<&mut dyn Controller>> =
+            (0..rig.robots.len()).map(|_| None).collect();
+        slots[clyde] = Some(&mut c);
+        rig.run(&mut slots, p.wake_s.min(max_s), frame)?;
+    }
+    let target = ben_corner(rig, rig.robots[bonnie].body).map(|(corner, diag)| {
+        let r = &rig.robots[ben];
+        let s = rig.world.state();
+        let front = r.spec.half_length() + p.approach_m;
+        let world_point = corner + diag * front;
+        let world_heading = (-diag).to_angle();
+        // World → odometry: the transform that takes his true pose now to his odometry now.
+        let odo = r.sensors.odometry();
+        let (x, a) = (s.body_position[r.body], s.body_angle[r.body]);
+        let q = (world_point - x).rotate(DVec2::from_angle(odo.heading - a));
+        (
+            [odo.x + q.x, odo.y + q.y],
+            odo.heading + (world_heading - a),
+        )
+    });
+    let mut ok = target.is_some();
+    if let Some((approach, heading)) = target {
+        rig.log
+            .sink(&rig.robots[ben].name, rig.world.time())
+            .emit("found the corner nearest the rope and Bonnie");
+        let mut bo = BonnieBind::new(p.bonnie);
+        let mut be = BenBind::new(BenParams {
+            approach,
+            heading,
+            ..p.ben
+        });
+        let mut slots: Vec<Option<&mut dyn Controller>> =
+            (0..rig.robots.len()).map(|_| None).collect();
+        slots[clyde] = Some(&mut c);
+        slots[bonnie] = Some(&mut bo);
+        slots[ben] = Some(&mut be);
+        let end = rig.run(&mut slots, (t_end - rig.world.time()).max(0.0), frame)?;
+        drop(slots);
+        ok = end == RunEnd::Done
+            && c.state() == ClydeState::Done
+            && be.state() == BenState::Done
+            && bo.state() == BonnieState::Done;
+    }
+    Ok(result(rig, "bind", &from, |_, _, enc| {
+        ok && enc == Some(true)
+    }))
 }

@@ -208,7 +208,8 @@ impl Scenario {
                     .position(|x| x.holds == which)
                     .map(|k| RopeEnd::Body {
                         body: robot_bodies[k],
-                        local: robots::RobotSpec::of(f.robots[k].kind).front_rim(),
+                        local: robots::RobotSpec::of(f.robots[k].kind)
+                            .rim_at(f.robots[k].tie_deg.to_radians()),
                     })
             };
             let end = |e: &EndSpec| match e {

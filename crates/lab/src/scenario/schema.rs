@@ -68,9 +68,13 @@ pub struct RobotSection {
     /// Battery level, in [0, 1] (scales the drive's force and torque). Default 1.
     #[serde(default = "default_battery")]
     pub battery: f64,
-    /// The rope end tied to its front rim: `"start"`, `"end"` or `"none"`. Default none.
+    /// The rope end tied to its waist rim: `"start"`, `"end"` or `"none"`. Default none.
     #[serde(default = "default_hold")]
     pub holds: HoldSpec,
+    /// Where on the rim the rope is tied, degrees counter-clockwise from straight ahead, in
+    /// [-360, 360]. Default 0 (the front).
+    #[serde(default)]
+    pub tie_deg: f64,
 }
 
 fn default_battery() -> f64 {
@@ -448,7 +452,8 @@ impl ScenarioFile {
                 if self.robots[..k].iter().any(|o| o.holds == r.holds) {
                     return Err(err(f("holds"), "an earlier robot holds that end"));
                 }
-                let rim = robots::RobotSpec::of(r.kind).front_rim();
+                finite_in(&f("tie_deg"), r.tie_deg, -360.0, 360.0)?;
+                let rim = robots::RobotSpec::of(r.kind).rim_at(r.tie_deg.to_radians());
                 let h = r.pose[2].to_radians();
                 let want = [
                     r.pose[0] + rim.x * h.cos() - rim.y * h.sin(),
@@ -459,7 +464,7 @@ impl ScenarioFile {
                     return Err(err(
                         "rope.path",
                         format!(
-                            "its {} point must be at robot {}'s front rim [{:.4}, {:.4}] (it is {d:.3} m away)",
+                            "its {} point must be at robot {}'s tie point on its rim [{:.4}, {:.4}] (it is {d:.3} m away)",
                             if r.holds == HoldSpec::Start { "first" } else { "last" },
                             r.name,
                             want[0],

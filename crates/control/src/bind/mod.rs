@@ -10,6 +10,15 @@
 //! the odometry heading drifting), so the power found is the largest bias the drive's own
 //! friction holds — for the battery he has now.
 
+mod ben;
+mod bonnie;
+mod clyde;
+pub mod moves;
+
+pub use ben::{BenBind, BenParams, BenState};
+pub use bonnie::{BonnieBind, BonnieParams, BonnieState};
+pub use clyde::{ClydeBind, ClydeParams, ClydeState};
+
 use crate::{transition, Axis, Command, Controller, EventSink, Observation, OdoPose};
 
 /// Numbers of the calibration.

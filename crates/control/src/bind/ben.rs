@@ -1,0 +1,200 @@
+//! Ben's part of binding (paper section 2.2, Figure 1): go to the corner of the box nearest
+//! the rope and Bonnie, align with the box's diagonal through it, creep in until a claw
+//! touches the rope, stop, then press the rope against the corner and hold; when the
+//! retensioned rope pushes him back, back off out of the way.
+//!
+//! Finding the corner is perception the paper does not detail; cordon hands Ben the
+//! corner's approach point in his own odometry frame (see `robots::tasks::bind`).
+
+use super::moves::{DriveBy, GoTo};
+use crate::signals::StopDetector;
+use crate::{transition, Command, Controller, EventSink, Observation, OdoPose};
+
+/// Numbers of Ben's binding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BenParams {
+    /// Approach point on the diagonal, odometry frame [x, y], m.
+    pub approach: [f64; 2],
+    /// Heading along the diagonal towards the corner, odometry frame, rad.
+    pub heading: f64,
+    /// Travel speed, m/s, and power.
+    pub speed_mps: f64,
+    /// Travel power, fraction of full force.
+    pub power: f64,
+    /// Creeping speed towards the corner, m/s.
+    pub creep_speed_mps: f64,
+    /// Creeping power.
+    pub creep_power: f64,
+    /// Longest creep before giving up, m.
+    pub creep_max_m: f64,
+    /// Pause after the claw touched, s (Bonnie gives slack meanwhile).
+    pub pause_s: f64,
+    /// Pressing power against the corner (also his hold: the retension must move him).
+    pub press_power: f64,
+    /// Being pushed back this far tells him the job is done, m.
+    pub pushed_back_m: f64,
+    /// How far he backs off afterwards, m.
+    pub back_off_m: f64,
+}
+
+impl Default for BenParams {
+    fn default() -> Self {
+        Self {
+            approach: [0.0, 0.0],
+            heading: 0.0,
+            speed_mps: 0.15,
+            power: 0.6,
+            creep_speed_mps: 0.03,
+            creep_power: 0.3,
+            creep_max_m: 0.8,
+            pause_s: 1.5,
+            press_power: 0.1,
+            pushed_back_m: 0.01,
+            back_off_m: 1.0,
+        }
+    }
+}
+
+/// States of Ben's binding.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BenState {
+    /// Going to the approach point.
+    Approach,
+    /// Creeping towards the corner until a claw touches the rope.
+    Creep,
+    /// Stopped on the touch.
+    Pause,
+    /// Pressing the rope into the corner until stalled.
+    Press,
+    /// Holding the rope against the corner.
+    Hold,
+    /// Backing off.
+    BackOff,
+    /// Finished.
+    Done,
+    /// The creep found no rope.
+    Failed,
+}
+
+/// Ben's binding controller (from his wake-up on).
+#[derive(Debug, Clone)]
+pub struct BenBind {
+    p: BenParams,
+    state: BenState,
+    since: f64,
+    go: GoTo,
+    drive: Option<DriveBy>,
+    stall: StopDetector,
+    mark: OdoPose,
+    started: bool,
+}
+
+impl BenBind {
+    /// Ben's binding with the given numbers.
+    pub fn new(p: BenParams) -> Self {
+        Self {
+            p,
+            state: BenState::Approach,
+            since: 0.0,
+            go: GoTo::new(p.approach, p.heading, p.speed_mps, p.power),
+            drive: None,
+            stall: StopDetector::new(1.0, 1.0),
+            mark: OdoPose::default(),
+            started: false,
+        }
+    }
+
+    /// The state.
+    pub fn state(&self) -> BenState {
+        self.state
+    }
+}
+
+impl Controller for BenBind {
+    fn step(&mut self, obs: &Observation, ev: &mut EventSink<'_>) -> Command {
+        let p = self.p;
+        let t = obs.time_s;
+        if !self.started {
+            self.started = true;
+            self.since = t;
+            ev.emit("awake: going to the corner");
+        }
+        let touch = obs.claw_touch[0] || obs.claw_touch[1];
+        loop {
+            let next = match self.state {
+                BenState::Approach => {
+                    if let Some(c) = self.go.step(obs) {
+                        if !touch {
+                            return c;
+                        }
+                    }
+                    self.mark = obs.odometry;
+                    BenState::Creep
+                }
+                BenState::Creep => {
+                    if touch {
+                        ev.emit(format!(
+                            "{} claw touched the rope: stopping",
+                            if obs.claw_touch[0] { "left" } else { "right" }
+                        ));
+                        BenState::Pause
+                    } else if obs.odometry.forward_of(&self.mark) > p.creep_max_m {
+                        ev.emit("no rope found");
+                        BenState::Failed
+                    } else {
+                        return Command::drive(p.creep_speed_mps, p.creep_power);
+                    }
+                }
+                BenState::Pause => {
+                    if t - self.since < p.pause_s {
+                        return Command::DORMANT;
+                    }
+                    self.stall.arm(obs);
+                    BenState::Press
+                }
+                BenState::Press => {
+                    if !self.stall.update(obs, p.creep_speed_mps) {
+                        return Command::drive(p.creep_speed_mps, p.press_power);
+                    }
+                    ev.emit("rope against the corner: holding");
+                    self.mark = obs.odometry;
+                    BenState::Hold
+                }
+                BenState::Hold => {
+                    let back = -obs.odometry.forward_of(&self.mark);
+                    if back < p.pushed_back_m {
+                        return Command::translationally_compliant(p.press_power);
+                    }
+                    ev.emit(format!("pushed back {back:.3} m: job done, leaving"));
+                    self.drive = Some(DriveBy::new(-p.back_off_m, p.speed_mps, p.power));
+                    BenState::BackOff
+                }
+                BenState::BackOff => {
+                    if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
+                        return c;
+                    }
+                    BenState::Done
+                }
+                BenState::Done | BenState::Failed => return Command::DORMANT,
+            };
+            transition(&mut self.state, next, &mut self.since, t, ev);
+        }
+    }
+
+    fn state_name(&self) -> &'static str {
+        match self.state {
+            BenState::Approach => "going to the corner",
+            BenState::Creep => "creeping to the rope",
+            BenState::Pause => "stopped on the rope",
+            BenState::Press => "pressing the rope into the corner",
+            BenState::Hold => "holding the rope",
+            BenState::BackOff => "backing off",
+            BenState::Done => "dormant",
+            BenState::Failed => "dormant: no rope found",
+        }
+    }
+
+    fn done(&self) -> bool {
+        matches!(self.state, BenState::Done | BenState::Failed)
+    }
+}

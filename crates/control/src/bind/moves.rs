@@ -1,0 +1,123 @@
+//! Odometry-driven moves the binding robots string together: turn to a heading, drive a
+//! distance, wait. Each is a small state of its own that a robot's state machine steps.
+
+use crate::{Axis, Command, Observation, OdoPose};
+
+/// Heading error within which a turn is finished, rad.
+const TURN_TOLERANCE_RAD: f64 = 0.01;
+
+/// Command that turns on the spot towards odometry heading `target` (rad) at up to
+/// `rate_radps`; `None` once within tolerance and nearly still.
+pub fn turn_to(obs: &Observation, target: f64, rate_radps: f64) -> Option<Command> {
+    let e = target - obs.odometry.heading;
+    if e.abs() < TURN_TOLERANCE_RAD && obs.turn_rate_radps.abs() < 0.05 {
+        return None;
+    }
+    Some(Command {
+        forward: Axis::HOLD,
+        turn: Axis::Velocity {
+            target: (2.0 * e).clamp(-rate_radps, rate_radps),
+            power: 1.0,
+        },
+    })
+}
+
+/// Drives straight for a signed distance (m, negative: backwards) by odometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DriveBy {
+    /// Signed distance, m.
+    pub distance_m: f64,
+    /// Speed, m/s (magnitude).
+    pub speed_mps: f64,
+    /// Power, fraction of full force.
+    pub power: f64,
+    start: Option<OdoPose>,
+}
+
+impl DriveBy {
+    /// A drive of `distance_m` m at `speed_mps` m/s with `power`.
+    pub fn new(distance_m: f64, speed_mps: f64, power: f64) -> Self {
+        Self {
+            distance_m,
+            speed_mps,
+            power,
+            start: None,
+        }
+    }
+
+    /// The command for this period; `None` once the distance is covered.
+    pub fn step(&mut self, obs: &Observation) -> Option<Command> {
+        let start = *self.start.get_or_insert(obs.odometry);
+        let done = obs.odometry.forward_of(&start) * self.distance_m.signum();
+        if done >= self.distance_m.abs() {
+            return None;
+        }
+        Some(Command::drive(
+            self.speed_mps.abs() * self.distance_m.signum(),
+            self.power,
+        ))
+    }
+}
+
+/// Goes to a point of the odometry frame: turns to face it, drives to it, turns to a final
+/// heading.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GoTo {
+    /// Target [x, y] in the odometry frame, m.
+    pub target: [f64; 2],
+    /// Heading to end at, rad, odometry frame.
+    pub heading: f64,
+    /// Speed, m/s.
+    pub speed_mps: f64,
+    /// Power, fraction of full force.
+    pub power: f64,
+    /// Turn rate, rad/s.
+    pub rate_radps: f64,
+    leg: u8,
+    drive: Option<DriveBy>,
+}
+
+impl GoTo {
+    /// A move to `target` ending at `heading`.
+    pub fn new(target: [f64; 2], heading: f64, speed_mps: f64, power: f64) -> Self {
+        Self {
+            target,
+            heading,
+            speed_mps,
+            power,
+            rate_radps: 0.5,
+            leg: 0,
+            drive: None,
+        }
+    }
+
+    /// The command for this period; `None` once there.
+    pub fn step(&mut self, obs: &Observation) -> Option<Command> {
+        let o = obs.odometry;
+        let (dx, dy) = (self.target[0] - o.x, self.target[1] - o.y);
+        if self.leg == 0 {
+            // Face the target (the bearing unwrapped next to the current heading).
+            let bearing = dy.atan2(dx);
+            let b = o.heading
+                + (bearing - o.heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+                - std::f64::consts::PI;
+            match turn_to(obs, b, self.rate_radps) {
+                Some(c) => return Some(c),
+                None => {
+                    self.leg = 1;
+                    self.drive = Some(DriveBy::new(dx.hypot(dy), self.speed_mps, self.power));
+                }
+            }
+        }
+        if self.leg == 1 {
+            match self.drive.as_mut().and_then(|d| d.step(obs)) {
+                Some(c) => return Some(c),
+                None => self.leg = 2,
+            }
+        }
+        let h = o.heading
+            + (self.heading - o.heading + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU)
+            - std::f64::consts::PI;
+        turn_to(obs, h, self.rate_radps)
+    }
+}
