@@ -39,14 +39,39 @@ fn prebound_file_is_the_prebound_scene() {
 }
 
 #[test]
+fn paper_file_is_the_paper_scene() {
+    let sc = load(built_in("paper").expect("built-in"), &[]).unwrap();
+    assert_eq!(sc.rope_robots(), Some((0, 1)));
+    assert_eq!(sc.file.plan, vec!["bind".to_string()]);
+    let mut a = sc.build_rig().unwrap();
+    let mut b = robots::scenes::PaperScene::default().build().unwrap();
+    assert_eq!(a.robots.len(), 3);
+    assert_eq!(a.boxes, b.boxes);
+    for rig in [&mut a, &mut b] {
+        rig.world.step_n(30).unwrap();
+    }
+    // The file's numbers are the scene's rounded to 10 µm.
+    let (sa, sb) = (a.world.state(), b.world.state());
+    for (p, q) in sa.body_position.iter().zip(&sb.body_position) {
+        assert!(p.distance(*q) < 1e-3, "{p} vs {q}");
+    }
+    let (na, nb) = (a.world.rope_nodes(0), b.world.rope_nodes(0));
+    for (p, q) in na.iter().zip(nb) {
+        assert!(p.distance(*q) < 1e-3, "{p} vs {q}");
+    }
+    assert_eq!(a.robots[2].name, "Ben");
+    assert!(a.robots[2].spec.gripper);
+}
+
+#[test]
 fn robot_fields_are_validated() {
+    refused(&["robot.2.tie_deg=400"], "robot.2.tie_deg");
     refused(&["robot.1.battery=1.5"], "robot.1.battery");
     refused(&["robot.2.name=\"Bonnie\""], "robot.2.name");
     refused(&["robot.2.holds=\"start\""], "robot.2.holds");
     refused(&["robot.1.pose=[-2.0, 0.0, 0.0]"], "rope.path");
     refused(&["robot.1.kind=\"rwi\""], "file");
     refused(&["control_rate_hz=0"], "control_rate_hz");
-    refused(&["plan=[\"bind\"]"], "plan");
     refused(&["plan=[\"ratchet:0\"]"], "plan");
     refused(&["plan=[\"jump\"]"], "plan");
     refused(

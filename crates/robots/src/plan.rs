@@ -1,4 +1,5 @@
-//! Task plans: `stage`, `ratchet:N`, `floss:N` run in order on a rig, with one report.
+//! Task plans: `bind`, `stage`, `ratchet:N`, `floss:N` run in order on a rig, with one
+//! report.
 
 use crate::rig::Rig;
 use crate::tasks::{self, TaskResult};
@@ -11,7 +12,7 @@ use serde::Serialize;
 pub enum PlanStep {
     /// Both rope robots back away until the rope is taut (staging, not a skill).
     Stage,
-    /// Binding (paper Figure 1). Not implemented yet: refused by [`parse_plan`].
+    /// Binding (paper Figure 1): needs a third robot with a gripper (Ben).
     Bind,
     /// N ratchet iterations towards Clyde.
     Ratchet(usize),
@@ -19,8 +20,8 @@ pub enum PlanStep {
     Floss(usize),
 }
 
-/// Parses plan items (`stage`, `ratchet:3`, `floss:2`; `ratchet` alone is one iteration),
-/// refusing unknown items, counts outside 1..=100 and `bind` (not implemented yet).
+/// Parses plan items (`bind`, `stage`, `ratchet:3`, `floss:2`; `ratchet` alone is one
+/// iteration), refusing unknown items and counts outside 1..=100.
 pub fn parse_plan(items: &[String]) -> Result<Vec<PlanStep>, String> {
     let mut out = Vec::new();
     for item in items {
@@ -42,17 +43,12 @@ pub fn parse_plan(items: &[String]) -> Result<Vec<PlanStep>, String> {
         }
         let step = match (name, count) {
             ("stage", None) => PlanStep::Stage,
-            ("bind", _) => {
-                return Err(
-                    "`bind`: binding is not implemented yet; use a pre-bound scenario (`prebound`) with `stage`, `ratchet:N`, `floss:N`"
-                        .to_string(),
-                )
-            }
+            ("bind", None) => PlanStep::Bind,
             ("ratchet", c) => PlanStep::Ratchet(c.unwrap_or(1)),
             ("floss", c) => PlanStep::Floss(c.unwrap_or(1)),
             _ => {
                 return Err(format!(
-                    "`{item}` is not a plan item (stage, ratchet:N, floss:N)"
+                    "`{item}` is not a plan item (bind, stage, ratchet:N, floss:N)"
                 ))
             }
         };
@@ -80,6 +76,7 @@ pub struct PlanReport {
 
 /// Time limits of one plan item, s of simulated time.
 const STAGE_MAX_S: f64 = 30.0;
+const BIND_MAX_S: f64 = 400.0;
 const RATCHET_MAX_S_PER_ITERATION: f64 = 120.0;
 const FLOSS_MAX_S_PER_STROKE: f64 = 40.0;
 
@@ -103,10 +100,21 @@ pub fn run_plan(
         let r = match *step {
             PlanStep::Stage => tasks::stage_tension(rig, [bonnie, clyde], 0.15, STAGE_MAX_S, frame)
                 .map(|t| vec![t]),
-            PlanStep::Bind => {
-                error = Some("binding is not implemented yet".to_string());
-                break;
-            }
+            PlanStep::Bind => match rig.robots.iter().position(|r| r.spec.gripper) {
+                Some(ben) => tasks::bind(
+                    rig,
+                    [bonnie, clyde, ben],
+                    tasks::BindParams::default(),
+                    BIND_MAX_S,
+                    frame,
+                )
+                .map(|t| vec![t]),
+                None => {
+                    error =
+                        Some("`bind` needs a robot with a gripper (a Pioneer, Ben)".to_string());
+                    break;
+                }
+            },
             PlanStep::Ratchet(n) => tasks::ratchet(
                 rig,
                 clyde,

@@ -50,6 +50,7 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "prebound",
         include_str!("../../../../scenarios/prebound.toml"),
     ),
+    ("paper", include_str!("../../../../scenarios/paper.toml")),
 ];
 
 /// The TOML text of a built-in scenario.

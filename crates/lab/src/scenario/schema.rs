@@ -417,8 +417,21 @@ impl ScenarioFile {
 
     fn check_robots(&self) -> Result<(), ScenarioError> {
         finite_in("control_rate_hz", self.control_rate_hz, 1.0, 1000.0)?;
-        if let Err(e) = robots::plan::parse_plan(&self.plan) {
-            return Err(err("plan", e));
+        match robots::plan::parse_plan(&self.plan) {
+            Err(e) => return Err(err("plan", e)),
+            Ok(steps)
+                if steps.contains(&robots::plan::PlanStep::Bind)
+                    && !self
+                        .robots
+                        .iter()
+                        .any(|r| r.kind == robots::RobotKind::Pioneer) =>
+            {
+                return Err(err(
+                    "plan",
+                    "`bind` needs a Pioneer helper (Ben: `kind = \"pioneer\"`) among the robots",
+                ))
+            }
+            Ok(_) => {}
         }
         for (k, r) in self.robots.iter().enumerate() {
             let f = |name: &str| format!("robot.{}.{name}", k + 1);

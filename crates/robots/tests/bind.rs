@@ -1,0 +1,79 @@
+//! Binding (paper Figure 1, phases 1-3) on the paper scene: Clyde calibrates and circles
+//! the group, Ben catches the rope at the corner, Bonnie gives slack in two steps, Clyde
+//! crosses over her strand, Bonnie retensions and Ben leaves; the rope then crosses itself
+//! round every box. Each robot acts on its own observation and the rope's tugs.
+
+use robots::scenes::PaperScene;
+use robots::tasks::{bind, BindParams};
+
+fn run(seed: u64, p: BindParams) -> (robots::tasks::TaskResult, robots::Rig) {
+    let mut rig = PaperScene {
+        seed,
+        ..Default::default()
+    }
+    .build()
+    .unwrap();
+    let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |_| {}).unwrap();
+    (r, rig)
+}
+
+fn first(r: &robots::tasks::TaskResult, robot: &str, needle: &str) -> f64 {
+    r.events
+        .iter()
+        .find(|e| e.robot == robot && e.what.contains(needle))
+        .unwrap_or_else(|| panic!("{robot} never logged `{needle}`"))
+        .time_s
+}
+
+#[test]
+fn the_paper_scene_binds_through_the_rope_signals_in_order() {
+    let (r, rig) = run(1, BindParams::default());
+    assert!(r.success, "binding failed: enclosed {:?}", r.enclosed);
+    assert_eq!(r.enclosed, Some(true));
+    // The signals, in the paper's order.
+    let circled = first(&r, "Clyde", "turned 1");
+    let touched = first(&r, "Ben", "claw touched the rope");
+    let dragged = first(&r, "Bonnie", "dragged");
+    let holding = first(&r, "Ben", "rope against the corner");
+    let crossed = first(&r, "Clyde", "turned 4");
+    let retension = first(&r, "Bonnie", "WaitCross → Retension");
+    let retensioned = first(&r, "Bonnie", "rope retensioned");
+    // Her retension is what pushes Ben back (the signal that his job is done).
+    let pushed = first(&r, "Ben", "pushed back");
+    assert!(circled < touched && touched < dragged && dragged < holding);
+    assert!(holding < crossed && crossed < retension);
+    assert!(retension < pushed && pushed < retensioned);
+    // The group was bound where it stood (the robots pull a slack rope round it).
+    assert!(
+        r.displacement_m[0].hypot(r.displacement_m[1]) < 0.15,
+        "{:?}",
+        r.displacement_m
+    );
+    assert!(rig.world.time() < 300.0);
+}
+
+#[test]
+fn binding_is_deterministic_for_a_seed() {
+    let (a, ra) = run(2, BindParams::default());
+    let (b, rb) = run(2, BindParams::default());
+    assert_eq!(a.events, b.events);
+    assert_eq!(
+        ra.world.state().body_position,
+        rb.world.state().body_position
+    );
+    assert_eq!(ra.world.rope_nodes(0), rb.world.rope_nodes(0));
+}
+
+/// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Not reproduced: in the
+/// plane her strand is below the 2 N at which a rope meets a B14's body already (it held
+/// 3.4 N at most during the crossing, measured, seed 1) — the binding still succeeded in 6
+/// of 8 seeds without the slack (with it: 7 of 8). Clyde's own pull during the crossing
+/// reaches her strand only through the capstan round the group and Ben's pinch.
+#[test]
+#[ignore = "not reproduced: Clyde crosses Bonnie's strand without her slack (6 of 8 seeds)"]
+fn without_bonnies_slack_the_crossing_fails() {
+    let mut p = BindParams::default();
+    p.bonnie.skip_slack = true;
+    let (r, _) = run(1, p);
+    assert!(!r.success);
+}
