@@ -320,26 +320,31 @@ impl Default for BindParams {
     }
 }
 
-/// The corner Ben goes for: of the box corners the rope touches (within 5 cm), the one
-/// nearest Bonnie (`bonnie_body`); with the unit diagonal of its box pointing out through
-/// it. `None` when the rope touches no box.
-pub fn ben_corner(rig: &Rig, bonnie_body: usize) -> Option<(DVec2, DVec2)> {
+/// The corner Ben goes for, "the corner of the box nearest to both the rope and to
+/// Bonnie": walking the rope from Bonnie's end (the rope's start), the first node within
+/// `CORNER_TOUCH_M` of a box corner names it. Returns the corner and the unit diagonal of
+/// its box pointing out through it; `None` when the rope touches no corner.
+pub fn ben_corner(rig: &Rig) -> Option<(DVec2, DVec2)> {
+    const CORNER_TOUCH_M: f64 = 0.05;
     let rope = rig.rope?;
-    let nodes = rig.world.rope_nodes(rope);
     let s = rig.world.state();
-    let bonnie = s.body_position[bonnie_body];
-    let mut best: Option<(f64, DVec2, DVec2)> = None;
-    for &b in &rig.boxes {
-        let centre = s.body_position[b];
-        for c in crate::metrics::body_corners(&rig.world, b) {
-            let near_rope = nodes.iter().any(|n| n.distance(c) < 0.05);
-            let d = c.distance(bonnie);
-            if near_rope && best.is_none_or(|(bd, _, _)| d < bd) {
-                best = Some((d, c, (c - centre).normalize_or_zero()));
-            }
-        }
-    }
-    best.map(|(_, c, d)| (c, d))
+    let corners: Vec<(DVec2, DVec2)> = rig
+        .boxes
+        .iter()
+        .flat_map(|&b| {
+            let centre = s.body_position[b];
+            crate::metrics::body_corners(&rig.world, b)
+                .into_iter()
+                .map(move |c| (c, (c - centre).normalize_or_zero()))
+        })
+        .collect();
+    rig.world.rope_nodes(rope).iter().find_map(|n| {
+        corners
+            .iter()
+            .filter(|(c, _)| c.distance(*n) < CORNER_TOUCH_M)
+            .min_by(|a, b| a.0.distance(*n).total_cmp(&b.0.distance(*n)))
+            .copied()
+    })
 }
 
 /// Binding (paper Figure 1) with robots `bonnie`, `clyde`, `ben` (rig indices). Clyde
@@ -363,7 +368,7 @@ pub fn bind(
         slots[clyde] = Some(&mut c);
         rig.run(&mut slots, p.wake_s.min(max_s), frame)?;
     }
-    let target = ben_corner(rig, rig.robots[bonnie].body).map(|(corner, diag)| {
+    let target = ben_corner(rig).map(|(corner, diag)| {
         let r = &rig.robots[ben];
         let s = rig.world.state();
         let front = r.spec.half_length() + p.approach_m;

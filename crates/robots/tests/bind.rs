@@ -64,13 +64,14 @@ fn binding_is_deterministic_for_a_seed() {
     assert_eq!(ra.world.rope_nodes(0), rb.world.rope_nodes(0));
 }
 
-/// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Not reproduced: in the
-/// plane her strand is below the 2 N at which a rope meets a B14's body already (it held
-/// 3.4 N at most during the crossing, measured, seed 1) — the binding still succeeded in 6
-/// of 8 seeds without the slack (with it: 7 of 8). Clyde's own pull during the crossing
-/// reaches her strand only through the capstan round the group and Ben's pinch.
+/// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Reproduced only in
+/// part: without her slack 5 of 8 seeds still bind (seeds 1-8; with it 10 of 10, seeds
+/// 1-10, measured with `cargo run --release -p robots --example bind`). Her strand holds a
+/// few newtons at most while Clyde crosses (3.4 N measured, seed 1), just over the 2 N at
+/// which a rope meets a B14's body, and Clyde's pull reaches it only through the capstan
+/// round the group and Ben's pinch.
 #[test]
-#[ignore = "not reproduced: Clyde crosses Bonnie's strand without her slack (6 of 8 seeds)"]
+#[ignore = "reproduced in part: without her slack 5 of 8 seeds still bind (seed 1 fails)"]
 fn without_bonnies_slack_the_crossing_fails() {
     let mut p = BindParams::default();
     p.bonnie.skip_slack = true;

@@ -1,7 +1,8 @@
 //! Ben's part of binding (paper section 2.2, Figure 1): go to the corner of the box nearest
 //! the rope and Bonnie, align with the box's diagonal through it, creep in until a claw
 //! touches the rope, stop, then press the rope against the corner and hold; when the
-//! retensioned rope pushes him back, back off out of the way.
+//! retensioned rope pushes him back, back off and go home (where he started), out of the
+//! way.
 //!
 //! Finding the corner is perception the paper does not detail; cordon hands Ben the
 //! corner's approach point in his own odometry frame (see `robots::tasks::bind`).
@@ -29,11 +30,14 @@ pub struct BenParams {
     pub creep_max_m: f64,
     /// Pause after the claw touched, s (Bonnie gives slack meanwhile).
     pub pause_s: f64,
-    /// Pressing power against the corner (also his hold: the retension must move him).
+    /// Pressing power against the corner, fraction of full force.
     pub press_power: f64,
+    /// Holding power, fraction of full force: above what Clyde's crossing pulls through the
+    /// rope, below Bonnie's retension, so that only the retension moves him.
+    pub hold_power: f64,
     /// Being pushed back this far tells him the job is done, m.
     pub pushed_back_m: f64,
-    /// How far he backs off afterwards, m.
+    /// How far he backs off afterwards before heading home, m.
     pub back_off_m: f64,
 }
 
@@ -49,8 +53,9 @@ impl Default for BenParams {
             creep_max_m: 0.8,
             pause_s: 1.5,
             press_power: 0.1,
+            hold_power: 0.18,
             pushed_back_m: 0.01,
-            back_off_m: 1.0,
+            back_off_m: 0.3,
         }
     }
 }
@@ -70,6 +75,8 @@ pub enum BenState {
     Hold,
     /// Backing off.
     BackOff,
+    /// Going home, out of the way.
+    Home,
     /// Finished.
     Done,
     /// The creep found no rope.
@@ -163,7 +170,7 @@ impl Controller for BenBind {
                 BenState::Hold => {
                     let back = -obs.odometry.forward_of(&self.mark);
                     if back < p.pushed_back_m {
-                        return Command::translationally_compliant(p.press_power);
+                        return Command::translationally_compliant(p.hold_power);
                     }
                     ev.emit(format!("pushed back {back:.3} m: job done, leaving"));
                     self.drive = Some(DriveBy::new(-p.back_off_m, p.speed_mps, p.power));
@@ -173,8 +180,24 @@ impl Controller for BenBind {
                     if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
                         return c;
                     }
-                    BenState::Done
+                    self.go = GoTo::new([0.0, 0.0], obs.odometry.heading, p.speed_mps, p.power);
+                    self.stall.arm(obs);
+                    BenState::Home
                 }
+                BenState::Home => match self.go.step(obs) {
+                    None => BenState::Done,
+                    Some(c) => {
+                        // Driving but held (a robot in the way, measured by his encoders):
+                        // he is out of the rope's way already, so he stops where he is.
+                        let commanded = c.forward.target();
+                        if commanded != 0.0 && self.stall.update(obs, commanded) {
+                            ev.emit("way home blocked: staying here");
+                            BenState::Done
+                        } else {
+                            return c;
+                        }
+                    }
+                },
                 BenState::Done | BenState::Failed => return Command::DORMANT,
             };
             transition(&mut self.state, next, &mut self.since, t, ev);
@@ -189,6 +212,7 @@ impl Controller for BenBind {
             BenState::Press => "pressing the rope into the corner",
             BenState::Hold => "holding the rope",
             BenState::BackOff => "backing off",
+            BenState::Home => "going home",
             BenState::Done => "dormant",
             BenState::Failed => "dormant: no rope found",
         }
