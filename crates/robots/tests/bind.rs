@@ -71,10 +71,10 @@ fn binding_is_deterministic_for_a_seed() {
 /// which a rope meets a B14's body, and Clyde's pull reaches it only through the capstan
 /// round the group and Ben's pinch.
 #[test]
-#[ignore = "reproduced in part: without her slack 5 of 8 seeds still bind (seed 1 fails)"]
+#[ignore = "reproduced in part: without her slack 5 of 8 seeds still bind"]
 fn without_bonnies_slack_the_crossing_fails() {
     let mut p = BindParams::default();
     p.bonnie.skip_slack = true;
-    let (r, _) = run(1, p);
-    assert!(!r.success);
+    let bound: Vec<u64> = (1..=8).filter(|&seed| run(seed, p).0.success).collect();
+    assert!(bound.is_empty(), "bound without the slack: seeds {bound:?}");
 }
