@@ -17,6 +17,12 @@ fn main() {
     let mut rig = scene.build().unwrap();
     let mut p = robots::tasks::BindParams::default();
     p.bonnie.skip_slack = std::env::var("SKIP_SLACK").is_ok();
+    if let Some(x) = std::env::var("HOLD").ok().and_then(|v| v.parse().ok()) {
+        p.ben.hold_power = x;
+    }
+    if let Some(x) = std::env::var("CPOW").ok().and_then(|v| v.parse().ok()) {
+        p.clyde.cross_power = x;
+    }
     if let Some(x) = std::env::var("CROSS").ok().and_then(|v| v.parse().ok()) {
         p.clyde.cross_bias_scale = x;
     }

@@ -212,10 +212,12 @@ pub struct PaperScene {
 pub const PAPER_ROBOTS: [&str; 3] = ["Bonnie", "Clyde", "Ben"];
 
 impl Default for PaperScene {
-    /// The pre-bound scene's boxes; Bonnie at (−2.4, −0.45) facing east, the rope tied at
-    /// her front rim; Clyde facing north at the rope's other end, tied at his left rim, with
-    /// 0.3 m of slack (his calibration's quarter turn swings the tie point round his back,
-    /// which a taut rope would not allow); Ben at (−1.0, −1.5) facing north.
+    /// The pre-bound scene's boxes; Bonnie at (−2.8, −0.15) facing north, the rope tied at
+    /// her right rim; the rope laid under the group (through (∓0.3, −0.42)) to Clyde, who
+    /// faces north with it tied at his left rim, 0.3 m of it slack (his calibration's
+    /// quarter turn swings the tie point round his back, which a taut rope would not
+    /// allow); Ben at (−1.0, −1.5) facing north. Each circling robot has the group on the
+    /// side its rope is tied: Clyde on his left (counter-clockwise), Bonnie on her right.
     fn default() -> Self {
         let pre = PreboundScene::default();
         let (slack, length) = (0.3, 5.5);
@@ -235,9 +237,9 @@ impl Default for PaperScene {
             rope_friction: pre.rope_friction,
             robots: [
                 Placement {
-                    pose: [bonnie[0], bonnie[1], 0.0],
+                    pose: [bonnie[0], bonnie[1], 90.0],
                     battery: 1.0,
-                    tie_deg: Some(0.0),
+                    tie_deg: Some(-90.0),
                 },
                 Placement {
                     pose: [clyde_x, via[1][1], 90.0],

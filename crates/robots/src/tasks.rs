@@ -8,8 +8,8 @@
 
 use crate::rig::{Rig, RunEnd};
 use control::bind::{
-    BenBind, BenParams, BenState, BonnieBind, BonnieParams, BonnieState, ClydeBind, ClydeParams,
-    ClydeState,
+    BenBind, BenParams, BenState, BonnieBind, BonnieParams, BonnieState, Calibrate,
+    CalibrateParams, ClydeBind, ClydeParams, ClydeState,
 };
 use control::floss::{FlossParams, Flosser};
 use control::ratchet::{RatchetActive, RatchetParams, RatchetPassive};
@@ -362,12 +362,36 @@ pub fn bind(
     let from = snap(rig);
     let t_end = rig.world.time() + max_s;
     let mut c = ClydeBind::new(p.clyde);
+    // Bonnie calibrates her own rotational compliance (clockwise) while Clyde does: the
+    // paper does not say where her power for the move round comes from. The rope is slack
+    // at the start, so she needs neither to face Clyde nor to slacken it.
+    let mut bonnie_cal = Calibrate::new(CalibrateParams {
+        face_turn_rad: 0.0,
+        slacken_m: 0.0,
+        sign: -1.0,
+        ..CalibrateParams::default()
+    });
     {
         let mut slots: Vec<Option<&mut dyn Controller>> =
             (0..rig.robots.len()).map(|_| None).collect();
         slots[clyde] = Some(&mut c);
+        slots[bonnie] = Some(&mut bonnie_cal);
         rig.run(&mut slots, p.wake_s.min(max_s), frame)?;
     }
+    // "Bonnie turns toward the box nearest to her": its bearing from her heading.
+    let face_box_rad = {
+        let s = rig.world.state();
+        let me = s.body_position[rig.robots[bonnie].body];
+        let nearest = rig
+            .boxes
+            .iter()
+            .map(|&b| s.body_position[b])
+            .min_by(|a, b| a.distance(me).total_cmp(&b.distance(me)));
+        nearest.map_or(0.0, |c| {
+            let d = (c - me).to_angle() - s.body_angle[rig.robots[bonnie].body];
+            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
+        })
+    };
     let target = ben_corner(rig).map(|(corner, diag)| {
         let r = &rig.robots[ben];
         let s = rig.world.state();
@@ -388,7 +412,11 @@ pub fn bind(
         rig.log
             .sink(&rig.robots[ben].name, rig.world.time())
             .emit("found the corner nearest the rope and Bonnie");
-        let mut bo = BonnieBind::new(p.bonnie);
+        let mut bo = BonnieBind::new(BonnieParams {
+            face_box_rad,
+            circle_bias: bonnie_cal.power().unwrap_or(p.bonnie.circle_bias),
+            ..p.bonnie
+        });
         let mut be = BenBind::new(BenParams {
             approach,
             heading,

@@ -53,7 +53,7 @@ impl Default for BenParams {
             creep_max_m: 0.8,
             pause_s: 1.5,
             press_power: 0.1,
-            hold_power: 0.18,
+            hold_power: 0.14,
             pushed_back_m: 0.01,
             back_off_m: 0.3,
         }

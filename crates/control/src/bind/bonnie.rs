@@ -1,21 +1,27 @@
-//! Bonnie's part of binding (paper section 2.2, Figure 1): wake, translational compliance
-//! until Ben's claw drags her, slack in two steps, wait for Clyde's crossing, retension
-//! (which tells Ben to leave).
+//! Bonnie's part of binding (paper section 2.2, Figure 1): wake and turn towards the box
+//! nearest her, translational compliance until Ben's claw drags her, slack in two steps,
+//! wait for Clyde's crossing, retension (which tells Ben to leave), then turn back, move
+//! round the group in rotational compliance (135°) to the side opposite Clyde, and turn to
+//! face the group.
 //!
-//! The paper's last step, Bonnie moving 135° round to the side opposite Clyde, is not
-//! here: in the plane, with no rope–rope contact, the crossing is no hitch, and moving
-//! round (counter-clockwise) unwinds the loop she is part of (measured: the rope no longer
-//! crosses itself once she has gone about 90°); see `robots::tasks::bind`.
+//! The rope is tied at her right rim; she moves round clockwise, the group on her right,
+//! so her strand wraps further round the group (counter-clockwise she would unwind the
+//! loop: in the plane, with no rope–rope contact, the crossing is no hitch).
 
-use super::moves::DriveBy;
+use super::moves::{turn_to, DriveBy, TurnBy};
+use super::CompliantArc;
 use crate::signals::{MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Numbers of Bonnie's binding.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BonnieParams {
+    /// Turn on waking, towards the box nearest her, rad (counter-clockwise positive).
+    pub face_box_rad: f64,
     /// Translational compliance while Ben comes, fraction of full force.
     pub compliance_power: f64,
+    /// Wait after turning before she listens for the drag, s.
+    pub settle_s: f64,
     /// Movement that counts as Ben's drag, m.
     pub dragged_m: f64,
     /// First slack, m (the paper: enough for Fp ≈ 1 lb).
@@ -32,6 +38,21 @@ pub struct BonnieParams {
     pub retension_speed_mps: f64,
     /// Retension: power, fraction of full force (sets the tension she ends at: 4 lb).
     pub retension_power: f64,
+    /// Rotational compliance bias for moving round, signed fraction of full torque (from
+    /// her own calibration; negative: clockwise).
+    pub circle_bias: f64,
+    /// Moving round: forward speed, m/s.
+    pub circle_speed_mps: f64,
+    /// Moving round: forward power, fraction of full force.
+    pub circle_power: f64,
+    /// Torso turn of the move round, rad (the paper: about 135°).
+    pub circle_rad: f64,
+    /// Backing along the move round before the last turn, m: the turn wraps the rope a
+    /// quarter round her rim (0.27 m), which a taut rope would not give.
+    pub ease_m: f64,
+    /// Final turn to face the group, rad (the paper: 90°; clockwise, the group on her
+    /// right).
+    pub face_group_rad: f64,
     /// Skip giving slack (a failure the tests inject: Clyde's crossing then fails).
     pub skip_slack: bool,
 }
@@ -39,7 +60,9 @@ pub struct BonnieParams {
 impl Default for BonnieParams {
     fn default() -> Self {
         Self {
+            face_box_rad: -std::f64::consts::FRAC_PI_2,
             compliance_power: 0.05,
+            settle_s: 2.0,
             dragged_m: 0.02,
             slack1_m: 0.08,
             slack_pause_s: 2.0,
@@ -48,6 +71,12 @@ impl Default for BonnieParams {
             cross_wait_s: 35.0,
             retension_speed_mps: 0.05,
             retension_power: 0.12,
+            circle_bias: -0.23,
+            circle_speed_mps: 0.1,
+            circle_power: 0.15,
+            circle_rad: 0.75 * std::f64::consts::PI,
+            ease_m: 0.5,
+            face_group_rad: -std::f64::consts::FRAC_PI_2,
             skip_slack: false,
         }
     }
@@ -56,6 +85,8 @@ impl Default for BonnieParams {
 /// States of Bonnie's binding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BonnieState {
+    /// Turning towards the box nearest her.
+    FaceBox,
     /// Translationally compliant, waiting to be dragged.
     Compliant,
     /// Giving the first slack.
@@ -68,6 +99,14 @@ pub enum BonnieState {
     WaitCross,
     /// Backing to retension.
     Retension,
+    /// Turning back, the rope on her right.
+    Unface,
+    /// Moving round in rotational compliance.
+    Circle,
+    /// Backing a little to ease the rope.
+    Ease,
+    /// Turning to face the group.
+    FaceGroup,
     /// Finished.
     Done,
 }
@@ -81,6 +120,9 @@ pub struct BonnieBind {
     moved: MoveDetector,
     drive: Option<DriveBy>,
     stop: StopDetector,
+    start_heading: Option<f64>,
+    face: Option<TurnBy>,
+    arc: Option<CompliantArc>,
 }
 
 impl BonnieBind {
@@ -88,11 +130,14 @@ impl BonnieBind {
     pub fn new(p: BonnieParams) -> Self {
         Self {
             p,
-            state: BonnieState::Compliant,
+            state: BonnieState::FaceBox,
             since: 0.0,
             moved: MoveDetector::new(p.dragged_m),
             drive: None,
             stop: StopDetector::new(1.0, 1.0),
+            start_heading: None,
+            face: None,
+            arc: None,
         }
     }
 
@@ -107,12 +152,17 @@ impl Controller for BonnieBind {
         let p = self.p;
         let t = obs.time_s;
         loop {
+            let h0 = *self.start_heading.get_or_insert(obs.odometry.heading);
             let next = match self.state {
+                BonnieState::FaceBox => match turn_to(obs, h0 + p.face_box_rad, 0.3) {
+                    Some(c) => return c,
+                    None => BonnieState::Compliant,
+                },
                 BonnieState::Compliant => {
-                    if !self.moved.armed() {
+                    // Armed once the turn's own tug on the rope has died away.
+                    if !self.moved.armed() && t - self.since >= p.settle_s {
                         self.moved.arm(obs);
-                        self.since = t;
-                        ev.emit("awake: translationally compliant");
+                        ev.emit("translationally compliant: waiting to be dragged");
                     }
                     if !self.moved.fired(obs) {
                         return Command::translationally_compliant(p.compliance_power);
@@ -156,10 +206,46 @@ impl Controller for BonnieBind {
                     if !self.stop.update(obs, -p.retension_speed_mps) {
                         return Command::drive(-p.retension_speed_mps, p.retension_power);
                     }
-                    ev.emit("rope retensioned: holding");
+                    ev.emit("rope retensioned");
+                    BonnieState::Unface
+                }
+                BonnieState::Unface => match turn_to(obs, h0, 0.3) {
+                    Some(c) => return c,
+                    None => {
+                        self.arc = Some(CompliantArc::new(
+                            p.circle_bias,
+                            p.circle_speed_mps,
+                            p.circle_power,
+                            p.circle_rad,
+                            120.0,
+                        ));
+                        BonnieState::Circle
+                    }
+                },
+                BonnieState::FaceGroup => {
+                    let turn = self.face.get_or_insert(TurnBy::new(p.face_group_rad, 0.3));
+                    if let Some(c) = turn.step(obs, ev) {
+                        return c;
+                    }
+                    ev.emit("facing the group");
                     BonnieState::Done
                 }
-                BonnieState::Done => return Command::translationally_compliant(p.retension_power),
+                BonnieState::Circle => {
+                    let arc = self.arc.as_mut().expect("an arc runs in this state");
+                    let c = arc.step(obs, ev);
+                    if !arc.done() {
+                        return c;
+                    }
+                    self.drive = Some(DriveBy::new(-p.ease_m, p.slack_speed_mps, 0.5));
+                    BonnieState::Ease
+                }
+                BonnieState::Ease => {
+                    if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
+                        return c;
+                    }
+                    BonnieState::FaceGroup
+                }
+                BonnieState::Done => return Command::DORMANT,
             };
             transition(&mut self.state, next, &mut self.since, t, ev);
         }
@@ -167,13 +253,18 @@ impl Controller for BonnieBind {
 
     fn state_name(&self) -> &'static str {
         match self.state {
+            BonnieState::FaceBox => "turning to the box",
             BonnieState::Compliant => "translationally compliant",
             BonnieState::Slack1 => "giving slack (1)",
             BonnieState::SlackPause => "dormant: slack pause",
             BonnieState::Slack2 => "giving slack (2)",
             BonnieState::WaitCross => "dormant: waiting for the crossing",
             BonnieState::Retension => "retensioning",
-            BonnieState::Done => "translationally compliant: holding the tension",
+            BonnieState::Unface => "turning back",
+            BonnieState::Circle => "rotationally compliant: moving round",
+            BonnieState::Ease => "easing the rope",
+            BonnieState::FaceGroup => "turning to face the group",
+            BonnieState::Done => "dormant",
         }
     }
 

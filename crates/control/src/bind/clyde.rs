@@ -2,7 +2,7 @@
 //! in rotational compliance, wait, cross over Bonnie's slack strand with 45° more, wait for
 //! Bonnie and Ben to tidy up, turn 90° to face the group.
 
-use super::moves::turn_to;
+use super::moves::TurnBy;
 use super::{Calibrate, CalibrateParams, CompliantArc};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
@@ -21,6 +21,9 @@ pub struct ClydeParams {
     pub wait_s: f64,
     /// The crossing arc, rad (the paper: 45°).
     pub cross_rad: f64,
+    /// Forward power of the crossing, fraction of full force: low, so that the tension he
+    /// pulls stays near the paper's Fa ≈ 1 lb there.
+    pub cross_power: f64,
     /// The crossing's bias as a fraction of the calibrated one: on the slack rope of the
     /// crossing the full bias lets the first tug spin him in place.
     pub cross_bias_scale: f64,
@@ -41,6 +44,7 @@ impl Default for ClydeParams {
             circle_rad: std::f64::consts::PI,
             wait_s: 50.0,
             cross_rad: std::f64::consts::FRAC_PI_4,
+            cross_power: 0.05,
             cross_bias_scale: 0.8,
             tidy_wait_s: 45.0,
             face_rad: std::f64::consts::FRAC_PI_2,
@@ -78,7 +82,7 @@ pub struct ClydeBind {
     since: f64,
     calibrate: Calibrate,
     arc: Option<CompliantArc>,
-    face_target: Option<f64>,
+    face: Option<TurnBy>,
 }
 
 impl ClydeBind {
@@ -90,7 +94,7 @@ impl ClydeBind {
             since: 0.0,
             calibrate: Calibrate::new(p.calibrate),
             arc: None,
-            face_target: None,
+            face: None,
         }
     }
 
@@ -99,12 +103,12 @@ impl ClydeBind {
         self.state
     }
 
-    fn start_arc(&mut self, turn_rad: f64, bias_scale: f64) {
+    fn start_arc(&mut self, turn_rad: f64, bias_scale: f64, power: f64) {
         let bias = self.calibrate.power().unwrap_or(0.0) * bias_scale;
         self.arc = Some(CompliantArc::new(
             bias,
             self.p.arc_speed_mps,
-            self.p.arc_power,
+            power,
             turn_rad,
             self.p.arc_timeout_s,
         ));
@@ -121,7 +125,7 @@ impl Controller for ClydeBind {
                     if !self.calibrate.done() {
                         return c;
                     }
-                    self.start_arc(self.p.circle_rad, 1.0);
+                    self.start_arc(self.p.circle_rad, 1.0, self.p.arc_power);
                     ClydeState::Circle
                 }
                 ClydeState::Circle | ClydeState::Cross => {
@@ -140,7 +144,11 @@ impl Controller for ClydeBind {
                     if t - self.since < self.p.wait_s {
                         return Command::DORMANT;
                     }
-                    self.start_arc(self.p.cross_rad, self.p.cross_bias_scale);
+                    self.start_arc(
+                        self.p.cross_rad,
+                        self.p.cross_bias_scale,
+                        self.p.cross_power,
+                    );
                     ClydeState::Cross
                 }
                 ClydeState::TidyWait => {
@@ -150,16 +158,12 @@ impl Controller for ClydeBind {
                     ClydeState::Face
                 }
                 ClydeState::Face => {
-                    let target = *self
-                        .face_target
-                        .get_or_insert(obs.odometry.heading + self.p.face_rad);
-                    match turn_to(obs, target, 0.3) {
-                        Some(c) => return c,
-                        None => {
-                            ev.emit("facing the group");
-                            ClydeState::Done
-                        }
+                    let turn = self.face.get_or_insert(TurnBy::new(self.p.face_rad, 0.3));
+                    if let Some(c) = turn.step(obs, ev) {
+                        return c;
                     }
+                    ev.emit("facing the group");
+                    ClydeState::Done
                 }
                 ClydeState::Done | ClydeState::Failed => return Command::DORMANT,
             };

@@ -121,3 +121,52 @@ impl GoTo {
         turn_to(obs, h, self.rate_radps)
     }
 }
+
+/// Turns on the spot by a signed angle (rad) from where it starts; ends when there, or when
+/// the rope holds it (drive at full torque, encoders still for `STALL_S`), which it then
+/// reports.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TurnBy {
+    /// Signed angle, rad (counter-clockwise positive).
+    pub by_rad: f64,
+    /// Turn rate, rad/s.
+    pub rate_radps: f64,
+    target: Option<f64>,
+    stalled_since: Option<f64>,
+}
+
+/// How long a commanded turn must be still to count as held, s.
+const STALL_S: f64 = 1.0;
+
+impl TurnBy {
+    /// A turn by `by_rad` at up to `rate_radps`.
+    pub fn new(by_rad: f64, rate_radps: f64) -> Self {
+        Self {
+            by_rad,
+            rate_radps,
+            target: None,
+            stalled_since: None,
+        }
+    }
+
+    /// The command for this period; `None` once turned or held.
+    pub fn step(&mut self, obs: &Observation, ev: &mut crate::EventSink<'_>) -> Option<Command> {
+        let target = *self
+            .target
+            .get_or_insert(obs.odometry.heading + self.by_rad);
+        let c = turn_to(obs, target, self.rate_radps)?;
+        if obs.turn_rate_radps.abs() >= 0.02 {
+            self.stalled_since = None;
+            return Some(c);
+        }
+        let since = *self.stalled_since.get_or_insert(obs.time_s);
+        if obs.time_s - since < STALL_S {
+            return Some(c);
+        }
+        ev.emit(format!(
+            "turn held by the rope {:.0}° short",
+            (target - obs.odometry.heading).abs().to_degrees()
+        ));
+        None
+    }
+}
