@@ -1,6 +1,6 @@
 //! Running a scenario's world for its duration: the figures a run reports, and its trace.
 
-use crate::scenario::Scenario;
+use crate::scenario::{PullerSlot, Scenario};
 use analysis::boxes::{hull_perimeter, PoseReport};
 use geom::Pose;
 use serde::Serialize;
@@ -61,10 +61,24 @@ pub enum SimError {
 #[derive(Serialize)]
 struct TraceLine<'a> {
     t: f64,
+    /// Every body but the puller bodies: [x m, y m, heading deg].
     boxes: Vec<[f64; 3]>,
-    pullers: &'a [geom::DVec2],
+    /// Every puller in file order, m (a puller body's centre).
+    pullers: Vec<geom::DVec2>,
     rope: &'a [geom::DVec2],
     max_tension: f64,
+}
+
+/// Where each puller is, m, in file order (a puller body's centre).
+pub fn puller_positions(slots: &[PullerSlot], world: &physics::World) -> Vec<geom::DVec2> {
+    let s = world.state();
+    slots
+        .iter()
+        .map(|slot| match *slot {
+            PullerSlot::Point(k) => s.puller_position[k],
+            PullerSlot::Body(b) => s.body_position[b],
+        })
+        .collect()
 }
 
 /// Frames per simulated second of the HTML replay of `cordon sim --html`.
@@ -90,18 +104,23 @@ pub fn run_with_replay(
     html: Option<&std::path::Path>,
 ) -> Result<(SimReport, physics::World), SimError> {
     let mut world = scenario.build_world()?;
+    let slots = scenario.puller_slots();
     let mut recorder = match html {
         Some(_) => {
-            let mut r = crate::replay::WorldRecorder::new(
+            let mut r = crate::replay::WorldRecorder::with_pullers(
                 &world,
                 scenario.file.name.clone(),
                 REPLAY_FRAME_RATE_HZ,
+                &slots,
             )?;
             r.record(&world)?;
             Some(r)
         }
         None => None,
     };
+    // Puller bodies come last among the bodies; the trace's `boxes` and the report's box
+    // speed leave them out.
+    let nb = scenario.non_puller_bodies();
     let dt = scenario.file.world.dt;
     let steps = (scenario.duration() / dt).round().max(1.0) as u64;
     let rest = world.model().ropes.first().map(|r| r.length);
@@ -132,7 +151,7 @@ pub fn run_with_replay(
                     let s = world.state();
                     let line = TraceLine {
                         t: s.time,
-                        boxes: (0..s.body_position.len())
+                        boxes: (0..nb)
                             .map(|i| {
                                 [
                                     s.body_position[i].x,
@@ -141,7 +160,7 @@ pub fn run_with_replay(
                                 ]
                             })
                             .collect(),
-                        pullers: &s.puller_position,
+                        pullers: puller_positions(&slots, &world),
                         rope: &s.particle_position,
                         max_tension: s.segment_tension.iter().fold(0.0, |m, &t| m.max(t)),
                     };
@@ -187,8 +206,7 @@ pub fn run_with_replay(
         max_stretch,
         max_tension_end: s.segment_tension.iter().fold(0.0, |m, &t| m.max(t)),
         final_poses: poses.iter().map(PoseReport::from).collect(),
-        max_box_speed_end: s
-            .body_velocity
+        max_box_speed_end: s.body_velocity[..nb]
             .iter()
             .fold(0.0, |m: f64, v| m.max(v.length())),
         hull_perimeter_start: scenario.start_perimeter(),

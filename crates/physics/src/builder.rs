@@ -222,6 +222,8 @@ impl WorldBuilder {
                 particle_rope.push(r);
             }
             let segment_length = length / n as f64;
+            let tie_clearance = [d.start, d.end]
+                .map(|e| tie_clearance(&bodies, e, d.radius, segment_length, n));
             ropes.push(RopeModel {
                 first,
                 segments: n,
@@ -235,6 +237,7 @@ impl WorldBuilder {
                 floor_friction: d.floor_friction,
                 start: d.start,
                 end: d.end,
+                tie_clearance,
             });
         }
 
@@ -376,6 +379,37 @@ impl WorldBuilder {
             support_loads,
         })
     }
+}
+
+/// How deep inside a body a tie must be before nodes past the one beside it are kept off
+/// that body, m: a tie on the outline (a robot's rim, computed with rounding) is not inside.
+const TIE_INSIDE_M: f64 = 1e-6;
+
+/// [`RopeModel::tie_clearance`] of one end of a rope of `radius` (m) and `segments`
+/// segments of `segment_length` (m): 1, or for a tie deeper than [`TIE_INSIDE_M`] inside its
+/// body, every node k with k·segment_length ≤ depth + radius (the nodes of a straight rope
+/// still touching the body), at most `segments`.
+fn tie_clearance(
+    bodies: &[BodyModel],
+    end: RopeEnd,
+    radius: f64,
+    segment_length: f64,
+    segments: usize,
+) -> usize {
+    let RopeEnd::Body { body, local } = end else {
+        return 1;
+    };
+    let mut np = crate::collide::Narrowphase::new();
+    let collider = crate::collide::Collider::new(&bodies[body].shape);
+    // A zero-radius probe: its signed distance is the tie point's (negative inside).
+    let depth = np
+        .particle_contact(&collider, local, 0.0)
+        .map_or(0.0, |c| -c.dist);
+    if depth <= TIE_INSIDE_M {
+        return 1;
+    }
+    let reach = ((depth + radius) / segment_length).floor();
+    (reach as usize).clamp(1, segments)
 }
 
 /// n + 1 nodes along `path` joined by n equal chords, the last node on the path's end,

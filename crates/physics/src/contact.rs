@@ -183,7 +183,9 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
         }
         let margin = REST_MARGIN * r.radius;
         let n = r.segments;
-        // Particles next to a node tied to a body do not collide with that body.
+        // Particles next to a node tied to a body do not collide with that body (more of
+        // them for a tie inside it: `RopeModel::tie_clearance`).
+        let [clear_start, clear_end] = r.tie_clearance;
         let tied_start = match r.start {
             RopeEnd::Body { body, .. } => Some(body),
             _ => None,
@@ -210,8 +212,8 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
                     RopeContact::WhenTaut => taut,
                 };
                 if !touches
-                    || (k <= 1 && tied_start == Some(b))
-                    || (k + 1 >= n && tied_end == Some(b))
+                    || (k <= clear_start && tied_start == Some(b))
+                    || (k + clear_end >= n && tied_end == Some(b))
                 {
                     continue;
                 }

@@ -70,7 +70,7 @@ pub use builder::WorldBuilder;
 pub use error::{BuildError, Entity, StepError};
 pub use glam::DVec2;
 pub use model::{
-    BodyDef, BodyDrive, BodyModel, Drive, FloorFriction, MassSpec, Model, PullerDef, PullerModel,
+    BodyDef, BodyDrive, BodyModel, Drive, DriveFrame, FloorFriction, MassSpec, Model, PullerDef, PullerModel,
     RopeContact, RopeDef, RopeEnd, RopeModel, Shape, SolverParams, STANDARD_GRAVITY,
 };
 pub use state::State;

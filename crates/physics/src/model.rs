@@ -186,21 +186,38 @@ pub enum Drive {
     },
 }
 
-/// The wheels of a robot body: a velocity target for the body, in its own frame, pursued
-/// per degree of freedom with a force or torque limit (the paper's "power"). Applied every
-/// substep after the contacts, like a puller's [`Drive::Velocity`]; the floor friction of
-/// the body acts as well (set it to the drive train's rolling resistance).
+/// The frame a [`BodyDrive`]'s velocity target and force limits are given in.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum DriveFrame {
+    /// The body's own frame (x forward, y left): a robot's wheels turn with it.
+    #[default]
+    Body,
+    /// The world frame: a bare drive whose axes stay put however its body turns (a
+    /// scenario's puller body), so its per-axis limits are those of a point puller's
+    /// [`Drive::Velocity`] whatever contacts do to its heading.
+    World,
+}
+
+/// The wheels of a robot body: a velocity target for the body, in its own frame (or the
+/// world's, see [`DriveFrame`]), pursued per degree of freedom with a force or torque limit
+/// (the paper's "power"). Applied every substep after the contacts, like a puller's
+/// [`Drive::Velocity`]; the floor friction of the body acts as well (set it to the drive
+/// train's rolling resistance).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BodyDrive {
-    /// Target velocity of the centre of mass, m/s, in the body frame (x forward, y left).
+    /// Target velocity of the centre of mass, m/s, in the drive's frame (body frame: x
+    /// forward, y left).
     pub velocity: DVec2,
     /// Target angular velocity, rad/s, counter-clockwise positive.
     pub angular_velocity: f64,
-    /// Force limit along the body's x and y axes, N, ≥ 0. A differential drive has a high
+    /// Force limit along the frame's x and y axes, N, ≥ 0. A differential drive has a high
     /// lateral limit (wheels do not slide sideways), a synchro drive equal limits.
     pub max_force: DVec2,
     /// Torque limit, N·m, ≥ 0.
     pub max_torque: f64,
+    /// The frame of `velocity` and `max_force`. Default [`DriveFrame::Body`].
+    #[serde(default)]
+    pub frame: DriveFrame,
 }
 
 impl BodyDrive {
@@ -211,6 +228,7 @@ impl BodyDrive {
             angular_velocity: 0.0,
             max_force,
             max_torque,
+            frame: DriveFrame::Body,
         }
     }
 
@@ -411,6 +429,12 @@ pub struct RopeModel {
     pub start: RopeEnd,
     /// What the last node is tied to.
     pub end: RopeEnd,
+    /// For the start and the end: the nodes `0..=k`, counted from that end, that do not
+    /// collide with the body the end is tied to. 1 for a tie on the body's outline (the
+    /// node beside the tie would otherwise be pushed against it); for a tie inside the body
+    /// (a puller body tied at its centre) as many as a straight rope needs to leave it, so
+    /// the rope is not projected out of its own anchor. Unused for other ends.
+    pub tie_clearance: [usize; 2],
 }
 
 impl RopeModel {

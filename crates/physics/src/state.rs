@@ -31,8 +31,9 @@ pub struct State {
     pub body_torque: Vec<f64>,
     /// Each body's wheels, if any (an input: see [`crate::World::set_body_drive`]).
     pub body_drive: Vec<Option<BodyDrive>>,
-    /// Force each body's drive exerted over the last step, N, in the body frame (mean over
-    /// the substeps; zero without a drive).
+    /// Force each body's drive exerted over the last step, N, in the drive's frame (the
+    /// body's, or the world's for a [`crate::DriveFrame::World`] drive; mean over the
+    /// substeps; zero without a drive).
     pub body_drive_force: Vec<DVec2>,
     /// Torque each body's drive exerted over the last step, N·m (mean).
     pub body_drive_torque: Vec<f64>,

@@ -4,7 +4,7 @@
 use crate::collide::{Collider, Narrowphase};
 use crate::contact::{BodyContact, ParticleContact};
 use crate::error::{Entity, StepError};
-use crate::model::{BodyDrive, BodyModel, Drive, Model, RopeEnd};
+use crate::model::{BodyDrive, BodyModel, Drive, DriveFrame, Model, RopeEnd};
 use crate::state::State;
 use crate::{contact, floor, rope, DVec2};
 
@@ -35,7 +35,7 @@ pub(crate) struct Scratch {
     pub start_force_sum: Vec<DVec2>,
     pub end_force_sum: Vec<DVec2>,
     pub drive_force_sum: Vec<DVec2>,
-    /// Sums over the step's substeps of each body drive's force (body frame, N) and torque.
+    /// Sums over the step's substeps of each body drive's force (drive frame, N) and torque.
     pub body_drive_force_sum: Vec<DVec2>,
     pub body_drive_torque_sum: Vec<f64>,
     /// Contacts found in this substep's position solve, for the friction solve.
@@ -428,7 +428,12 @@ impl World {
             if b.is_fixed() {
                 continue;
             }
-            let rot = DVec2::from_angle(s.body_angle[i]);
+            // The drive's frame; the world's is the identity rotation (exact: X rotates
+            // nothing).
+            let rot = match d.frame {
+                DriveFrame::Body => DVec2::from_angle(s.body_angle[i]),
+                DriveFrame::World => DVec2::X,
+            };
             let v_body = DVec2::new(rot.x, -rot.y).rotate(s.body_velocity[i]);
             let lim = d.max_force * (h * b.inv_mass);
             let dv_body = (d.velocity - v_body).clamp(-lim, lim);

@@ -355,6 +355,7 @@ fn f_body_drive_is_a_force_limited_motor() {
             angular_velocity: 0.0,
             max_force: DVec2::new(50.0, 50.0),
             max_torque: 5.0,
+            frame: physics::DriveFrame::Body,
         })
     ));
     w.step_n(6).unwrap(); // 0.1 s, well before the 1 m/s target

@@ -66,6 +66,7 @@ pub fn drive_for(spec: &RobotSpec, battery: f64, cmd: &Command) -> (BodyDrive, f
             angular_velocity: finite(w),
             max_force: DVec2::new(finite(fx), spec.lateral_grip_n),
             max_torque: finite(tmax),
+            frame: physics::DriveFrame::Body,
         },
         finite(bias),
     )

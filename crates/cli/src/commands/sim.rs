@@ -108,7 +108,8 @@ pub fn run(args: SimArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// The final scene: boxes filled, the rope as a line, pullers as small squares.
+/// The final scene: boxes filled, the rope as a line, point pullers as small squares and
+/// puller bodies as their disks.
 fn draw(path: &Path, sc: &Scenario, world: &physics::World) -> CliResult<()> {
     let s = world.state();
     let mut shapes: Vec<Shape> = sc
@@ -129,15 +130,29 @@ fn draw(path: &Path, sc: &Scenario, world: &physics::World) -> CliResult<()> {
             filled: true,
         })
         .collect();
-    for (k, p) in s.puller_position.iter().enumerate() {
-        let h = 0.04;
+    let slots = sc.puller_slots();
+    let positions = lab::sim::puller_positions(&slots, world);
+    for (k, (p, f)) in positions.iter().zip(&sc.file.pullers).enumerate() {
+        let vertices = match f.radius {
+            // A 32-gon: round to the eye at any size the figure draws a drive.
+            Some(r) => (0..32)
+                .map(|i| {
+                    let a = std::f64::consts::TAU * i as f64 / 32.0;
+                    (p.x + r * a.cos(), p.y + r * a.sin())
+                })
+                .collect(),
+            None => {
+                let h = 0.04;
+                vec![
+                    (p.x - h, p.y - h),
+                    (p.x + h, p.y - h),
+                    (p.x + h, p.y + h),
+                    (p.x - h, p.y + h),
+                ]
+            }
+        };
         shapes.push(Shape {
-            vertices: vec![
-                (p.x - h, p.y - h),
-                (p.x + h, p.y - h),
-                (p.x + h, p.y + h),
-                (p.x - h, p.y + h),
-            ],
+            vertices,
             label: format!("P{}", k + 1),
             color: 6,
             filled: true,

@@ -1,11 +1,13 @@
 //! Recording a [`physics::World`] directly: its bodies as boxes or robots, its pullers as
 //! robots.
 //!
-//! [`WorldRecorder::new`] suits worlds without robots (the scenario files of `cordon sim`,
-//! the physics scenes); [`WorldRecorder::with_robot_bodies`] names the bodies that are
-//! robots, and [`WorldRecorder::record_with_states`] takes their state labels.
+//! [`WorldRecorder::new`] suits worlds without robots (the physics scenes);
+//! [`WorldRecorder::with_pullers`] the scenario files of `cordon sim`, whose pullers may be
+//! bodies; [`WorldRecorder::with_robot_bodies`] names the bodies that are robots, and
+//! [`WorldRecorder::record_with_states`] takes their state labels.
 
 use super::{robot_colour, BoxShape, Recorder, Replay, ReplayError, RobotShape, Scene};
+use crate::scenario::PullerSlot;
 use geom::{DVec2, Pose};
 use physics::{Drive, Shape, World};
 
@@ -22,6 +24,9 @@ enum RobotSource {
     Body(usize),
     /// A puller (index into the world's pullers); state label from its drive.
     Puller(usize),
+    /// A scenario's puller body (index into the world's bodies); state label from what
+    /// drives it (`"fixed"`, `"force 12 N"`, `"drive 0.20 m/s"`).
+    PullerBody(usize),
 }
 
 /// Records a [`World`] into a [`Replay`], straight from its state.
@@ -30,7 +35,8 @@ enum RobotSource {
 /// [`WorldRecorder::with_robot_bodies`] (in the order given), the other disk bodies
 /// (`"body k"`, k the body's 1-based index, state `"body"`), and every puller, drawn as a
 /// small disk (`"puller 1"`, …) whose state label is its drive: `"fixed"`, `"force 12 N"`
-/// or `"drive 0.20 m/s"`. Every other body (rectangles; polygons, drawn as their bounding
+/// or `"drive 0.20 m/s"` ([`WorldRecorder::with_pullers`] adds a scenario's puller bodies
+/// to them, drawn as their disks). Every other body (rectangles; polygons, drawn as their bounding
 /// rectangle) is a box, `"box 1"`, `"box 2"`, … in body order. Rope nodes and tensions are
 /// every rope's, in the world's order.
 ///
@@ -85,9 +91,48 @@ impl WorldRecorder {
         frame_rate_hz: f64,
         robots: Vec<(usize, RobotShape)>,
     ) -> Result<Self, ReplayError> {
+        Self::build(world, title, frame_rate_hz, robots, None)
+    }
+
+    /// Like [`WorldRecorder::new`], for a scenario's world whose `[[puller]]`s are `pullers`
+    /// ([`crate::scenario::Scenario::puller_slots`], in file order): puller k of the file is
+    /// `"puller k"` whether it is a point (drawn as a small marker) or a body (drawn as its
+    /// disk, with its heading), after the other disk bodies. Fails with
+    /// [`ReplayError::Scene`] when a slot names a puller or body the world does not have.
+    pub fn with_pullers(
+        world: &World,
+        title: impl Into<String>,
+        frame_rate_hz: f64,
+        pullers: &[PullerSlot],
+    ) -> Result<Self, ReplayError> {
+        Self::build(world, title, frame_rate_hz, Vec::new(), Some(pullers))
+    }
+
+    fn build(
+        world: &World,
+        title: impl Into<String>,
+        frame_rate_hz: f64,
+        robots: Vec<(usize, RobotShape)>,
+        pullers: Option<&[PullerSlot]>,
+    ) -> Result<Self, ReplayError> {
         let model = world.model();
         let named = robots.len();
         let mut is_robot = vec![false; model.bodies.len()];
+        // Puller bodies are drawn with the pullers, not as boxes or anonymous disks.
+        let mut is_puller = vec![false; model.bodies.len()];
+        for slot in pullers.unwrap_or_default() {
+            match *slot {
+                PullerSlot::Body(i) if i < model.bodies.len() => is_puller[i] = true,
+                PullerSlot::Point(k) if k < model.pullers.len() => {}
+                other => {
+                    return Err(ReplayError::Scene(format!(
+                        "{other:?} is not in the world ({} bodies, {} pullers)",
+                        model.bodies.len(),
+                        model.pullers.len()
+                    )))
+                }
+            }
+        }
         let mut sources = Vec::new();
         let mut robot_shapes = Vec::new();
         for (i, shape) in robots {
@@ -111,7 +156,7 @@ impl WorldRecorder {
         let mut boxes = Vec::new();
         let mut box_bodies = Vec::new();
         for (i, body) in model.bodies.iter().enumerate() {
-            if is_robot[i] {
+            if is_robot[i] || is_puller[i] {
                 continue;
             }
             let label = format!("box {}", box_bodies.len() + 1);
@@ -139,13 +184,31 @@ impl WorldRecorder {
                 }
             }
         }
-        for k in 0..model.pullers.len() {
+        let all_points: Vec<PullerSlot>;
+        let pullers = match pullers {
+            Some(p) => p,
+            None => {
+                all_points = (0..model.pullers.len()).map(PullerSlot::Point).collect();
+                &all_points
+            }
+        };
+        for (k, slot) in pullers.iter().enumerate() {
+            let (radius, source) = match *slot {
+                PullerSlot::Point(p) => (PULLER_RADIUS_M, RobotSource::Puller(p)),
+                PullerSlot::Body(b) => {
+                    let radius = match model.bodies[b].shape {
+                        Shape::Disk { radius } => radius,
+                        _ => model.bodies[b].bounding_radius,
+                    };
+                    (radius, RobotSource::PullerBody(b))
+                }
+            };
             robot_shapes.push(RobotShape::disk(
                 format!("puller {}", k + 1),
-                PULLER_RADIUS_M,
+                radius,
                 robot_colour(sources.len()),
             ));
-            sources.push(RobotSource::Puller(k));
+            sources.push(source);
         }
         let rope_segments: Vec<usize> = model.ropes.iter().map(|r| r.segments).collect();
         let scene = Scene {
@@ -272,6 +335,10 @@ impl WorldRecorder {
                     });
                     self.states.push(drive_label(&s.puller_drive[k]));
                 }
+                RobotSource::PullerBody(i) => {
+                    self.robot_poses.push(pose(i));
+                    self.states.push(body_drive_label(world, i));
+                }
             }
         }
         self.nodes.clear();
@@ -290,6 +357,18 @@ fn drive_label(d: &Drive) -> String {
         Drive::Fixed => "fixed".into(),
         Drive::Force(f) => format!("force {:.0} N", f.length()),
         Drive::Velocity { target, .. } => format!("drive {:.2} m/s", target.length()),
+    }
+}
+
+/// A puller body's state label, from what drives it, in the words of [`drive_label`].
+fn body_drive_label(world: &World, body: usize) -> String {
+    let s = world.state();
+    if world.model().bodies[body].is_fixed() {
+        "fixed".into()
+    } else if let Some(d) = s.body_drive[body] {
+        format!("drive {:.2} m/s", d.velocity.length())
+    } else {
+        format!("force {:.0} N", s.body_force[body].length())
     }
 }
 

@@ -12,13 +12,14 @@ mod schema;
 pub use overrides::apply_overrides;
 pub use schema::{
     BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection, RopeSection, ScenarioFile,
-    WorldSection,
+    WorldSection, PULLER_RADIUS_RANGE_M,
 };
 
 use analysis::boxes::{hull_perimeter, BoxDims};
 use geom::{DVec2, Pose};
 use physics::{
-    BodyDef, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, SolverParams, World, WorldBuilder,
+    BodyDef, BodyDrive, Drive, DriveFrame, MassSpec, PullerDef, RopeContact, RopeDef, RopeEnd,
+    SolverParams, World, WorldBuilder,
 };
 
 /// A scenario error: the field (dotted path) and why it was refused.
@@ -68,6 +69,29 @@ pub fn load(text: &str, overrides: &[String]) -> Result<Scenario, ScenarioError>
     file.validate()
 }
 
+/// What the world made of a file's `[[puller]]`: a point puller or a body.
+///
+/// A puller body is a disk (the file's `radius`, `mass`, its own floor friction, the
+/// default box contact friction 0.4) added after the boxes and robots, in file order, with
+/// the rope tied at its centre. The rope meets it only where taut, as it meets a robot
+/// ([`RopeContact::WhenTaut`]), and never near its own tie
+/// ([`physics::RopeModel::tie_clearance`]). Its drive:
+/// - `fixed`: an immovable body (a post; `mass` unused, as for a point puller);
+/// - `force`: a constant external force on its centre, set when the world is built;
+/// - `velocity` + `max_force`: a [`BodyDrive`] in the **world** frame with the same per-axis
+///   limits as a point puller's [`Drive::Velocity`]. The world frame, not the body's, so
+///   that a box rubbing the disk and spinning it does not turn the drive's axes; the disk
+///   keeps its inertia (a turning rim against a box is real contact friction), and the
+///   drive holds its heading with at most `radius · max(max_force)` N·m, the most its
+///   wheels could push at the rim.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PullerSlot {
+    /// A point puller: index among the world's pullers.
+    Point(usize),
+    /// A puller body: index among the world's bodies.
+    Body(usize),
+}
+
 /// A validated scenario.
 #[derive(Debug, Clone)]
 pub struct Scenario {
@@ -102,6 +126,28 @@ impl Scenario {
     /// Hull perimeter of the boxes at the start, m.
     pub fn start_perimeter(&self) -> f64 {
         hull_perimeter(&self.box_dims(), &self.box_poses())
+    }
+
+    /// What each `[[puller]]` is in the world built from this scenario, in file order.
+    pub fn puller_slots(&self) -> Vec<PullerSlot> {
+        let f = &self.file;
+        let (mut points, mut bodies) = (0, f.boxes.len() + f.robots.len());
+        f.pullers
+            .iter()
+            .map(|p| {
+                let (counter, slot): (&mut usize, fn(usize) -> PullerSlot) = match p.radius {
+                    Some(_) => (&mut bodies, PullerSlot::Body),
+                    None => (&mut points, PullerSlot::Point),
+                };
+                *counter += 1;
+                slot(*counter - 1)
+            })
+            .collect()
+    }
+
+    /// Number of bodies before the puller bodies: the boxes, then the robots.
+    pub fn non_puller_bodies(&self) -> usize {
+        self.file.boxes.len() + self.file.robots.len()
     }
 
     /// Builds the physics world.
@@ -184,7 +230,9 @@ impl Scenario {
                 b.add_body(spec.body_def(DVec2::new(r.pose[0], r.pose[1]), r.pose[2].to_radians())),
             );
         }
-        for p in &f.pullers {
+        // Puller bodies' drives are set once the world exists; (body, drive) for each.
+        let mut body_drives = Vec::new();
+        for (k, p) in f.pullers.iter().enumerate() {
             let drive = match (p.fixed, p.force, p.velocity) {
                 (true, _, _) => Drive::Fixed,
                 (_, Some(force), _) => Drive::Force(DVec2::from(force)),
@@ -194,12 +242,28 @@ impl Scenario {
                 },
                 _ => unreachable!("validated: a puller has exactly one drive"),
             };
-            b.add_puller(PullerDef {
-                position: DVec2::from(p.position),
-                mass: p.mass,
-                drive,
-            });
+            let position = DVec2::from(p.position);
+            match p.radius {
+                None => {
+                    b.add_puller(PullerDef {
+                        position,
+                        mass: p.mass,
+                        drive,
+                    });
+                }
+                Some(radius) => {
+                    let (mu_s, mu_k) = p.floor_friction();
+                    let mut def = BodyDef::disk(radius, p.mass, position)
+                        .with_floor_friction(mu_s, mu_k);
+                    def.rope_contact = RopeContact::WhenTaut;
+                    if drive == Drive::Fixed {
+                        def.mass = MassSpec::Fixed;
+                    }
+                    body_drives.push((k, b.add_body(def), drive, radius));
+                }
+            }
         }
+        let slots = self.puller_slots();
         let mut rope = None;
         if let Some(r) = &f.rope {
             let holder = |which: HoldSpec| {
@@ -213,7 +277,13 @@ impl Scenario {
             };
             let end = |e: &EndSpec| match e {
                 EndSpec::Free => RopeEnd::Free,
-                EndSpec::Puller(i) => RopeEnd::Puller(i - 1),
+                EndSpec::Puller(i) => match slots[i - 1] {
+                    PullerSlot::Point(k) => RopeEnd::Puller(k),
+                    PullerSlot::Body(body) => RopeEnd::Body {
+                        body,
+                        local: DVec2::ZERO,
+                    },
+                },
                 EndSpec::Box { index, at } => RopeEnd::Body {
                     body: index - 1,
                     local: DVec2::from(*at),
@@ -233,9 +303,33 @@ impl Scenario {
             def.floor_friction = r.floor_friction;
             rope = Some(b.add_rope(def));
         }
-        let world = b.build().map_err(|e| match e {
+        let mut world = b.build().map_err(|e| match e {
             physics::BuildError::Invalid { field, reason } => err(field, reason),
         })?;
+        for (k, body, drive, radius) in body_drives {
+            match drive {
+                Drive::Fixed => {}
+                Drive::Force(force) => world.set_body_wrench(body, force, 0.0),
+                Drive::Velocity { target, max_force } => {
+                    let ok = world.set_body_drive(
+                        body,
+                        Some(BodyDrive {
+                            velocity: target,
+                            angular_velocity: 0.0,
+                            max_force,
+                            max_torque: radius * max_force.max_element(),
+                            frame: DriveFrame::World,
+                        }),
+                    );
+                    if !ok {
+                        return Err(err(
+                            format!("puller.{}.max_force", k + 1),
+                            "the physics refused this drive (a limit is negative or not finite)",
+                        ));
+                    }
+                }
+            }
+        }
         Ok((world, robot_bodies, rope))
     }
 }

@@ -210,14 +210,32 @@ fn free() -> EndSpec {
 
 /// `[[puller]]`: an experimenter's hand, a wall or a bare drive holding a rope end. Exactly
 /// one of `fixed = true`, `force` or `velocity` (with `max_force`).
+///
+/// Without `radius` a puller is a point mass that nothing but the rope touches. With
+/// `radius` it is a disk body of its own (mass `mass`, a uniform disk's inertia) with the
+/// rope tied at its centre: it rests on the floor with its own friction, collides with the
+/// boxes, robots and other puller bodies, and its drive acts on the body (see
+/// [`super::PullerSlot`]).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PullerSection {
-    /// Start position [x, y], m.
+    /// Start position [x, y], m (the centre of its body, with `radius`).
     pub position: [f64; 2],
     /// Mass, kg, in (0, 1e4]. Default 1.
     #[serde(default = "default_puller_mass")]
     pub mass: f64,
+    /// Radius of the puller's body, m, in [0.01, 10]. Default: none (a point puller).
+    #[serde(default)]
+    pub radius: Option<f64>,
+    /// Static floor friction μs of the puller's body, in [0, 10], only with `radius`.
+    /// Default 0: a bare drive's wheels roll and its motor holds the velocity (a `force`
+    /// puller body then slides as freely as a point puller).
+    #[serde(default)]
+    pub floor_static_friction: Option<f64>,
+    /// Kinetic floor friction μk of the puller's body, in [0, μs], only with `radius`.
+    /// Default: μs if given, else 0.
+    #[serde(default)]
+    pub floor_kinetic_friction: Option<f64>,
     /// Held at its position.
     #[serde(default)]
     pub fixed: bool,
@@ -234,6 +252,17 @@ pub struct PullerSection {
 
 fn default_puller_mass() -> f64 {
     1.0
+}
+
+/// Valid radii of a puller's body, m: from a hand-sized post to a large drive.
+pub const PULLER_RADIUS_RANGE_M: (f64, f64) = (0.01, 10.0);
+
+impl PullerSection {
+    /// Floor friction (μs, μk) of the puller's body, defaults applied: μs 0, μk μs.
+    pub fn floor_friction(&self) -> (f64, f64) {
+        let mu_s = self.floor_static_friction.unwrap_or(0.0);
+        (mu_s, self.floor_kinetic_friction.unwrap_or(mu_s))
+    }
 }
 
 fn finite_in(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
@@ -331,7 +360,31 @@ impl ScenarioFile {
             } else if p.max_force.is_some() {
                 return Err(err(f("max_force"), "only meaningful with `velocity`"));
             }
+            match p.radius {
+                Some(r) => {
+                    finite_in(&f("radius"), r, PULLER_RADIUS_RANGE_M.0, PULLER_RADIUS_RANGE_M.1)?;
+                    let (mu_s, mu_k) = p.floor_friction();
+                    finite_in(&f("floor_static_friction"), mu_s, 0.0, 10.0)?;
+                    finite_in(&f("floor_kinetic_friction"), mu_k, 0.0, mu_s).map_err(|e| {
+                        err(e.field, format!("{} (μk may not exceed μs)", e.reason))
+                    })?;
+                }
+                None => {
+                    for (name, v) in [
+                        ("floor_static_friction", p.floor_static_friction),
+                        ("floor_kinetic_friction", p.floor_kinetic_friction),
+                    ] {
+                        if v.is_some() {
+                            return Err(err(
+                                f(name),
+                                "only meaningful with `radius` (a point puller has no body on the floor)",
+                            ));
+                        }
+                    }
+                }
+            }
         }
+        self.check_puller_overlaps()?;
         let mut held = vec![false; self.pullers.len()];
         if let Some(r) = &self.rope {
             if r.segments == 0 || r.segments > 10_000 {
@@ -472,9 +525,9 @@ impl ScenarioFile {
         Ok(())
     }
 
-    fn check_overlaps(&self) -> Result<(), ScenarioError> {
-        let corners: Vec<[geom::DVec2; 4]> = self
-            .boxes
+    /// Corners of every box at its start pose (sizes and poses checked).
+    fn box_corners(&self) -> Vec<[geom::DVec2; 4]> {
+        self.boxes
             .iter()
             .map(|b| {
                 analysis::boxes::BoxDims::new(b.size[0], b.size[1])
@@ -485,7 +538,52 @@ impl ScenarioFile {
                         b.pose[2].to_radians(),
                     ))
             })
-            .collect();
+            .collect()
+    }
+
+    /// Puller bodies may not start overlapping a box or an earlier puller body (the contact
+    /// solve would fling them apart on the first step). Positions and radii checked.
+    fn check_puller_overlaps(&self) -> Result<(), ScenarioError> {
+        let corners = self.box_corners();
+        for (k, p) in self.pullers.iter().enumerate() {
+            let Some(r) = p.radius else { continue };
+            let c = geom::DVec2::from(p.position);
+            let field = format!("puller.{}.position", k + 1);
+            for (j, box_corners) in corners.iter().enumerate() {
+                let gap = disk_box_gap(c, r, box_corners);
+                if gap < -1e-9 {
+                    return Err(err(
+                        field,
+                        format!(
+                            "puller {}'s body (radius {r} m) overlaps box {} by {:.4} m at the start",
+                            k + 1,
+                            j + 1,
+                            -gap
+                        ),
+                    ));
+                }
+            }
+            for (j, q) in self.pullers[..k].iter().enumerate() {
+                let Some(rq) = q.radius else { continue };
+                let gap = c.distance(geom::DVec2::from(q.position)) - r - rq;
+                if gap < -1e-9 {
+                    return Err(err(
+                        field,
+                        format!(
+                            "puller {}'s body overlaps puller {}'s by {:.4} m at the start",
+                            k + 1,
+                            j + 1,
+                            -gap
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+
+    fn check_overlaps(&self) -> Result<(), ScenarioError> {
+        let corners = self.box_corners();
         for i in 0..corners.len() {
             for j in i + 1..corners.len() {
                 let gap = analysis::contact::sat_gap(&corners[i], &corners[j]);
@@ -504,4 +602,28 @@ impl ScenarioFile {
         }
         Ok(())
     }
+}
+
+/// Signed gap between a disk (centre `c`, radius `r`, m) and a convex quadrilateral given by
+/// its corners in order, m: negative when they overlap.
+fn disk_box_gap(c: geom::DVec2, r: f64, corners: &[geom::DVec2; 4]) -> f64 {
+    // Signed distance of the centre to the box: the largest of its signed distances to the
+    // four edge lines when inside (negative), else the distance to the nearest edge point.
+    let centroid = corners.iter().copied().sum::<geom::DVec2>() / 4.0;
+    let mut inside = f64::NEG_INFINITY;
+    let mut nearest = f64::INFINITY;
+    for i in 0..4 {
+        let (a, b) = (corners[i], corners[(i + 1) % 4]);
+        let e = b - a;
+        // Outward normal, whichever way the corners turn.
+        let mut n = geom::DVec2::new(e.y, -e.x).normalize();
+        if n.dot(centroid - a) > 0.0 {
+            n = -n;
+        }
+        inside = inside.max(n.dot(c - a));
+        let t = ((c - a).dot(e) / e.length_squared()).clamp(0.0, 1.0);
+        nearest = nearest.min(c.distance(a + e * t));
+    }
+    let d = if inside <= 0.0 { inside } else { nearest };
+    d - r
 }
