@@ -61,7 +61,11 @@ fn a_velocity_puller_body_tows_a_box_at_its_target() {
     // It towed the box: about 0.3 m/s × 6 s, less the start.
     let moved = s.body_position[0].x;
     assert!(moved > 1.6 && moved < 1.8, "the box moved {moved} m");
-    assert!((s.body_velocity[0].x - 0.3).abs() < 5e-3, "{}", s.body_velocity[0]);
+    assert!(
+        (s.body_velocity[0].x - 0.3).abs() < 5e-3,
+        "{}",
+        s.body_velocity[0]
+    );
     // The rope carries the box's kinetic friction plus its own floor drag, at the body.
     let rope = world.model().ropes[0].clone();
     let expected = 0.4 * 5.0 * G + rope.floor_friction * rope.linear_density * rope.length * G;
@@ -78,7 +82,7 @@ fn a_velocity_puller_body_tows_a_box_at_its_target() {
 fn a_puller_body_that_touches_nothing_moves_as_a_point_puller_of_its_mass() {
     // With no floor friction of its own and no contact, a body's world-frame drive and the
     // rope tied at its centre are a point puller's: the same numbers, to rounding.
-    let drives = scenario(include_str!("../../../scenarios/tightening-drives.toml"));
+    let drives = scenario(built_in("tightening-drives").unwrap());
     let points = load(
         built_in("tightening").unwrap(),
         &["puller.1.mass=30.0".into(), "puller.2.mass=30.0".into()],
@@ -87,7 +91,10 @@ fn a_puller_body_that_touches_nothing_moves_as_a_point_puller_of_its_mass() {
     let (a, wa) = lab::sim::run(&drives, None, 1).unwrap();
     let (b, wb) = lab::sim::run(&points, None, 1).unwrap();
     for (p, q) in a.final_poses.iter().zip(&b.final_poses) {
-        assert!((p.x - q.x).abs() < 1e-9 && (p.y - q.y).abs() < 1e-9, "{p:?} vs {q:?}");
+        assert!(
+            (p.x - q.x).abs() < 1e-9 && (p.y - q.y).abs() < 1e-9,
+            "{p:?} vs {q:?}"
+        );
     }
     let pa = lab::sim::puller_positions(&drives.puller_slots(), &wa);
     let pb = lab::sim::puller_positions(&points.puller_slots(), &wb);
@@ -159,7 +166,11 @@ fn a_puller_body_pushes_a_box_and_stops_at_a_wall() {
     assert!(deepest < 2e-3, "overlapped the box by {deepest} m");
     assert!(s.body_position[0].x < -0.8, "box at {}", s.body_position[0]);
     assert!(s.body_position[body].x > s.body_position[0].x + 0.39);
-    assert!((s.body_velocity[0].x + 0.5).abs() < 0.02, "{}", s.body_velocity[0]);
+    assert!(
+        (s.body_velocity[0].x + 0.5).abs() < 0.02,
+        "{}",
+        s.body_velocity[0]
+    );
 
     // A fixed box: the drive stalls against it and stays outside.
     let sc = scenario(&ram(true));
@@ -224,7 +235,7 @@ fn a_fixed_puller_body_stays_put_under_tension() {
 
 #[test]
 fn replays_and_traces_show_puller_bodies() {
-    let sc = scenario(include_str!("../../../scenarios/tightening-drives.toml"));
+    let sc = scenario(built_in("tightening-drives").unwrap());
     let world = sc.build_world().unwrap();
     let slots = sc.puller_slots();
     let mut rec = lab::replay::WorldRecorder::with_pullers(&world, "t", 30.0, &slots).unwrap();
@@ -242,7 +253,7 @@ fn replays_and_traces_show_puller_bodies() {
     std::fs::create_dir_all(&dir).unwrap();
     let trace = dir.join("trace.jsonl");
     let short = load(
-        include_str!("../../../scenarios/tightening-drives.toml"),
+        built_in("tightening-drives").unwrap(),
         &["world.duration=0.1".into()],
     )
     .unwrap();
@@ -256,15 +267,9 @@ fn replays_and_traces_show_puller_bodies() {
 
 fn refused(overrides: &[&str], field: &str) {
     let set: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
-    match load(
-        include_str!("../../../scenarios/tightening-drives.toml"),
-        &set,
-    ) {
+    match load(built_in("tightening-drives").unwrap(), &set) {
         Ok(_) => panic!("{overrides:?} was accepted"),
-        Err(e) => assert!(
-            e.field == field,
-            "{overrides:?}: {e} does not name {field}"
-        ),
+        Err(e) => assert!(e.field == field, "{overrides:?}: {e} does not name {field}"),
     }
 }
 
@@ -276,7 +281,10 @@ fn bad_puller_bodies_name_the_field() {
     refused(&["puller.2.radius=inf"], "puller.2.radius");
     refused(&["puller.2.radius=0.001"], "puller.2.radius");
     refused(&["puller.2.radius=20"], "puller.2.radius");
-    refused(&["puller.1.floor_static_friction=-1"], "puller.1.floor_static_friction");
+    refused(
+        &["puller.1.floor_static_friction=-1"],
+        "puller.1.floor_static_friction",
+    );
     refused(
         &[
             "puller.1.floor_static_friction=0.2",
@@ -291,7 +299,9 @@ fn bad_puller_bodies_name_the_field() {
     // Friction for a body a point puller does not have.
     let point = |o: &str| {
         let set = vec![o.to_string()];
-        load(built_in("tightening").unwrap(), &set).unwrap_err().field
+        load(built_in("tightening").unwrap(), &set)
+            .unwrap_err()
+            .field
     };
     assert_eq!(
         point("puller.1.floor_static_friction=0.3"),
@@ -301,8 +311,11 @@ fn bad_puller_bodies_name_the_field() {
     assert_eq!(point("puller.1.radus=0.2"), "file");
     // Touching a box is not overlapping it: box 1's top face is at y = 0.2.
     load(
-        include_str!("../../../scenarios/tightening-drives.toml"),
-        &["puller.1.position=[-0.7, 0.4]".into(), "puller.1.radius=0.2".into()],
+        built_in("tightening-drives").unwrap(),
+        &[
+            "puller.1.position=[-0.7, 0.4]".into(),
+            "puller.1.radius=0.2".into(),
+        ],
     )
     .map(|_| ())
     .unwrap_or_else(|e| panic!("{e}"));

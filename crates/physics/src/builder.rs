@@ -222,8 +222,8 @@ impl WorldBuilder {
                 particle_rope.push(r);
             }
             let segment_length = length / n as f64;
-            let tie_clearance = [d.start, d.end]
-                .map(|e| tie_clearance(&bodies, e, d.radius, segment_length, n));
+            let tie_clearance =
+                [d.start, d.end].map(|e| tie_clearance(&bodies, e, d.radius, segment_length, n));
             ropes.push(RopeModel {
                 first,
                 segments: n,

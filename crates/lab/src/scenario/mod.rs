@@ -46,6 +46,10 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "tightening",
         include_str!("../../../../scenarios/tightening.toml"),
     ),
+    (
+        "tightening-drives",
+        include_str!("../../../../scenarios/tightening-drives.toml"),
+    ),
     ("lasso", include_str!("../../../../scenarios/lasso.toml")),
     (
         "prebound",
@@ -253,8 +257,8 @@ impl Scenario {
                 }
                 Some(radius) => {
                     let (mu_s, mu_k) = p.floor_friction();
-                    let mut def = BodyDef::disk(radius, p.mass, position)
-                        .with_floor_friction(mu_s, mu_k);
+                    let mut def =
+                        BodyDef::disk(radius, p.mass, position).with_floor_friction(mu_s, mu_k);
                     def.rope_contact = RopeContact::WhenTaut;
                     if drive == Drive::Fixed {
                         def.mass = MassSpec::Fixed;

@@ -362,7 +362,12 @@ impl ScenarioFile {
             }
             match p.radius {
                 Some(r) => {
-                    finite_in(&f("radius"), r, PULLER_RADIUS_RANGE_M.0, PULLER_RADIUS_RANGE_M.1)?;
+                    finite_in(
+                        &f("radius"),
+                        r,
+                        PULLER_RADIUS_RANGE_M.0,
+                        PULLER_RADIUS_RANGE_M.1,
+                    )?;
                     let (mu_s, mu_k) = p.floor_friction();
                     finite_in(&f("floor_static_friction"), mu_s, 0.0, 10.0)?;
                     finite_in(&f("floor_kinetic_friction"), mu_k, 0.0, mu_s).map_err(|e| {
