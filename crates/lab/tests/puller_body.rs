@@ -265,6 +265,64 @@ fn replays_and_traces_show_puller_bodies() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// A 10 kg puller body of radius 0.1 m pulled along +x by a constant 20 N, holding a taut
+/// 1 m rope tied to a fixed point at the origin; `friction` adds its floor friction fields.
+fn hauled(friction: &str) -> Scenario {
+    scenario(&format!(
+        r#"
+name = "hauled"
+[world]
+duration = 3.0
+[rope]
+segments = 20
+path = [[0.0, 0.0], [1.0, 0.0]]
+start = {{ puller = 1 }}
+end = {{ puller = 2 }}
+[[puller]]
+position = [0.0, 0.0]
+fixed = true
+[[puller]]
+position = [1.0, 0.0]
+radius = 0.1
+mass = 10.0
+force = [20.0, 0.0]
+{friction}
+"#
+    ))
+}
+
+#[test]
+fn a_force_puller_body_pulls_with_its_force_unless_its_floor_holds_it() {
+    // On wheels (the default, no floor friction): the rope holds the whole 20 N.
+    let sc = hauled("");
+    let body = body_of(&sc, 1);
+    let (_, world) = lab::sim::run(&sc, None, 1).unwrap();
+    let s = world.state();
+    let at_body = s.rope_end_force[0];
+    assert!(
+        (at_body.x + 20.0).abs() < 0.5 && at_body.y.abs() < 1e-6,
+        "{at_body}"
+    );
+    assert!(
+        s.body_velocity[body].length() < 1e-2,
+        "{}",
+        s.body_velocity[body]
+    );
+
+    // With μs = 0.5 its floor holds up to 49 N: it does not move, and the rope carries
+    // little of the pull. (Taut rope and static floor share it indeterminately; the rope,
+    // solved first each substep, takes about 1 %.)
+    let sc = hauled("floor_static_friction = 0.5\nfloor_kinetic_friction = 0.4");
+    let (_, world) = lab::sim::run(&sc, None, 1).unwrap();
+    let s = world.state();
+    assert_eq!(s.body_position[body], DVec2::new(1.0, 0.0));
+    assert!(
+        s.rope_end_force[0].length() < 1.0,
+        "{}",
+        s.rope_end_force[0]
+    );
+}
+
 fn refused(overrides: &[&str], field: &str) {
     let set: Vec<String> = overrides.iter().map(|s| s.to_string()).collect();
     match load(built_in("tightening-drives").unwrap(), &set) {

@@ -76,8 +76,8 @@ pub fn load(text: &str, overrides: &[String]) -> Result<Scenario, ScenarioError>
 /// What the world made of a file's `[[puller]]`: a point puller or a body.
 ///
 /// A puller body is a disk (the file's `radius`, `mass`, its own floor friction, the
-/// default box contact friction 0.4) added after the boxes and robots, in file order, with
-/// the rope tied at its centre. The rope meets it only where taut, as it meets a robot
+/// default box contact friction 0.4) added after the boxes and robots, in file order,
+/// facing along its force or velocity target, with the rope tied at its centre. The rope meets it only where taut, as it meets a robot
 /// ([`RopeContact::WhenTaut`]), and never near its own tie
 /// ([`physics::RopeModel::tie_clearance`]). Its drive:
 /// - `fixed`: an immovable body (a post; `mass` unused, as for a point puller);
@@ -260,6 +260,17 @@ impl Scenario {
                     let mut def =
                         BodyDef::disk(radius, p.mass, position).with_floor_friction(mu_s, mu_k);
                     def.rope_contact = RopeContact::WhenTaut;
+                    // Facing along its drive, as a point puller's marker is drawn: the
+                    // heading changes nothing else (a disk, tied at its centre, driven in
+                    // the world frame).
+                    let along = match drive {
+                        Drive::Fixed => DVec2::ZERO,
+                        Drive::Force(f) => f,
+                        Drive::Velocity { target, .. } => target,
+                    };
+                    if along != DVec2::ZERO {
+                        def.heading = along.y.atan2(along.x);
+                    }
                     if drive == Drive::Fixed {
                         def.mass = MassSpec::Fixed;
                     }
