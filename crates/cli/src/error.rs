@@ -14,6 +14,9 @@ pub enum CliError {
     },
     /// The command could not complete for another reason (I/O, a numerical failure). Exit code 1.
     Failed(String),
+    /// A task plan ran to its end and its outputs were written, but a task missed its success
+    /// definition: an outcome of the experiment, not a fault of the tool. Exit code 3.
+    Unsuccessful(String),
 }
 
 impl CliError {
@@ -30,6 +33,7 @@ impl CliError {
         match self {
             Self::Input { .. } => 2,
             Self::Failed(_) => 1,
+            Self::Unsuccessful(_) => 3,
         }
     }
 }
@@ -38,7 +42,7 @@ impl fmt::Display for CliError {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
             Self::Input { field, reason } => write!(f, "{field}: {reason}"),
-            Self::Failed(msg) => write!(f, "{msg}"),
+            Self::Failed(msg) | Self::Unsuccessful(msg) => write!(f, "{msg}"),
         }
     }
 }

@@ -1,7 +1,8 @@
 //! `cordon`: the command-line face of the cordon toolkit.
 //!
-//! Exit codes: 0 success, 1 the command failed, 2 bad input (a flag or file), with the
-//! message naming the flag at fault. Every command validates all its input before it writes
+//! Exit codes: 0 success, 1 the command failed (or crashed), 2 bad input (a flag or file),
+//! with the message naming the flag at fault, 3 a task plan ran and wrote its outputs but a
+//! task failed (`run`, `demo`). Every command validates all its input before it writes
 //! anything.
 
 mod commands;
@@ -21,8 +22,8 @@ use clap::{Parser, Subcommand};
     about = "cordon: rope-based multi-robot manipulation (Donald, Gariepy, Rus), simulated and analysed",
     long_about = "cordon: rope-based multi-robot manipulation (Donald, Gariepy, Rus), simulated and analysed.\n\n\
         Lengths are in metres, angles in degrees on the command line (flags ending -deg), perimeters in metres. \
-        Every command takes --json for one JSON object on stdout. Exit codes: 0 success, 1 failure, 2 bad input \
-        (the message names the flag).",
+        Every command takes --json for JSON on stdout. Exit codes: 0 success, 1 failure or crash, 2 bad input \
+        (the message names the flag), 3 a task plan ran but a task failed (run, demo).",
     propagate_version = true
 )]
 struct Cli {
@@ -35,9 +36,13 @@ enum Command {
     /// The wrapping potential (paper section 3): two-box classes, N-box enumeration, settling, slices.
     #[command(subcommand)]
     Analyze(AnalyzeCommand),
-    /// The main job on the built-in default: until the simulator lands, the paper's analysis
-    /// (section 3, Figures 6-8) on its built-in boxes, with figures written to an output folder.
+    /// The main job: the paper's experiment (bind, ratchet, floss) with the robots on the
+    /// built-in `paper` scenario (`prebound` until `paper` is built in); a summary table, and
+    /// in an output folder the JSON summary, phase snapshots and the HTML replay.
     Demo(commands::demo::DemoArgs),
+    /// Run a scenario's plan once per seed, in parallel: one JSON line per trial in seed
+    /// order, then each skill's successes out of attempts (the paper's Figure 9).
+    Trials(commands::trials::TrialsArgs),
     /// Run a scenario's planar world (boxes, rope, pullers) for its duration and report it.
     Sim(commands::sim::SimArgs),
     /// Run a task plan (stage, ratchet:N, floss:N) with a scenario's robots, signalling only
@@ -64,11 +69,27 @@ enum AnalyzeCommand {
     Settle(commands::settle::SettleArgs),
     /// Potential slices as figures (paper Figures 6, 7 and 8), SVG and PNG.
     Slice(commands::slice::SliceArgs),
+    /// The paper's analysis (section 3, Figures 6-8) on the built-in boxes: two-box minima,
+    /// class census, three-box enumeration, slices and settling, into an output folder.
+    Demo(commands::analyze_demo::AnalyzeDemoArgs),
 }
 
 fn main() {
     let cli = Cli::parse();
-    let result = match cli.command {
+    // A panic is a crash, exit 1 like any failure (not Rust's 101); the hook has printed it.
+    let result = std::panic::catch_unwind(|| dispatch(cli)).unwrap_or_else(|_| {
+        Err(error::CliError::Failed(
+            "cordon crashed (a bug: the panic above says where)".to_string(),
+        ))
+    });
+    if let Err(e) = result {
+        eprintln!("error: {e}");
+        std::process::exit(e.exit_code());
+    }
+}
+
+fn dispatch(cli: Cli) -> error::CliResult<()> {
+    match cli.command {
         Command::Analyze(a) => match a {
             AnalyzeCommand::TwoBox(args) => commands::two_box::run_two_box(args),
             AnalyzeCommand::Classes(args) => commands::two_box::run_classes(args),
@@ -76,15 +97,13 @@ fn main() {
             AnalyzeCommand::Enumerate(args) => commands::enumerate::run(args),
             AnalyzeCommand::Settle(args) => commands::settle::run(args),
             AnalyzeCommand::Slice(args) => commands::slice::run(args),
+            AnalyzeCommand::Demo(args) => commands::analyze_demo::run(args),
         },
         Command::Demo(args) => commands::demo::run(args),
+        Command::Trials(args) => commands::trials::run(args),
         Command::Sim(args) => commands::sim::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Scenarios(args) => commands::scenarios::run(args),
         Command::Validate(args) => commands::validate::run(args),
-    };
-    if let Err(e) = result {
-        eprintln!("error: {e}");
-        std::process::exit(e.exit_code());
     }
 }

@@ -1,4 +1,4 @@
-//! The `cordon analyze enumerate | settle | slice` commands as a user runs them: JSON fields,
+//! The `cordon analyze enumerate | settle | slice | demo` commands as a user runs them: JSON fields,
 //! exit codes, and that bad input is refused with the flag named and nothing on stdout.
 
 use std::process::{Command, Output};
@@ -223,10 +223,19 @@ fn slice_writes_its_figures_and_refuses_bad_input() {
 }
 
 #[test]
-fn demo_writes_its_summary_and_figures() {
-    let dir = std::env::temp_dir().join(format!("cordon-demo-test-{}", std::process::id()));
+fn analyze_demo_writes_its_summary_and_figures() {
+    let dir = std::env::temp_dir().join(format!("cordon-analyze-demo-test-{}", std::process::id()));
     let d = dir.to_str().unwrap();
-    let out = cordon(&["demo", "--out", d, "--dtheta-deg", "30", "--res", "0.1"]);
+    let out = cordon(&[
+        "analyze",
+        "demo",
+        "--out",
+        d,
+        "--dtheta-deg",
+        "30",
+        "--res",
+        "0.1",
+    ]);
     assert!(
         out.status.success(),
         "{}",
@@ -250,7 +259,7 @@ fn demo_writes_its_summary_and_figures() {
         assert!(dir.join("figures").join(f).exists(), "{f} missing");
     }
     let _ = std::fs::remove_dir_all(&dir);
-    refused(&["demo", "--res", "-1", "--out", d], "--res");
+    refused(&["analyze", "demo", "--res", "-1", "--out", d], "--res");
 }
 
 #[test]

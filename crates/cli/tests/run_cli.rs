@@ -46,3 +46,24 @@ fn a_staged_plan_reports_json() {
     assert!(v["real_time_factor"].as_f64().unwrap() > 0.0);
     assert!(v["wall_seconds"].as_f64().unwrap() > 0.0);
 }
+
+#[test]
+fn a_failed_task_exits_3_after_its_report() {
+    // Flat batteries: staging succeeds (the rope is taut at once), the stroke turns nothing.
+    let out = cordon(&[
+        "run",
+        "--plan",
+        "stage,floss:1",
+        "--set",
+        "robot.1.battery=0",
+        "--set",
+        "robot.2.battery=0",
+        "--json",
+    ]);
+    assert_eq!(out.status.code(), Some(3));
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["success"], false);
+    assert_eq!(v["tasks"][1]["skill"], "floss");
+    assert_eq!(v["tasks"][1]["success"], false);
+    assert!(v["error"].is_null());
+}

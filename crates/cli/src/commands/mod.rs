@@ -1,5 +1,6 @@
 //! One module per command: its flags (clap) and its `run`.
 
+pub mod analyze_demo;
 pub mod demo;
 pub mod enumerate;
 pub mod run;
@@ -7,5 +8,6 @@ pub mod scenarios;
 pub mod settle;
 pub mod sim;
 pub mod slice;
+pub mod trials;
 pub mod two_box;
 pub mod validate;

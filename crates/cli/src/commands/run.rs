@@ -5,8 +5,11 @@ use crate::error::{CliError, CliResult};
 use crate::output::print_json;
 use lab::figures::{self, Shape};
 use lab::replay;
-use robots::plan::{parse_plan, run_plan, PlanReport};
+use lab::scenario::Scenario;
+use robots::plan::{parse_plan, run_plan, PlanReport, PlanStep};
+use robots::tasks::TaskResult;
 use robots::Rig;
+use serde::Serialize;
 use std::path::{Path, PathBuf};
 
 /// Flags of `run`.
@@ -100,20 +103,38 @@ fn record(rec: &mut replay::Recorder, rig: &Rig, force: bool) -> Result<(), repl
     Ok(())
 }
 
-/// Runs `run`.
-pub fn run(args: RunArgs) -> CliResult<()> {
-    let mut set = args.set.clone();
-    if let Some(seed) = args.seed {
+/// A scenario loaded with its overrides and a validated plan, its rig built: ready to run.
+pub struct Prepared {
+    /// The scenario after `--set`, `--seed` and `--plan`.
+    pub scenario: Scenario,
+    /// The plan's items, in order.
+    pub steps: Vec<PlanStep>,
+    rig: Rig,
+    bonnie: usize,
+    clyde: usize,
+}
+
+/// Loads `scenario` (a file or a built-in name) with the overrides `set`, then `seed` and
+/// `plan` (comma-separated items, replacing the scenario's), and builds its rig. Every error
+/// is bad input naming the flag or field (`--plan`, `SCENARIO`, `prebound: robot.1.battery`).
+pub fn prepare(
+    scenario: &str,
+    plan: Option<&str>,
+    set: &[String],
+    seed: Option<u64>,
+) -> CliResult<Prepared> {
+    let mut set = set.to_vec();
+    if let Some(seed) = seed {
         set.push(format!("seed={seed}"));
     }
-    if let Some(plan) = &args.plan {
+    if let Some(plan) = plan {
         let items: Vec<String> = plan
             .split(',')
             .map(|s| format!("\"{}\"", s.trim()))
             .collect();
         set.push(format!("plan=[{}]", items.join(", ")));
     }
-    let sc = load(&args.scenario, &set).map_err(|e| match (e, &args.plan) {
+    let sc = load(scenario, &set).map_err(|e| match (e, plan) {
         (CliError::Input { field, reason }, Some(_)) if field.ends_with(": plan") => {
             CliError::input("--plan", reason)
         }
@@ -128,14 +149,56 @@ pub fn run(args: RunArgs) -> CliResult<()> {
     }
     let (bonnie, clyde) = sc.rope_robots().ok_or_else(|| {
         CliError::input(
-            &args.scenario,
+            scenario,
             "needs two robots holding the rope's ends (`holds = \"start\"` and `\"end\"`)",
         )
     })?;
-    let mut rig = sc
+    let rig = sc
         .build_rig()
-        .map_err(|e| CliError::input(format!("{}: {}", args.scenario, e.field), e.reason))?;
-    let mut recorder = match &args.html {
+        .map_err(|e| CliError::input(format!("{scenario}: {}", e.field), e.reason))?;
+    Ok(Prepared {
+        scenario: sc,
+        steps,
+        rig,
+        bonnie,
+        clyde,
+    })
+}
+
+/// What a plan's run writes as it goes; the default writes nothing (a trial).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct Outputs<'a> {
+    /// Folder for an SVG snapshot at the start and after each plan item
+    /// ([`snapshot_name`]); it must exist.
+    pub svg_dir: Option<&'a Path>,
+    /// The HTML replay's file, written at the end (also after a world failure, to show it).
+    pub html: Option<&'a Path>,
+}
+
+/// The file name of the snapshot after plan item `k` (0 is the start): `00-start.svg`,
+/// `01-stage.svg`, `02-ratchet-3.svg`.
+pub fn snapshot_name(k: usize, step: Option<&PlanStep>) -> String {
+    match step {
+        None => format!("{k:02}-start.svg"),
+        Some(step) => {
+            let label = format!("{step:?}").to_lowercase().replace(['(', ')'], "-");
+            format!("{k:02}-{}.svg", label.trim_end_matches('-'))
+        }
+    }
+}
+
+/// Runs a prepared plan item by item, writing `out` as it goes. A world that fails ends the
+/// run with the report's `error` set (not an `Err`); `Err` is an output that could not be
+/// written.
+pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
+    let Prepared {
+        scenario: sc,
+        steps,
+        mut rig,
+        bonnie,
+        clyde,
+    } = p;
+    let mut recorder = match out.html {
         Some(_) => Some(
             replay::Recorder::new(replay_scene(&rig, &sc.file.name), 30.0)
                 .map_err(|e| CliError::Failed(format!("replay: {e}")))?,
@@ -148,10 +211,8 @@ pub fn run(args: RunArgs) -> CliResult<()> {
             replay_error = Some(e);
         }
     }
-    if let Some(dir) = &args.svg_dir {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
-        snapshot(&dir.join("00-start.svg"), &rig, "start")?;
+    if let Some(dir) = out.svg_dir {
+        snapshot(&dir.join(snapshot_name(0, None)), &rig, "start")?;
     }
     let mut total = PlanReport {
         tasks: vec![],
@@ -181,17 +242,19 @@ pub fn run(args: RunArgs) -> CliResult<()> {
         total.sim_seconds += r.sim_seconds;
         total.wall_seconds += r.wall_seconds;
         total.tasks.extend(r.tasks);
-        if let Some(dir) = &args.svg_dir {
-            let label = format!("{step:?}").to_lowercase().replace(['(', ')'], "-");
-            let name = format!("{:02}-{}.svg", k + 1, label.trim_end_matches('-'));
-            snapshot(&dir.join(name), &rig, &format!("after {step:?}"))?;
+        if let Some(dir) = out.svg_dir {
+            snapshot(
+                &dir.join(snapshot_name(k + 1, Some(step))),
+                &rig,
+                &format!("after {step:?}"),
+            )?;
         }
         if r.error.is_some() {
             total.error = r.error;
             break;
         }
     }
-    if let (Some(path), Some(mut rec)) = (&args.html, recorder) {
+    if let (Some(path), Some(mut rec)) = (out.html, recorder) {
         if let Some(e) = replay_error {
             return Err(CliError::Failed(format!("replay: {e}")));
         }
@@ -204,19 +267,100 @@ pub fn run(args: RunArgs) -> CliResult<()> {
         replay::write_html(&rp, path)
             .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))?;
     }
-    total.real_time_factor = if total.wall_seconds > 0.0 {
-        total.sim_seconds / total.wall_seconds
+    total.real_time_factor = rate(total.sim_seconds, total.wall_seconds);
+    Ok(total)
+}
+
+/// Simulated seconds per wall second (0 when no wall time was measured).
+pub fn rate(sim_seconds: f64, wall_seconds: f64) -> f64 {
+    if wall_seconds > 0.0 {
+        sim_seconds / wall_seconds
     } else {
         0.0
-    };
-    if args.json {
-        print_json(&total)?;
-    } else {
+    }
+}
+
+/// One skill's tasks summed: how many, how many succeeded, and how fast they simulated.
+#[derive(Debug, Clone, Serialize)]
+pub struct SkillTally {
+    /// `stage`, `bind`, `ratchet` or `floss`.
+    pub skill: String,
+    /// Tasks of this skill run (a ratchet:3 is three).
+    pub attempts: usize,
+    /// Of those, the ones that met the skill's success definition.
+    pub successes: usize,
+    /// Simulated time of those tasks, s.
+    pub sim_seconds: f64,
+    /// Wall time of those tasks, s.
+    pub wall_seconds: f64,
+    /// Simulated seconds per wall second over those tasks.
+    pub real_time_factor: f64,
+}
+
+/// Adds `tasks` to `tallies`, one tally per skill in order of first appearance.
+pub fn tally(tallies: &mut Vec<SkillTally>, tasks: &[TaskResult]) {
+    for t in tasks {
+        let k = match tallies.iter().position(|s| s.skill == t.skill) {
+            Some(k) => k,
+            None => {
+                tallies.push(SkillTally {
+                    skill: t.skill.clone(),
+                    attempts: 0,
+                    successes: 0,
+                    sim_seconds: 0.0,
+                    wall_seconds: 0.0,
+                    real_time_factor: 0.0,
+                });
+                tallies.len() - 1
+            }
+        };
+        let s = &mut tallies[k];
+        s.attempts += 1;
+        s.successes += usize::from(t.success);
+        s.sim_seconds += t.duration_s;
+        s.wall_seconds += t.wall_seconds;
+        s.real_time_factor = rate(s.sim_seconds, s.wall_seconds);
+    }
+}
+
+/// The report of `run --json` and of `demo`'s `summary.json`: which scenario, plan and seed
+/// ran, the plan's report, and each skill's tally.
+#[derive(Debug, Clone, Serialize)]
+pub struct RunSummary {
+    /// The scenario's `name`.
+    pub scenario: String,
+    /// The plan as run.
+    pub plan: Vec<String>,
+    /// The sensor-noise seed.
+    pub seed: u64,
+    /// Tasks, success, error, sim and wall seconds, real-time factor.
+    #[serde(flatten)]
+    pub report: PlanReport,
+    /// Per skill: attempts, successes, its real-time factor.
+    pub skills: Vec<SkillTally>,
+}
+
+impl RunSummary {
+    /// The summary of `report`, a run of `sc`.
+    pub fn new(sc: &Scenario, report: PlanReport) -> Self {
+        let mut skills = Vec::new();
+        tally(&mut skills, &report.tasks);
+        Self {
+            scenario: sc.file.name.clone(),
+            plan: sc.file.plan.clone(),
+            seed: sc.file.seed,
+            report,
+            skills,
+        }
+    }
+
+    /// Prints the task table, each skill's real-time factor and the whole run's on stdout.
+    pub fn print_table(&self) {
         println!(
             "{:<8} {:>7} {:>9} {:>16} {:>10} {:>8}",
             "skill", "success", "time (s)", "moved [dx, dy] m", "turn (°)", "enclosed"
         );
-        for t in &total.tasks {
+        for t in &self.report.tasks {
             println!(
                 "{:<8} {:>7} {:>9.1} {:>16} {:>10.1} {:>8}",
                 t.skill,
@@ -227,15 +371,67 @@ pub fn run(args: RunArgs) -> CliResult<()> {
                 t.enclosed.map_or("-".to_string(), |e| e.to_string())
             );
         }
+        for s in &self.skills {
+            println!(
+                "{:<8} {}/{} succeeded, {:.1} s simulated in {:.2} s (real-time factor {:.1})",
+                s.skill, s.successes, s.attempts, s.sim_seconds, s.wall_seconds, s.real_time_factor
+            );
+        }
         println!(
             "{:.1} s simulated in {:.2} s (real-time factor {:.1})",
-            total.sim_seconds, total.wall_seconds, total.real_time_factor
+            self.report.sim_seconds, self.report.wall_seconds, self.report.real_time_factor
         );
     }
-    if let Some(e) = &total.error {
-        return Err(CliError::Failed(format!("the world failed: {e}")));
+
+    /// The exit status the run's outcome maps to: `Ok` when every task succeeded, 1
+    /// ([`CliError::Failed`]) when the world failed, 3 ([`CliError::Unsuccessful`]) when the
+    /// plan ran to its end but a task missed its success definition.
+    pub fn outcome(&self) -> CliResult<()> {
+        if let Some(e) = &self.report.error {
+            return Err(CliError::Failed(format!("the world failed: {e}")));
+        }
+        if !self.report.success {
+            let failed: Vec<String> = self
+                .report
+                .tasks
+                .iter()
+                .enumerate()
+                .filter(|(_, t)| !t.success)
+                .map(|(k, t)| format!("task {} ({})", k + 1, t.skill))
+                .collect();
+            return Err(CliError::Unsuccessful(format!(
+                "the plan ran, but {} of {} tasks failed: {}",
+                failed.len(),
+                self.report.tasks.len(),
+                failed.join(", ")
+            )));
+        }
+        Ok(())
     }
-    Ok(())
+}
+
+/// Runs `run`.
+pub fn run(args: RunArgs) -> CliResult<()> {
+    let p = prepare(&args.scenario, args.plan.as_deref(), &args.set, args.seed)?;
+    let sc = p.scenario.clone();
+    if let Some(dir) = &args.svg_dir {
+        std::fs::create_dir_all(dir)
+            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+    }
+    let report = execute(
+        p,
+        Outputs {
+            svg_dir: args.svg_dir.as_deref(),
+            html: args.html.as_deref(),
+        },
+    )?;
+    let summary = RunSummary::new(&sc, report);
+    if args.json {
+        print_json(&summary)?;
+    } else {
+        summary.print_table();
+    }
+    summary.outcome()
 }
 
 /// Boxes filled, robots as 16-gons (or rectangles) with a heading tick, the rope as a line.
