@@ -175,16 +175,24 @@ pub struct Outputs<'a> {
     pub html: Option<&'a Path>,
 }
 
-/// The file name of the snapshot after plan item `k` (0 is the start): `00-start.svg`,
-/// `01-stage.svg`, `02-ratchet-3.svg`.
-pub fn snapshot_name(k: usize, step: Option<&PlanStep>) -> String {
-    match step {
-        None => format!("{k:02}-start.svg"),
-        Some(step) => {
-            let label = format!("{step:?}").to_lowercase().replace(['(', ')'], "-");
-            format!("{k:02}-{}.svg", label.trim_end_matches('-'))
-        }
+/// The file name of the snapshot after the plan item `item` (`ratchet:3`), the `k`-th
+/// (0 is the start, `item` then ignored): `00-start.svg`, `01-stage.svg`, `02-ratchet-3.svg`.
+pub fn snapshot_name(k: usize, item: &str) -> String {
+    if k == 0 {
+        return "00-start.svg".to_string();
     }
+    let label: String = item
+        .trim()
+        .chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect();
+    format!("{k:02}-{label}.svg")
 }
 
 /// Runs a prepared plan item by item, writing `out` as it goes. A world that fails ends the
@@ -212,7 +220,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         }
     }
     if let Some(dir) = out.svg_dir {
-        snapshot(&dir.join(snapshot_name(0, None)), &rig, "start")?;
+        snapshot(&dir.join(snapshot_name(0, "start")), &rig, "start")?;
     }
     let mut total = PlanReport {
         tasks: vec![],
@@ -223,6 +231,8 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         real_time_factor: 0.0,
     };
     for (k, step) in steps.iter().enumerate() {
+        // `parse_plan` makes one step of each item, so the items label the steps.
+        let item = sc.file.plan.get(k).map_or("step", |s| s.as_str());
         let r = run_plan(
             &mut rig,
             std::slice::from_ref(step),
@@ -244,9 +254,9 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         total.tasks.extend(r.tasks);
         if let Some(dir) = out.svg_dir {
             snapshot(
-                &dir.join(snapshot_name(k + 1, Some(step))),
+                &dir.join(snapshot_name(k + 1, item)),
                 &rig,
-                &format!("after {step:?}"),
+                &format!("after {}", item.trim()),
             )?;
         }
         if r.error.is_some() {
