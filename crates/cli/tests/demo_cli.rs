@@ -160,7 +160,7 @@ fn bad_input_exits_2_names_the_flag_and_writes_nothing() {
     let file = dir.join("a-file");
     std::fs::write(&file, "not a folder").unwrap();
     for (args, needle) in [
-        (vec!["--plan", "bind"], "--plan"),
+        (vec!["--plan", "floss:101"], "--plan"),
         (vec!["--plan", "ratchet:0"], "--plan"),
         (vec!["--plan", "jump"], "--plan"),
         (vec!["--set", "robot.1.battery=2"], "robot.1.battery"),

@@ -105,7 +105,7 @@ fn bad_input_exits_2_and_names_the_flag() {
             vec!["--runs", "2", "--seed-start", "18446744073709551615"],
             "--seed-start",
         ),
-        (vec!["--runs", "2", "--plan", "bind"], "--plan"),
+        (vec!["--runs", "2", "--plan", "ratchet:x"], "--plan"),
         (
             vec!["--runs", "2", "--set", "robot.2.battery=-1"],
             "robot.2.battery",

@@ -196,3 +196,27 @@ impl Drop for Staging {
         let _ = std::fs::remove_dir_all(&self.path);
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_default_scenario_is_paper_once_built_in() {
+        assert!(is_built_in("prebound"));
+        assert!(!is_built_in("prebound2") && !is_built_in("prebo") && !is_built_in(""));
+        let want = if lab::scenario::built_in("paper").is_some() {
+            "paper"
+        } else {
+            "prebound"
+        };
+        assert_eq!(DEMO_SCENARIO, want);
+    }
+
+    #[test]
+    fn snapshots_are_named_after_the_plan_items() {
+        assert_eq!(run::snapshot_name(0, "whatever"), "00-start.svg");
+        assert_eq!(run::snapshot_name(2, " ratchet:3"), "02-ratchet-3.svg");
+        assert_eq!(run::snapshot_name(11, "Floss:2"), "11-floss-2.svg");
+    }
+}
