@@ -50,6 +50,7 @@ pub const BUILT_IN: &[(&str, &str)] = &[
         "prebound",
         include_str!("../../../../scenarios/prebound.toml"),
     ),
+    ("paper", include_str!("../../../../scenarios/paper.toml")),
 ];
 
 /// The TOML text of a built-in scenario.
@@ -208,7 +209,8 @@ impl Scenario {
                     .position(|x| x.holds == which)
                     .map(|k| RopeEnd::Body {
                         body: robot_bodies[k],
-                        local: robots::RobotSpec::of(f.robots[k].kind).front_rim(),
+                        local: robots::RobotSpec::of(f.robots[k].kind)
+                            .rim_at(f.robots[k].tie_deg.to_radians()),
                     })
             };
             let end = |e: &EndSpec| match e {
