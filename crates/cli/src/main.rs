@@ -37,7 +37,7 @@ enum Command {
     #[command(subcommand)]
     Analyze(AnalyzeCommand),
     /// The main job: the paper's experiment (bind, ratchet, floss) with the robots on the
-    /// built-in `paper` scenario (`prebound` until `paper` is built in); a summary table, and
+    /// built-in `paper` scenario (`prebound` in a build without it); a summary table, and
     /// in an output folder the JSON summary, phase snapshots and the HTML replay.
     Demo(commands::demo::DemoArgs),
     /// Run a scenario's plan once per seed, in parallel: one JSON line per trial in seed

@@ -44,7 +44,7 @@ const fn is_built_in(name: &str) -> bool {
 #[derive(clap::Args, Debug)]
 pub struct DemoArgs {
     /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists
-    /// them). Default: `paper` once it is built in, else `prebound`.
+    /// them). Default: `paper`, or `prebound` in a build without it.
     #[arg(long, value_name = "NAME|FILE", default_value = DEMO_SCENARIO)]
     pub scenario: String,
     /// Output folder: `summary.json`, `snapshots/NN-<phase>.svg`, `replay.html`. Written
@@ -87,7 +87,7 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
         })?;
     let sc = p.scenario.clone();
     let fallback = if args.scenario == DEMO_SCENARIO && DEMO_SCENARIO != "paper" {
-        " (the paper's own scenario `paper` is not built in yet; prebound starts bound)"
+        " (this build has no `paper` scenario; prebound starts bound)"
     } else {
         ""
     };
