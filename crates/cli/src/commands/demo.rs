@@ -58,8 +58,8 @@ pub struct DemoArgs {
     /// `robot.1.battery=0.3`). Repeatable.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
-    /// The task plan, comma-separated, replacing the scenario's `plan`: `stage`, `ratchet:N`
-    /// (N iterations), `floss:N` (N strokes).
+    /// The task plan, comma-separated, replacing the scenario's `plan`: `bind` (needs a
+    /// Pioneer), `stage`, `ratchet:N` (N iterations), `floss:N` (N strokes).
     #[arg(long, value_name = "PLAN")]
     pub plan: Option<String>,
     /// Print the summary as JSON on stdout instead of the table.

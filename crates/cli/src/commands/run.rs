@@ -18,8 +18,9 @@ pub struct RunArgs {
     /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists them).
     #[arg(value_name = "SCENARIO", default_value = "prebound")]
     pub scenario: String,
-    /// The task plan, comma-separated, replacing the scenario's `plan`: `stage`, `ratchet:N`
-    /// (N iterations towards the robot holding the rope's end), `floss:N` (N strokes).
+    /// The task plan, comma-separated, replacing the scenario's `plan`: `bind` (needs a
+    /// Pioneer), `stage`, `ratchet:N` (N iterations towards the robot holding the rope's end),
+    /// `floss:N` (N strokes).
     #[arg(long, value_name = "PLAN")]
     pub plan: Option<String>,
     /// Override a field by its dotted path, validated like the file (`rope.friction=0`,

@@ -32,8 +32,8 @@ pub struct TrialsArgs {
         allow_negative_numbers = true
     )]
     pub seed_start: u64,
-    /// The task plan, comma-separated, replacing the scenario's `plan`: `stage`, `ratchet:N`
-    /// (N iterations), `floss:N` (N strokes).
+    /// The task plan, comma-separated, replacing the scenario's `plan`: `bind` (needs a
+    /// Pioneer), `stage`, `ratchet:N` (N iterations), `floss:N` (N strokes).
     #[arg(long, value_name = "PLAN")]
     pub plan: Option<String>,
     /// Override a field by its dotted path, validated like the file (`rope.friction=0`,
