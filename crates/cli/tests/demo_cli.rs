@@ -59,7 +59,10 @@ fn a_short_plan_writes_summary_snapshots_and_replay() {
     let table = String::from_utf8_lossy(&run.stdout);
     assert!(table.contains("ratchet") && table.contains("real-time factor"));
 
-    let v = summary(&out);
+    let whole = summary(&out);
+    assert_eq!(whole["acts"].as_array().unwrap().len(), 1);
+    assert_eq!(whole["success"], true);
+    let v = &whole["acts"][0];
     assert_eq!(v["scenario"], "prebound");
     assert_eq!(v["seed"], 2);
     assert_eq!(v["plan"], serde_json::json!(["stage", "ratchet:1"]));
@@ -85,21 +88,26 @@ fn a_short_plan_writes_summary_snapshots_and_replay() {
         assert!(s["real_time_factor"].as_f64().unwrap() > 0.0);
     }
 
+    let snaps = out.join("snapshots").join("1-prebound");
+    assert_eq!(names(&out.join("snapshots")), ["1-prebound"]);
     assert_eq!(
-        names(&out.join("snapshots")),
+        names(&snaps),
         ["00-start.svg", "01-stage.svg", "02-ratchet-1.svg"]
     );
-    for f in names(&out.join("snapshots")) {
-        let svg = std::fs::read_to_string(out.join("snapshots").join(&f)).unwrap();
+    for f in names(&snaps) {
+        let svg = std::fs::read_to_string(snaps.join(&f)).unwrap();
         assert!(
             svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
             "{f}"
         );
     }
-    let html = std::fs::read_to_string(out.join("replay.html")).unwrap();
+    let html = std::fs::read_to_string(out.join("replay-1-prebound.html")).unwrap();
     assert!(html.contains("Bonnie") && html.contains("rope taut"));
     // Nothing but the three outputs, and no staging folder left beside them.
-    assert_eq!(names(&out), ["replay.html", "snapshots", "summary.json"]);
+    assert_eq!(
+        names(&out),
+        ["replay-1-prebound.html", "snapshots", "summary.json"]
+    );
     assert_eq!(names(&dir), ["out"]);
 
     // A shorter plan into the same folder replaces the earlier snapshots rather than mixing.
@@ -114,10 +122,13 @@ fn a_short_plan_writes_summary_snapshots_and_replay() {
     ]);
     assert_eq!(again.status.code(), Some(0));
     assert_eq!(
-        names(&out.join("snapshots")),
+        names(&out.join("snapshots").join("1-prebound")),
         ["00-start.svg", "01-stage.svg"]
     );
-    assert_eq!(summary(&out)["tasks"].as_array().unwrap().len(), 1);
+    assert_eq!(
+        summary(&out)["acts"][0]["tasks"].as_array().unwrap().len(),
+        1
+    );
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -146,9 +157,9 @@ fn a_failed_task_still_writes_and_exits_3() {
     let printed: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
     let v = summary(&out);
     assert_eq!(v["success"], false);
-    assert_eq!(v["tasks"][1]["success"], false);
-    assert_eq!(printed["tasks"], v["tasks"]);
-    assert!(out.join("replay.html").exists());
+    assert_eq!(v["acts"][0]["tasks"][1]["success"], false);
+    assert_eq!(printed["acts"], v["acts"]);
+    assert!(out.join("replay-1-prebound.html").exists());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -185,5 +196,49 @@ fn bad_input_exits_2_names_the_flag_and_writes_nothing() {
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("--out"));
     assert_eq!(names(&dir), ["a-file"]);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Removes the wall-clock fields (`wall_seconds`, `real_time_factor`) everywhere in `v`.
+fn without_wall_clock(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.remove("wall_seconds");
+            m.remove("real_time_factor");
+            m.values_mut().for_each(without_wall_clock);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(without_wall_clock),
+        _ => {}
+    }
+}
+
+#[test]
+fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
+    let dir = scratch("demo-default");
+    let mut runs = Vec::new();
+    for k in 0..2 {
+        let out = dir.join(format!("out{k}"));
+        let run = cordon(&["demo", "--json", "--out", out.to_str().unwrap()]);
+        let err = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(0), "{err}");
+        let mut v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let acts = v["acts"].as_array().unwrap();
+        assert_eq!(acts.len(), 2);
+        assert_eq!(acts[0]["scenario"], "paper");
+        assert_eq!(acts[1]["scenario"], "prebound");
+        let skills: Vec<&str> = acts
+            .iter()
+            .flat_map(|a| a["tasks"].as_array().unwrap())
+            .map(|t| t["skill"].as_str().unwrap())
+            .collect();
+        assert_eq!(
+            skills,
+            ["bind", "stage", "ratchet", "ratchet", "ratchet", "floss", "floss"]
+        );
+        assert_eq!(v["success"], true, "{}", v["acts"]);
+        without_wall_clock(&mut v);
+        runs.push(v);
+    }
+    assert_eq!(runs[0], runs[1], "two runs of the default demo differ");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -1,54 +1,41 @@
-//! `cordon demo`: the paper's experiment end to end on the default scenario, the robots
-//! carrying out its plan (bind, ratchet, floss), with a summary, phase snapshots and a replay
-//! in one output folder.
+//! `cordon demo`: the paper's experiment end to end, the robots carrying out its plan, with
+//! a summary, phase snapshots and replays in one output folder.
 //!
-//! The run itself is `cordon run`'s ([`run::prepare`], [`run::execute`]); this command adds
-//! the default scenario and the folder, which appears complete or not at all: everything is
-//! written into a staging folder next to it first and moved in only once the run has ended.
+//! By default the experiment runs in two acts ([`DEFAULT_ACTS`]): binding on `paper`, then
+//! ratcheting and flossing on `prebound`, a group the rope already binds with the robots
+//! facing each other across it. On `paper` itself the robots end binding with the rope tied
+//! at the side of their rims, and when they pull to ratchet, the rope's torque on the rim
+//! (over 47 N × 0.17 m) beats a B14's 8 N·m steering: they turn, and the group is dragged
+//! sideways (measured: 2.9 m off the line in 60 s). `--scenario` or `--plan` runs one act.
+//!
+//! Each act is `cordon run`'s ([`run::prepare`], [`run::execute`]); the folder appears
+//! complete or not at all: everything is written into a staging folder next to it first and
+//! moved in only once every act has ended.
 
 use crate::commands::run::{self, Outputs, RunSummary};
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
-use lab::scenario::BUILT_IN;
 use std::path::{Path, PathBuf};
 
-/// The built-in scenario `demo` and `trials` run by default: `paper` (three boxes, Bonnie,
-/// Clyde and Ben, the paper's plan) once it is built in, `prebound` until then. Evaluated at
-/// compile time from [`BUILT_IN`], so registering `paper` switches it with no edit here.
-pub const DEMO_SCENARIO: &str = if is_built_in("paper") {
-    "paper"
-} else {
-    "prebound"
-};
+/// The built-in scenario `demo` runs one act on when only `--plan` is given, and `trials`
+/// runs by default.
+pub const DEMO_SCENARIO: &str = "paper";
 
-/// Whether `name` is among [`BUILT_IN`] (a `const fn`: `str` equality is not const yet).
-const fn is_built_in(name: &str) -> bool {
-    let mut i = 0;
-    while i < BUILT_IN.len() {
-        let (a, b) = (BUILT_IN[i].0.as_bytes(), name.as_bytes());
-        if a.len() == b.len() {
-            let mut j = 0;
-            while j < a.len() && a[j] == b[j] {
-                j += 1;
-            }
-            if j == a.len() {
-                return true;
-            }
-        }
-        i += 1;
-    }
-    false
-}
+/// The default demo's acts: (built-in scenario, plan).
+pub const DEFAULT_ACTS: [(&str, &str); 2] =
+    [("paper", "bind"), ("prebound", "stage,ratchet:3,floss:2")];
 
 /// Flags of `demo`.
 #[derive(clap::Args, Debug)]
 pub struct DemoArgs {
-    /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists
-    /// them). Default: `paper`, or `prebound` in a build without it.
-    #[arg(long, value_name = "NAME|FILE", default_value = DEMO_SCENARIO)]
-    pub scenario: String,
-    /// Output folder: `summary.json`, `snapshots/NN-<phase>.svg`, `replay.html`. Written
-    /// only once the run has ended; files of an earlier demo there are replaced.
+    /// Run one act on this scenario, a TOML file or the name of a built-in one (`cordon
+    /// scenarios` lists them), with its own plan or `--plan`. Default: the two acts, `paper`
+    /// (bind) then `prebound` (stage, ratchet:3, floss:2).
+    #[arg(long, value_name = "NAME|FILE")]
+    pub scenario: Option<String>,
+    /// Output folder: `summary.json`, `snapshots/<act>-<scenario>/NN-<phase>.svg`,
+    /// `replay-<act>-<scenario>.html`. Written only once the run has ended; files of an
+    /// earlier demo there are replaced.
     #[arg(long, value_name = "DIR", default_value = "out/demo")]
     pub out: PathBuf,
     /// Seed of the robots' sensor noise (replaces the scenario's `seed`).
@@ -58,13 +45,29 @@ pub struct DemoArgs {
     /// `robot.1.battery=0.3`). Repeatable.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
-    /// The task plan, comma-separated, replacing the scenario's `plan`: `bind` (needs a
-    /// Pioneer), `stage`, `ratchet:N` (N iterations), `floss:N` (N strokes).
+    /// Run one act with this task plan, comma-separated, replacing the scenario's `plan`
+    /// (on `paper` unless `--scenario` is given): `bind` (needs a Pioneer), `stage`,
+    /// `ratchet:N` (N iterations), `floss:N` (N strokes).
     #[arg(long, value_name = "PLAN")]
     pub plan: Option<String>,
     /// Print the summary as JSON on stdout instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `summary.json`: each act's summary, and the whole run's.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct DemoSummary {
+    /// Each act: scenario, plan, seed, tasks, per-skill tallies, its timing.
+    pub acts: Vec<RunSummary>,
+    /// Whether every task of every act succeeded.
+    pub success: bool,
+    /// Simulated time over all acts, s.
+    pub sim_seconds: f64,
+    /// Wall time over all acts, s.
+    pub wall_seconds: f64,
+    /// Simulated seconds per wall second.
+    pub real_time_factor: f64,
 }
 
 /// Runs `demo`.
@@ -75,8 +78,22 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
             format!("{} is not a folder", args.out.display()),
         ));
     }
-    let p =
-        run::prepare(&args.scenario, args.plan.as_deref(), &args.set, args.seed).map_err(|e| {
+    let acts: Vec<(String, Option<String>)> = match (&args.scenario, &args.plan) {
+        (None, None) => DEFAULT_ACTS
+            .iter()
+            .map(|(s, p)| (s.to_string(), Some(p.to_string())))
+            .collect(),
+        (scenario, plan) => vec![(
+            scenario
+                .clone()
+                .unwrap_or_else(|| DEMO_SCENARIO.to_string()),
+            plan.clone(),
+        )],
+    };
+    // Every act is prepared (and its input checked) before anything runs or is written.
+    let mut prepared = Vec::new();
+    for (scenario, plan) in &acts {
+        let p = run::prepare(scenario, plan.as_deref(), &args.set, args.seed).map_err(|e| {
             match e {
                 // `run` takes the scenario as a positional SCENARIO, `demo` as --scenario.
                 CliError::Input { field, reason } if field == "SCENARIO" => {
@@ -85,60 +102,87 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
                 e => e,
             }
         })?;
-    let sc = p.scenario.clone();
-    let fallback = if args.scenario == DEMO_SCENARIO && DEMO_SCENARIO != "paper" {
-        " (this build has no `paper` scenario; prebound starts bound)"
-    } else {
-        ""
-    };
-    eprintln!(
-        "cordon demo: scenario `{}`{fallback}, plan {}, seed {}",
-        sc.file.name,
-        sc.file.plan.join(","),
-        sc.file.seed
-    );
+        prepared.push(p);
+    }
     let staging = Staging::new(&args.out)?;
     let snapshots = staging.path.join("snapshots");
     std::fs::create_dir(&snapshots)
         .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", snapshots.display())))?;
-    let replay = staging.path.join("replay.html");
-    let report = run::execute(
-        p,
-        Outputs {
-            svg_dir: Some(&snapshots),
-            html: Some(&replay),
-        },
-    )?;
-    let summary = RunSummary::new(&sc, report);
-    let wrote = if summary.report.error.is_none() {
-        let text = serde_json::to_string_pretty(&summary)
+    let mut summaries = Vec::new();
+    for (k, p) in prepared.into_iter().enumerate() {
+        let sc = p.scenario.clone();
+        let name = format!("{}-{}", k + 1, sc.file.name);
+        eprintln!(
+            "cordon demo: act {} of {}, scenario `{}`, plan {}, seed {}",
+            k + 1,
+            acts.len(),
+            sc.file.name,
+            sc.file.plan.join(","),
+            sc.file.seed
+        );
+        let dir = snapshots.join(&name);
+        std::fs::create_dir(&dir)
+            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+        let replay = staging.path.join(format!("replay-{name}.html"));
+        let report = run::execute(
+            p,
+            Outputs {
+                svg_dir: Some(&dir),
+                html: Some(&replay),
+            },
+        )?;
+        let summary = RunSummary::new(&sc, report);
+        if !args.json {
+            summary.print_table();
+        }
+        let failed = summary.report.error.is_some();
+        summaries.push(summary);
+        if failed {
+            break;
+        }
+    }
+    let (sim, wall) = summaries.iter().fold((0.0, 0.0), |(s, w), a| {
+        (s + a.report.sim_seconds, w + a.report.wall_seconds)
+    });
+    let demo = DemoSummary {
+        success: summaries.len() == acts.len() && summaries.iter().all(|a| a.report.success),
+        sim_seconds: sim,
+        wall_seconds: wall,
+        real_time_factor: if wall > 0.0 { sim / wall } else { 0.0 },
+        acts: summaries,
+    };
+    let world_failed = demo.acts.iter().any(|a| a.report.error.is_some());
+    if !world_failed {
+        let text = serde_json::to_string_pretty(&demo)
             .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
         std::fs::write(staging.path.join("summary.json"), text + "\n")
             .map_err(|e| CliError::Failed(format!("cannot write summary.json: {e}")))?;
         staging.commit(&args.out)?;
-        true
-    } else {
-        // A world that failed mid-plan leaves no demo (dropping `staging` removes it).
-        false
-    };
-    if args.json {
-        print_json(&summary)?;
-    } else {
-        summary.print_table();
     }
-    if wrote {
-        eprintln!(
-            "  wrote {0}/summary.json, {0}/snapshots/ ({1} SVGs), {0}/replay.html",
-            args.out.display(),
-            sc.file.plan.len() + 1
+    if args.json {
+        print_json(&demo)?;
+    } else if demo.acts.len() > 1 {
+        println!(
+            "the experiment: {:.1} s simulated in {:.2} s (real-time factor {:.1})",
+            demo.sim_seconds, demo.wall_seconds, demo.real_time_factor
         );
-    } else {
+    }
+    if world_failed {
+        // A world that failed mid-plan leaves no demo (dropping `staging` removes it).
         eprintln!(
             "  nothing written to {}; `cordon run --html FILE` replays the failure",
             args.out.display()
         );
+    } else {
+        eprintln!(
+            "  wrote {0}/summary.json, {0}/snapshots/, {0}/replay-*.html",
+            args.out.display()
+        );
     }
-    summary.outcome()
+    for a in &demo.acts {
+        a.outcome()?;
+    }
+    Ok(())
 }
 
 /// A hidden folder next to the output folder that the run writes into; removed on drop
@@ -183,9 +227,23 @@ impl Staging {
         if snapshots.exists() {
             std::fs::remove_dir_all(&snapshots).map_err(|e| io(&snapshots, e))?;
         }
-        for name in ["snapshots", "replay.html", "summary.json"] {
-            let to = out.join(name);
-            std::fs::rename(self.path.join(name), &to).map_err(|e| io(&to, e))?;
+        // Earlier replays, then every staged file but the summary, then the summary.
+        for e in std::fs::read_dir(out).map_err(|e| io(out, e))? {
+            let p = e.map_err(|e| io(out, e))?.path();
+            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
+            if name.is_some_and(|n| n.starts_with("replay-") && n.ends_with(".html")) {
+                std::fs::remove_file(&p).map_err(|e| io(&p, e))?;
+            }
+        }
+        let mut staged: Vec<PathBuf> = std::fs::read_dir(&self.path)
+            .map_err(|e| io(&self.path, e))?
+            .map(|e| e.map(|e| e.path()))
+            .collect::<Result<_, _>>()
+            .map_err(|e| io(&self.path, e))?;
+        staged.sort_by_key(|p| p.file_name() == Some(std::ffi::OsStr::new("summary.json")));
+        for from in staged {
+            let to = out.join(from.file_name().expect("a staged file has a name"));
+            std::fs::rename(&from, &to).map_err(|e| io(&to, e))?;
         }
         Ok(())
     }
@@ -202,15 +260,11 @@ mod tests {
     use super::*;
 
     #[test]
-    fn the_default_scenario_is_paper_once_built_in() {
-        assert!(is_built_in("prebound"));
-        assert!(!is_built_in("prebound2") && !is_built_in("prebo") && !is_built_in(""));
-        let want = if lab::scenario::built_in("paper").is_some() {
-            "paper"
-        } else {
-            "prebound"
-        };
-        assert_eq!(DEMO_SCENARIO, want);
+    fn the_default_acts_are_built_in() {
+        assert!(lab::scenario::built_in(DEMO_SCENARIO).is_some());
+        for (s, _) in DEFAULT_ACTS {
+            assert!(lab::scenario::built_in(s).is_some(), "{s}");
+        }
     }
 
     #[test]
