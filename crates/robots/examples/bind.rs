@@ -1,5 +1,11 @@
-//! Binding on the paper scene, printed once every two simulated seconds:
-//! `cargo run --release -p robots --example bind`.
+//! Binding on the paper scene, the robots' poses, states and the rope's end tensions printed
+//! every few simulated seconds, then the outcome and the event log:
+//!
+//! `cargo run --release -p robots --example bind -- [SEED] [PRINT_EVERY_S]` (defaults 1, 2).
+//!
+//! Environment overrides, for experiments: `SKIP_SLACK=1` (Bonnie gives no slack),
+//! `HOLD=` Ben's holding power, `CPOW=` Clyde's crossing power, `CROSS=` the crossing's
+//! bias scale, `WAKE=` when Bonnie and Ben wake (s).
 use robots::scenes::PaperScene;
 use robots::Rig;
 
@@ -10,22 +16,19 @@ fn main() {
             .and_then(|a| a.parse().ok())
             .unwrap_or(d)
     };
-    let mut scene = PaperScene::default();
-    scene.robots[0].pose[1] = arg(2, scene.robots[0].pose[1]);
-    let every = arg(4, 2.0);
-    scene.seed = arg(5, 1.0) as u64;
+    let env = |name: &str| std::env::var(name).ok().and_then(|v| v.parse::<f64>().ok());
+    let scene = PaperScene {
+        seed: arg(1, 1.0) as u64,
+        ..Default::default()
+    };
+    let every = arg(2, 2.0);
     let mut rig = scene.build().unwrap();
     let mut p = robots::tasks::BindParams::default();
     p.bonnie.skip_slack = std::env::var("SKIP_SLACK").is_ok();
-    if let Some(x) = std::env::var("HOLD").ok().and_then(|v| v.parse().ok()) {
-        p.ben.hold_power = x;
-    }
-    if let Some(x) = std::env::var("CPOW").ok().and_then(|v| v.parse().ok()) {
-        p.clyde.cross_power = x;
-    }
-    if let Some(x) = std::env::var("CROSS").ok().and_then(|v| v.parse().ok()) {
-        p.clyde.cross_bias_scale = x;
-    }
+    p.ben.hold_power = env("HOLD").unwrap_or(p.ben.hold_power);
+    p.clyde.cross_power = env("CPOW").unwrap_or(p.clyde.cross_power);
+    p.clyde.cross_bias_scale = env("CROSS").unwrap_or(p.clyde.cross_bias_scale);
+    p.wake_s = env("WAKE").unwrap_or(p.wake_s);
     let mut last = -10.0;
     let mut frame = |r: &Rig| {
         if r.world.time() - last >= every {
@@ -56,18 +59,7 @@ fn main() {
             );
         }
     };
-    let wake: f64 = std::env::args()
-        .nth(1)
-        .and_then(|a| a.parse().ok())
-        .unwrap_or(p.wake_s);
-    let r = robots::tasks::bind(
-        &mut rig,
-        [0, 1, 2],
-        robots::tasks::BindParams { wake_s: wake, ..p },
-        500.0,
-        &mut frame,
-    )
-    .unwrap();
+    let r = robots::tasks::bind(&mut rig, [0, 1, 2], p, 500.0, &mut frame).unwrap();
     let end = (r.success, r.enclosed);
     println!("{end:?} at {:.1}", rig.world.time());
     for e in &rig.log.events {

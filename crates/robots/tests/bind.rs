@@ -83,7 +83,7 @@ fn binding_is_deterministic_for_a_seed() {
 
 /// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Not reproduced: without
 /// her slack all of seeds 1-8 still bind (measured with `SKIP_SLACK=1 cargo run --release
-/// -p robots --example bind`). Clyde crosses at the paper's Fa ≈ 1 lb (7.5 N of drive),
+/// -p robots --example bind -- SEED`). Clyde crosses at the paper's Fa ≈ 1 lb (7.5 N of drive),
 /// and her strand, held only through the capstan round the group and Ben's pinch, carries
 /// less than the 2 N at which a rope meets a B14's body, so he drives over it either way.
 #[test]
