@@ -222,6 +222,9 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
                 let p = state.particle_position[i];
                 let reach = bm.bounding_radius + r.radius + margin;
                 if p.distance_squared(xb) > reach * reach {
+                    if scratch.chain.under_body[i] == b {
+                        scratch.chain.under_body[i] = usize::MAX;
+                    }
                     continue;
                 }
                 let rot = DVec2::from_angle(state.body_angle[b]);
@@ -231,11 +234,14 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
                     local,
                     r.radius + margin,
                 ) else {
+                    if scratch.chain.under_body[i] == b {
+                        scratch.chain.under_body[i] = usize::MAX;
+                    }
                     continue;
                 };
                 let dist = c.dist + margin;
                 if dist >= margin {
-                    if scratch.chain.under_body[i] == b && dist > 0.0 {
+                    if scratch.chain.under_body[i] == b {
                         scratch.chain.under_body[i] = usize::MAX;
                     }
                     continue;

@@ -100,7 +100,9 @@ pub fn run_plan(
         let r = match *step {
             PlanStep::Stage => tasks::stage_tension(rig, [bonnie, clyde], 0.15, STAGE_MAX_S, frame)
                 .map(|t| vec![t]),
-            PlanStep::Bind => match rig.robots.iter().position(|r| r.spec.gripper) {
+            PlanStep::Bind => match (0..rig.robots.len())
+                .find(|&k| k != bonnie && k != clyde && rig.robots[k].spec.gripper)
+            {
                 Some(ben) => tasks::bind(
                     rig,
                     [bonnie, clyde, ben],
@@ -110,8 +112,9 @@ pub fn run_plan(
                 )
                 .map(|t| vec![t]),
                 None => {
-                    error =
-                        Some("`bind` needs a robot with a gripper (a Pioneer, Ben)".to_string());
+                    error = Some(
+                        "`bind` needs a third robot with a gripper (a Pioneer, Ben)".to_string(),
+                    );
                     break;
                 }
             },

@@ -261,7 +261,8 @@ impl Default for PaperScene {
 
 impl PaperScene {
     /// Builds the rig: boxes are bodies 0..n, then Bonnie, Clyde, Ben (robots 0, 1, 2). The
-    /// rope runs straight from Bonnie's tie point to Clyde's, its length `rope_length_m`.
+    /// rope runs from Bonnie's tie point through the `rope_via` points to Clyde's, its length
+    /// `rope_length_m`.
     pub fn build(&self) -> Result<Rig, physics::BuildError> {
         let mut b = WorldBuilder::new().params(SolverParams {
             substeps: self.substeps,

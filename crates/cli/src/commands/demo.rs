@@ -179,6 +179,10 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
             args.out.display()
         );
     }
+    // A world failure outranks a failed task, whichever act it came in.
+    if let Some(a) = demo.acts.iter().find(|a| a.report.error.is_some()) {
+        return a.outcome();
+    }
     for a in &demo.acts {
         a.outcome()?;
     }

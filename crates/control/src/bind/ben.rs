@@ -94,6 +94,7 @@ pub struct BenBind {
     stall: StopDetector,
     mark: OdoPose,
     started: bool,
+    driving_home: bool,
 }
 
 impl BenBind {
@@ -108,6 +109,7 @@ impl BenBind {
             stall: StopDetector::new(1.0, 1.0),
             mark: OdoPose::default(),
             started: false,
+            driving_home: false,
         }
     }
 
@@ -190,6 +192,11 @@ impl Controller for BenBind {
                         // Driving but held (a robot in the way, measured by his encoders):
                         // he is out of the rope's way already, so he stops where he is.
                         let commanded = c.forward.target();
+                        // Listen from the start of the drive leg, not of the turn before it.
+                        if commanded != 0.0 && !self.driving_home {
+                            self.driving_home = true;
+                            self.stall.arm(obs);
+                        }
                         if commanded != 0.0 && self.stall.update(obs, commanded) {
                             ev.emit("way home blocked: staying here");
                             BenState::Done

@@ -109,6 +109,8 @@ pub enum BonnieState {
     FaceGroup,
     /// Finished.
     Done,
+    /// The move round timed out: dormant.
+    Failed,
 }
 
 /// Bonnie's binding controller (from her wake-up on).
@@ -236,8 +238,12 @@ impl Controller for BonnieBind {
                     if !arc.done() {
                         return c;
                     }
-                    self.drive = Some(DriveBy::new(-p.ease_m, p.slack_speed_mps, 0.5));
-                    BonnieState::Ease
+                    if !arc.turned() {
+                        BonnieState::Failed
+                    } else {
+                        self.drive = Some(DriveBy::new(-p.ease_m, p.slack_speed_mps, 0.5));
+                        BonnieState::Ease
+                    }
                 }
                 BonnieState::Ease => {
                     if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
@@ -245,7 +251,7 @@ impl Controller for BonnieBind {
                     }
                     BonnieState::FaceGroup
                 }
-                BonnieState::Done => return Command::DORMANT,
+                BonnieState::Done | BonnieState::Failed => return Command::DORMANT,
             };
             transition(&mut self.state, next, &mut self.since, t, ev);
         }
@@ -265,6 +271,7 @@ impl Controller for BonnieBind {
             BonnieState::Ease => "easing the rope",
             BonnieState::FaceGroup => "turning to face the group",
             BonnieState::Done => "dormant",
+            BonnieState::Failed => "dormant: move round timed out",
         }
     }
 

@@ -1,5 +1,7 @@
-//! Binding (paper section 2.2, Figure 1), the parts built so far: Clyde's calibration of
-//! rotational compliance.
+//! Binding (paper section 2.2, Figure 1): the calibration of rotational compliance
+//! ([`Calibrate`]) and the compliantly walked arc ([`CompliantArc`]) that Clyde and Bonnie
+//! both use, and each robot's part as a state machine ([`ClydeBind`], [`BonnieBind`],
+//! [`BenBind`]), built of the odometry moves in [`moves`].
 //!
 //! **Calibration** ([`Calibrate`]): "Clyde first turns 90 degrees to face toward Bonnie, and
 //! moves forward to release all tension in the rope (Fa = 0). He then measures the amount
@@ -80,7 +82,7 @@ pub enum CalibrateState {
     Done,
 }
 
-/// Clyde's calibration routine.
+/// The calibration routine (Clyde's in the paper; Bonnie runs it too, clockwise).
 #[derive(Debug, Clone)]
 pub struct Calibrate {
     p: CalibrateParams,
@@ -280,7 +282,8 @@ impl Controller for Calibrate {
     }
 }
 
-/// Clyde's rotationally compliant walk round the group (binding, phase 1): a turning bias
+/// The rotationally compliant walk round the group (Clyde's in binding's phase 1 and his
+/// crossing; Bonnie's move round): a turning bias
 /// of the calibrated power (just under breakaway), driving forward; the rope's pull on his
 /// waist rim adds the torque that turns him, so he follows a (piecewise) circle round the
 /// group. He stops when his odometry says his torso has turned `turn_rad` (the paper: 180°

@@ -155,7 +155,8 @@ impl TurnBy {
             .target
             .get_or_insert(obs.odometry.heading + self.by_rad);
         let c = turn_to(obs, target, self.rate_radps)?;
-        if obs.turn_rate_radps.abs() >= 0.02 {
+        // Held: commanded to turn briskly (not just creeping in on the target) but still.
+        if obs.turn_rate_radps.abs() >= 0.02 || c.turn.target().abs() < 0.05 {
             self.stalled_since = None;
             return Some(c);
         }
