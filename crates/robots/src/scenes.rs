@@ -86,6 +86,25 @@ impl Default for PreboundScene {
     }
 }
 
+/// Adds `boxes` to `b` with floor friction (μs, μk); their body indices, in order.
+fn add_boxes(b: &mut WorldBuilder, boxes: &[BoxSpec], (mu_s, mu_k): (f64, f64)) -> Vec<usize> {
+    boxes
+        .iter()
+        .map(|bx| {
+            b.add_body(
+                BodyDef::rectangle(
+                    bx.size[0],
+                    bx.size[1],
+                    bx.mass,
+                    DVec2::new(bx.pose[0], bx.pose[1]),
+                    bx.pose[2].to_radians(),
+                )
+                .with_floor_friction(mu_s, mu_k),
+            )
+        })
+        .collect()
+}
+
 /// Names of the pre-bound scene's robots, in order.
 pub const PREBOUND_ROBOTS: [&str; 2] = ["Bonnie", "Clyde"];
 
@@ -99,21 +118,7 @@ impl PreboundScene {
             substeps: self.substeps,
             ..SolverParams::default()
         });
-        let mut boxes = Vec::new();
-        for bx in &self.boxes {
-            boxes.push(
-                b.add_body(
-                    BodyDef::rectangle(
-                        bx.size[0],
-                        bx.size[1],
-                        bx.mass,
-                        DVec2::new(bx.pose[0], bx.pose[1]),
-                        bx.pose[2].to_radians(),
-                    )
-                    .with_floor_friction(self.box_floor_friction.0, self.box_floor_friction.1),
-                ),
-            );
-        }
+        let boxes = add_boxes(&mut b, &self.boxes, self.box_floor_friction);
         let spec = RobotSpec::b14();
         let d = self.robot_distance_m;
         let y0 = self.robot_offset_m;
@@ -268,21 +273,7 @@ impl PaperScene {
             substeps: self.substeps,
             ..SolverParams::default()
         });
-        let mut boxes = Vec::new();
-        for bx in &self.boxes {
-            boxes.push(
-                b.add_body(
-                    BodyDef::rectangle(
-                        bx.size[0],
-                        bx.size[1],
-                        bx.mass,
-                        DVec2::new(bx.pose[0], bx.pose[1]),
-                        bx.pose[2].to_radians(),
-                    )
-                    .with_floor_friction(self.box_floor_friction.0, self.box_floor_friction.1),
-                ),
-            );
-        }
+        let boxes = add_boxes(&mut b, &self.boxes, self.box_floor_friction);
         let specs = [RobotSpec::b14(), RobotSpec::b14(), RobotSpec::pioneer()];
         let bodies: Vec<usize> = self
             .robots
