@@ -6,7 +6,9 @@
 //! facing each other across it. On `paper` itself the robots end binding with the rope tied
 //! at the side of their rims, and when they pull to ratchet, the rope's torque on the rim
 //! (over 47 N × 0.17 m) beats a B14's 8 N·m steering: they turn, and the group is dragged
-//! sideways (measured: 2.9 m off the line in 60 s). `--scenario` or `--plan` runs one act.
+//! sideways (measured: 2.9 m off the line in 60 s); and both strands leave the group at one
+//! corner, so even robots that held their heading would pull through that corner, not the
+//! group (README, *Findings*). `--scenario` or `--plan` runs one act.
 //!
 //! Each act is `cordon run`'s ([`run::prepare`], [`run::execute`]); the folder appears
 //! complete or not at all: everything is written into a staging folder next to it first and
