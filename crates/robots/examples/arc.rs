@@ -1,7 +1,7 @@
 //! Clyde's rotationally compliant arc round the group (binding, phase 1), printed once a
 //! simulated second: `cargo run --release -p robots --example arc -- [bias] [power] [slack_m] [half_distance_m] [y_m]`.
 use control::bind::CompliantArc;
-use control::{Command, Controller};
+use control::Controller;
 use physics::{DVec2, RopeDef, RopeEnd, WorldBuilder};
 use robots::{Rig, Robot, RobotSpec};
 
@@ -57,16 +57,7 @@ fn main() {
     let robots = [("Bonnie", bonnie), ("Clyde", clyde)]
         .into_iter()
         .enumerate()
-        .map(|(k, (n, body))| Robot {
-            name: n.into(),
-            spec,
-            body,
-            battery: 1.0,
-            sensors: robots::sense::Sensors::new(1, k),
-            obs: Default::default(),
-            cmd: Command::DORMANT,
-            state: "dormant",
-        })
+        .map(|(k, (n, body))| Robot::new(n, spec, body, 1.0, 1, k))
         .collect();
     let mut rig = Rig::new(world, robots, boxes, Some(rope), 20.0);
     let mut arc = CompliantArc::new(bias, 0.1, power, std::f64::consts::PI, 90.0);

@@ -31,6 +31,30 @@ pub struct Robot {
     pub state: &'static str,
 }
 
+impl Robot {
+    /// A dormant robot called `name`, of `spec`, on body `body`, with `battery` (0–1) and
+    /// the sensors of robot number `index` of a run seeded with `seed`.
+    pub fn new(
+        name: impl Into<String>,
+        spec: RobotSpec,
+        body: usize,
+        battery: f64,
+        seed: u64,
+        index: usize,
+    ) -> Self {
+        Self {
+            name: name.into(),
+            spec,
+            body,
+            battery,
+            sensors: Sensors::new(seed, index),
+            obs: Default::default(),
+            cmd: Command::DORMANT,
+            state: "dormant",
+        }
+    }
+}
+
 /// The body drive and turning bias torque (N·m) that carry out `cmd` on a robot of `spec`
 /// with `battery` (0–1).
 ///

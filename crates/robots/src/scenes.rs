@@ -2,8 +2,6 @@
 
 use crate::model::RobotSpec;
 use crate::rig::{Rig, Robot};
-use crate::sense::Sensors;
-use control::Command;
 use physics::{BodyDef, DVec2, RopeDef, RopeEnd, SolverParams, WorldBuilder};
 
 /// A box of the group: size [length, width] m, pose [x m, y m, heading deg], mass kg.
@@ -148,15 +146,15 @@ impl PreboundScene {
         let world = b.build()?;
         let robots = [(bonnie, 0), (clyde, 1)]
             .into_iter()
-            .map(|(body, k)| Robot {
-                name: PREBOUND_ROBOTS[k].to_string(),
-                spec,
-                body,
-                battery: self.battery[k],
-                sensors: Sensors::new(self.seed, k),
-                obs: Default::default(),
-                cmd: Command::DORMANT,
-                state: "dormant",
+            .map(|(body, k)| {
+                Robot::new(
+                    PREBOUND_ROBOTS[k],
+                    spec,
+                    body,
+                    self.battery[k],
+                    self.seed,
+                    k,
+                )
             })
             .collect();
         Ok(Rig::new(
@@ -310,15 +308,15 @@ impl PaperScene {
         let rope = b.add_rope(rope);
         let world = b.build()?;
         let robots = (0..3)
-            .map(|k| Robot {
-                name: PAPER_ROBOTS[k].to_string(),
-                spec: specs[k],
-                body: bodies[k],
-                battery: self.robots[k].battery,
-                sensors: Sensors::new(self.seed, k),
-                obs: Default::default(),
-                cmd: Command::DORMANT,
-                state: "dormant",
+            .map(|k| {
+                Robot::new(
+                    PAPER_ROBOTS[k],
+                    specs[k],
+                    bodies[k],
+                    self.robots[k].battery,
+                    self.seed,
+                    k,
+                )
             })
             .collect();
         Ok(Rig::new(

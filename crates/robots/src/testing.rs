@@ -2,7 +2,6 @@
 
 use crate::model::RobotSpec;
 use crate::rig::{Rig, Robot};
-use crate::sense::Sensors;
 use control::{Command, Controller, EventSink, Observation};
 use physics::{DVec2, RopeDef, RopeEnd, WorldBuilder};
 
@@ -34,16 +33,7 @@ pub fn two_b14_on_a_rope(d: f64, slack_m: f64, battery: [f64; 2], seed: u64) -> 
     let robots = [("Bonnie", bonnie), ("Clyde", clyde)]
         .into_iter()
         .enumerate()
-        .map(|(k, (name, body))| Robot {
-            name: name.to_string(),
-            spec,
-            body,
-            battery: battery[k],
-            sensors: Sensors::new(seed, k),
-            obs: Observation::default(),
-            cmd: Command::DORMANT,
-            state: "dormant",
-        })
+        .map(|(k, (name, body))| Robot::new(name.to_string(), spec, body, battery[k], seed, k))
         .collect();
     Rig::new(world, robots, vec![], Some(rope), 20.0)
 }

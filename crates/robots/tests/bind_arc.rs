@@ -3,10 +3,9 @@
 //! odometry says 180°. Bonnie is dormant (a fixture for the rope).
 
 use control::bind::{Calibrate, CalibrateParams, CompliantArc};
-use control::{Command, Controller};
+use control::Controller;
 use physics::{DVec2, RopeDef, RopeEnd, SolverParams, WorldBuilder};
 use robots::scenes::PreboundScene;
-use robots::sense::Sensors;
 use robots::{Rig, Robot, RobotSpec};
 
 /// The pre-bound scene's three boxes; Bonnie 2.2 m west of the group facing east, Clyde
@@ -55,16 +54,7 @@ fn scene(slack_m: f64) -> (Rig, usize) {
     let robots = [("Bonnie", bonnie), ("Clyde", clyde)]
         .into_iter()
         .enumerate()
-        .map(|(k, (name, body))| Robot {
-            name: name.into(),
-            spec,
-            body,
-            battery: 1.0,
-            sensors: Sensors::new(4, k),
-            obs: Default::default(),
-            cmd: Command::DORMANT,
-            state: "dormant",
-        })
+        .map(|(k, (name, body))| Robot::new(name, spec, body, 1.0, 4, k))
         .collect();
     (
         Rig::new(b.build().unwrap(), robots, boxes, Some(rope), 20.0),

@@ -3,21 +3,11 @@
 
 use control::{Command, Controller};
 use physics::{BodyDef, DVec2, RopeDef, RopeEnd, WorldBuilder};
-use robots::sense::Sensors;
 use robots::testing::Constant;
 use robots::{Rig, Robot, RobotSpec};
 
 fn robot(name: &str, spec: RobotSpec, body: usize, k: usize) -> Robot {
-    Robot {
-        name: name.into(),
-        spec,
-        body,
-        battery: 1.0,
-        sensors: Sensors::new(9, k),
-        obs: Default::default(),
-        cmd: Command::DORMANT,
-        state: "dormant",
-    }
+    Robot::new(name, spec, body, 1.0, 9, k)
 }
 
 #[test]

@@ -171,15 +171,15 @@ impl Scenario {
             .iter()
             .zip(&bodies)
             .enumerate()
-            .map(|(k, (r, &body))| robots::Robot {
-                name: r.name.clone(),
-                spec: robots::RobotSpec::of(r.kind),
-                body,
-                battery: r.battery,
-                sensors: robots::sense::Sensors::new(f.seed, k),
-                obs: Default::default(),
-                cmd: control::Command::DORMANT,
-                state: "dormant",
+            .map(|(k, (r, &body))| {
+                robots::Robot::new(
+                    r.name.clone(),
+                    robots::RobotSpec::of(r.kind),
+                    body,
+                    r.battery,
+                    f.seed,
+                    k,
+                )
             })
             .collect();
         Ok(robots::Rig::new(
