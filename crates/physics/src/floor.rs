@@ -25,7 +25,7 @@ use crate::DVec2;
 pub(crate) fn solve_floor_friction(
     model: &Model,
     state: &mut State,
-    _scratch: &mut Scratch,
+    scratch: &mut Scratch,
     h: f64,
 ) {
     let g = model.params.gravity;
@@ -104,13 +104,17 @@ pub(crate) fn solve_floor_friction(
         state.body_angle[b] += (w - w0) * h;
     }
     // Rope particles on the floor.
-    for (ri, r) in model.ropes.iter().enumerate() {
-        let _ = ri;
-        let dv_max = r.floor_friction * g * h;
+    // The impulse is bounded by μ·m·g·h and, like the chain's own, moves the particle with
+    // its stabilised mass (see `rope`): under tension that mass is several times m, and a
+    // bound on the velocity change alone let the floor hold 3.4× its Coulomb force in
+    // tension (a 70 N rope read 71.1 N at its anchor).
+    for r in &model.ropes {
         for i in r.first..r.first + r.nodes() {
             if model.particle_inv_mass[i] == 0.0 {
                 continue;
             }
+            let dv_max =
+                r.floor_friction * g * h * model.particle_mass[i] * scratch.chain.node_w[i];
             let v = state.particle_velocity[i];
             let s = v.length();
             let dv = if s <= dv_max { -v } else { -v * (dv_max / s) };

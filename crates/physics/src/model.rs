@@ -299,7 +299,7 @@ pub struct RopeDef {
     /// Radius of the rope (and of each particle as a collision disk), m, > 0. Default 3 mm.
     pub radius: f64,
     /// Axial stiffness EA, N (force per unit strain), > 0, or infinite for an inextensible
-    /// rope. Default 1e5 N: 0.07 % strain at 70 N.
+    /// rope. Default 2·10⁴ N: 0.35 % strain at 70 N, a braided rope's order.
     pub axial_stiffness: f64,
     /// Coulomb coefficient μ_rope of the rope on bodies (dimensionless, ≥ 0). Default 0.3.
     /// This is the μ of the capstan law T_high/T_low = e^(μφ).
@@ -322,7 +322,7 @@ impl RopeDef {
             segments,
             linear_density: 0.05,
             radius: 0.003,
-            axial_stiffness: 1e5,
+            axial_stiffness: 2e4,
             body_friction: 0.3,
             floor_friction: 0.3,
             start: RopeEnd::Free,

@@ -4,7 +4,7 @@
 //! impulses λ (N·s) of all its taut segments at once:
 //!
 //! ```text
-//! (J M̃⁻¹ Jᵀ + α/h²) λ = −J v − β·C/h        (β = DRIFT_RATE = 0.2)
+//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = DRIFT_RATE = 0.2, α = L/EA)
 //! ```
 //!
 //! Along a chain J M̃⁻¹ Jᵀ is tridiagonal: row k couples to rows k ± 1 through the shared
@@ -13,6 +13,10 @@
 //! ratio enters the matrix, not the iteration count. M̃ is the particle mass plus a lumped
 //! geometric stiffness h²·(T₋ + T₊)/L, which keeps the tension's transverse pull stable.
 //! Slack segments (shorter than their rest length) are left out: a rope does not push.
+//! The softness β·α/h² with the bias β·C/h is Catto's soft constraint for the spring EA/L
+//! with damping 4h·EA/L: at rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T.
+//! (With α/h² it was α·T/β, 5× the elastic stretch.) Impulses from outside the chain on a
+//! particle (its friction on bodies and on the floor) move it with the same stabilised mass.
 //! After positions are predicted one nonlinear Gauss–Seidel sweep removes the remaining
 //! stretch beyond the elastic T/EA. Tension of segment k is −λₖ/h.
 //!
@@ -48,8 +52,9 @@ pub(crate) struct ChainScratch {
     /// Tension of each segment in the previous substep, N (for the geometric stiffness).
     pub tension_prev: Vec<f64>,
     /// Inverse of each particle's stabilised mass in the chain solve, 1/kg (flat over
-    /// particles).
-    node_w: Vec<f64>,
+    /// particles). Other impulses on a particle (the floor's friction) go through it too,
+    /// so that the chain's tensions feel them at their true size.
+    pub node_w: Vec<f64>,
     /// Per particle: the chain's positional impulse on it in this pass, kg·m.
     impulse: Vec<DVec2>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
@@ -191,7 +196,9 @@ pub(crate) fn solve_chain_velocities(
         let s0 = scratch.segment_first[ri];
         let first = r.first;
         let node = rope_nodes(state, r);
-        let alpha = r.segment_compliance * inv_h * inv_h;
+        // Soft-constraint softness for stiffness EA/L with the bias DRIFT_RATE (Catto 2011):
+        // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
+        let alpha = DRIFT_RATE * r.segment_compliance * inv_h * inv_h;
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
         // weighs m + h²·(T₋ + T₊)/L, which makes the tension's transverse pull implicit.
@@ -327,7 +334,8 @@ fn apply_particle_impulses(
 /// Removes the rope's remaining stretch after the positions are predicted (the velocity
 /// solve is exact to first order; this takes out the second-order drift): one nonlinear
 /// Gauss–Seidel sweep of exact distance projections over the taut segments.
-pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mut Scratch) {
+pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mut Scratch, h: f64) {
+    let inv_h = 1.0 / h;
     for (ri, r) in model.ropes.iter().enumerate() {
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
@@ -338,7 +346,8 @@ pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mu
             let d = node_position(state, b) - node_position(state, a);
             let len = d.length();
             // Target: the rest length plus the elastic stretch at the last tension.
-            let target = r.segment_length * (1.0 + ch.tension_prev[s0 + k] / r.axial_stiffness);
+            let target = r.segment_length
+                * (1.0 + (-ch.lambda[s0 + k] * inv_h).max(0.0) / r.axial_stiffness);
             let c = len - target;
             if c <= 0.0 || len < 1e-12 {
                 continue;

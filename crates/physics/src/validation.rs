@@ -23,9 +23,8 @@
 //!
 //! # Known gaps
 //!
-//! Rows that fail today, with their measured values, are the engine's open problems, not
-//! tolerances to widen: the elastic strain T/EA (the steady stretch is 5× the elastic one,
-//! 1/DRIFT_RATE; see `rope`). See the ignored tests in `tests/laws.rs`.
+//! A row that fails is one of the engine's open problems, not a tolerance to widen. None
+//! fails today; the last to pass was the elastic strain T/EA (see `rope`).
 
 use crate::{
     scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, World,
@@ -469,7 +468,6 @@ pub fn rope_tension() -> LawRow {
 }
 
 /// The elastic part of the stretch: the held rope's strain is T/EA (tolerance 5 %).
-/// Fails today (a residual stretch of ~0.3 % rides on the elastic 0.07 %).
 pub fn rope_elastic_strain() -> LawRow {
     // EA is a material constant; take it from the definition so the expectation does not
     // depend on the experiment running.

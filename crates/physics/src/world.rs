@@ -266,7 +266,7 @@ impl World {
             self.scratch.particle_contacts.clear();
             rope::solve_chain_velocities(&self.model, &mut self.state, &mut self.scratch, h);
             self.predict_positions(h);
-            rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch);
+            rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch, h);
             contact::solve_body_contacts(&self.model, &mut self.state, &mut self.scratch);
             contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch);
             self.update_velocities(h);

@@ -183,7 +183,7 @@ pub struct RopeSection {
     /// Radius, m, in (0, 0.1]. Default 0.003.
     #[serde(default = "default_radius")]
     pub radius: f64,
-    /// Axial stiffness EA, N, > 0. Default 1e5 (0.07 % strain at 70 N).
+    /// Axial stiffness EA, N, > 0. Default 2e4 (0.35 % strain at 70 N).
     #[serde(default = "default_stiffness")]
     pub stiffness: f64,
     /// The initial path, [[x, y], ...] in m, at least 2 points, from the start end.
@@ -206,7 +206,7 @@ fn default_radius() -> f64 {
     0.003
 }
 fn default_stiffness() -> f64 {
-    1e5
+    2e4
 }
 fn free() -> EndSpec {
     EndSpec::Free
