@@ -222,7 +222,10 @@ fn pullers_drag_the_bound_group() {
 
 /// The rope bound around the three boxes stays under 1 % stretch. NOT YET REPRODUCED:
 /// measured 1.56 % after 10 s at ≈ 46 N peak tension (110 segments, 0.2 m/s, 40 N pullers),
-/// for the reason given at `c_rope_strain_is_elastic` (residual stretch with contacts).
+/// of which T/EA is 0.23 %. The rest comes with the rope–box contacts (a straight rope
+/// stretches exactly T/EA) and is not located yet: one more drift sweep and contact pass per
+/// substep brought it to 1.10 % but changed how the group moves. Still 1.57 % after the
+/// strain fix of 2026-12-13.
 #[test]
 #[ignore = "loop-scene strain 1.56 % > 1 %: see the comment"]
 fn bound_rope_stretches_under_one_percent() {
