@@ -37,15 +37,15 @@ enum Command {
     #[command(subcommand)]
     Analyze(AnalyzeCommand),
     /// The main job: the paper's experiment (bind, ratchet, floss) with the robots on the
-    /// built-in `paper` scenario (`prebound` in a build without it); a summary table, and
-    /// in an output folder the JSON summary, phase snapshots and the HTML replay.
+    /// built-in `paper` scenario, then ratcheting and flossing on `prebound`; a summary
+    /// table, and in an output folder the JSON summary, phase snapshots and HTML replays.
     Demo(commands::demo::DemoArgs),
     /// Run a scenario's plan once per seed, in parallel: one JSON line per trial in seed
     /// order, then each skill's successes out of attempts (the paper's Figure 9).
     Trials(commands::trials::TrialsArgs),
     /// Run a scenario's planar world (boxes, rope, pullers) for its duration and report it.
     Sim(commands::sim::SimArgs),
-    /// Run a task plan (stage, ratchet:N, floss:N) with a scenario's robots, signalling only
+    /// Run a task plan (bind, stage, ratchet:N, floss:N) with a scenario's robots, signalling only
     /// through the rope; report each task's success, motion and events.
     Run(commands::run::RunArgs),
     /// List the built-in scenarios, or print one.

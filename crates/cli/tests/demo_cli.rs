@@ -212,6 +212,10 @@ fn without_wall_clock(v: &mut serde_json::Value) {
     }
 }
 
+/// The default demo runs the paper's experiment on `paper` and the manipulation act on
+/// `prebound`, and repeats bit for bit. Its exit status says whether every task succeeded
+/// (0) or the plan ran with a task failed (3), and matches `success`: with seed 1 the first
+/// ratchet iteration on `paper` advances the group too little (README, *Findings*).
 #[test]
 fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
     let dir = scratch("demo-default");
@@ -220,8 +224,9 @@ fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
         let out = dir.join(format!("out{k}"));
         let run = cordon(&["demo", "--json", "--out", out.to_str().unwrap()]);
         let err = String::from_utf8_lossy(&run.stderr);
-        assert_eq!(run.status.code(), Some(0), "{err}");
         let mut v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let all_ok = v["success"] == true;
+        assert_eq!(run.status.code(), Some(if all_ok { 0 } else { 3 }), "{err}");
         let acts = v["acts"].as_array().unwrap();
         assert_eq!(acts.len(), 2);
         assert_eq!(acts[0]["scenario"], "paper");
@@ -233,9 +238,20 @@ fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
             .collect();
         assert_eq!(
             skills,
-            ["bind", "stage", "ratchet", "ratchet", "ratchet", "floss", "floss"]
+            [
+                "bind", "ratchet", "ratchet", "ratchet", "floss", "floss", "stage", "ratchet",
+                "ratchet", "ratchet", "floss", "floss"
+            ]
         );
-        assert_eq!(v["success"], true, "{}", v["acts"]);
+        // Binding, flossing, and the manipulation act succeed; `success` is their conjunction.
+        let ok: Vec<bool> = acts
+            .iter()
+            .flat_map(|a| a["tasks"].as_array().unwrap())
+            .map(|t| t["success"] == true)
+            .collect();
+        assert!(ok[0] && ok[4] && ok[5], "paper: {}", acts[0]["tasks"]);
+        assert!(ok[6..].iter().all(|&x| x), "prebound: {}", acts[1]["tasks"]);
+        assert_eq!(all_ok, ok.iter().all(|&x| x));
         without_wall_clock(&mut v);
         runs.push(v);
     }

@@ -13,7 +13,7 @@ fn cordon(args: &[&str]) -> Output {
 #[test]
 fn bad_input_exits_2_and_names_it() {
     for (args, needle) in [
-        (vec!["run", "--plan", "bind"], "--plan"),
+        (vec!["run", "prebound", "--plan", "bind"], "--plan"),
         (vec!["run", "--plan", "ratchet:0"], "--plan"),
         (vec!["run", "--set", "robot.1.battery=2"], "robot.1.battery"),
         (vec!["run", "no-such-scenario"], "SCENARIO"),
@@ -29,7 +29,7 @@ fn bad_input_exits_2_and_names_it() {
 
 #[test]
 fn a_staged_plan_reports_json() {
-    let out = cordon(&["run", "--plan", "stage", "--json"]);
+    let out = cordon(&["run", "prebound", "--plan", "stage", "--json"]);
     assert_eq!(
         out.status.code(),
         Some(0),
@@ -52,6 +52,7 @@ fn a_failed_task_exits_3_after_its_report() {
     // Flat batteries: staging succeeds (the rope is taut at once), the stroke turns nothing.
     let out = cordon(&[
         "run",
+        "prebound",
         "--plan",
         "stage,floss:1",
         "--set",

@@ -42,7 +42,7 @@ fn prebound_file_is_the_prebound_scene() {
 fn paper_file_is_the_paper_scene() {
     let sc = load(built_in("paper").expect("built-in"), &[]).unwrap();
     assert_eq!(sc.rope_robots(), Some((0, 1)));
-    assert_eq!(sc.file.plan, vec!["bind".to_string()]);
+    assert_eq!(sc.file.plan, ["bind", "ratchet:3", "floss:2"]);
     let mut a = sc.build_rig().unwrap();
     let mut b = robots::scenes::PaperScene::default().build().unwrap();
     assert_eq!(a.robots.len(), 3);

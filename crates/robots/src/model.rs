@@ -29,6 +29,11 @@ pub struct RobotSpec {
     pub max_force_n: f64,
     /// Turning torque of the drive at full power and full battery, N·m.
     pub max_torque_nm: f64,
+    /// Torque the steering resists while it holds its heading (a turn target of 0) at full
+    /// power and full battery, N·m: the motor's torque plus its gear's resistance to being
+    /// driven backwards, which in a geared steering is larger than the torque it turns with.
+    /// At least `max_torque_nm`. Scaled by power and battery like the motor.
+    pub hold_torque_nm: f64,
     /// Sideways grip of the wheels (they roll only along the heading), N. Not scaled by the
     /// battery: it is tyre friction, not motor power.
     pub lateral_grip_n: f64,
@@ -59,7 +64,8 @@ impl RobotSpec {
     /// The RWI B14: Ø 0.34 m, 30 kg, synchro drive.
     ///
     /// Drive: 150 N forward at full power (a B14 pulls a 4–15 lb rope with margin), 8 N·m of
-    /// turning; wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 1.9 N·m (23.75 %
+    /// turning and 30 N·m of holding a heading (the full pull on the 0.17 m rim is 25.5 N·m:
+    /// with the rope tied at the side it must hold that to pull straight); wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 1.9 N·m (23.75 %
     /// of full torque: not a round power level, as on a real drive; at exactly 25 % the
     /// calibration's 1 % search lands on breakaway itself, and a robot biased there turns on
     /// its own), so a few newtons on the 0.17 m rim turn a robot biased just below it; no
@@ -73,6 +79,7 @@ impl RobotSpec {
             mass_kg: 30.0,
             max_force_n: 150.0,
             max_torque_nm: 8.0,
+            hold_torque_nm: 30.0,
             lateral_grip_n: 0.6 * 30.0 * physics::STANDARD_GRAVITY,
             turn_friction_nm: 1.9,
             rolling_coeff: 0.0,
@@ -97,6 +104,7 @@ impl RobotSpec {
             mass_kg: 9.0,
             max_force_n: 60.0,
             max_torque_nm: 6.0,
+            hold_torque_nm: 6.0,
             lateral_grip_n: 0.6 * 9.0 * physics::STANDARD_GRAVITY,
             turn_friction_nm: 0.5,
             rolling_coeff: 0.0,

@@ -75,7 +75,12 @@ pub fn drive_for(spec: &RobotSpec, battery: f64, cmd: &Command) -> (BodyDrive, f
     };
     let (w, tmax, bias) = match cmd.turn {
         Axis::Velocity { target, power } => {
-            (target, power.clamp(0.0, 1.0) * b * spec.max_torque_nm, 0.0)
+            let full = if target == 0.0 {
+                spec.hold_torque_nm
+            } else {
+                spec.max_torque_nm
+            };
+            (target, power.clamp(0.0, 1.0) * b * full, 0.0)
         }
         Axis::Bias { power } => (
             0.0,

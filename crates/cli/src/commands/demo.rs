@@ -1,14 +1,11 @@
 //! `cordon demo`: the paper's experiment end to end, the robots carrying out its plan, with
 //! a summary, phase snapshots and replays in one output folder.
 //!
-//! By default the experiment runs in two acts ([`DEFAULT_ACTS`]): binding on `paper`, then
-//! ratcheting and flossing on `prebound`, a group the rope already binds with the robots
-//! facing each other across it. On `paper` itself the robots end binding with the rope tied
-//! at the side of their rims, and when they pull to ratchet, the rope's torque on the rim
-//! (over 47 N × 0.17 m) beats a B14's 8 N·m steering: they turn, and the group is dragged
-//! sideways (measured: 2.9 m off the line in 60 s); and both strands leave the group at one
-//! corner, so even robots that held their heading would pull through that corner, not the
-//! group (README, *Findings*). `--scenario` or `--plan` runs one act.
+//! By default the experiment runs in two acts ([`DEFAULT_ACTS`]): the paper's, bind,
+//! ratchet:3 and floss:2 on `paper`; then stage, ratchet:3 and floss:2 on `prebound`, a
+//! group the rope is laid round with the robots holding it at their fronts, for comparison
+//! (on `paper` the strands leave the bound group at one corner and it rocks on the rope as
+//! it is ratcheted; README, *Findings*). `--scenario` or `--plan` runs one act.
 //!
 //! Each act is `cordon run`'s ([`run::prepare`], [`run::execute`]); the folder appears
 //! complete or not at all: everything is written into a staging folder next to it first and
@@ -24,15 +21,17 @@ use std::path::{Path, PathBuf};
 pub const DEMO_SCENARIO: &str = "paper";
 
 /// The default demo's acts: (built-in scenario, plan).
-pub const DEFAULT_ACTS: [(&str, &str); 2] =
-    [("paper", "bind"), ("prebound", "stage,ratchet:3,floss:2")];
+pub const DEFAULT_ACTS: [(&str, &str); 2] = [
+    ("paper", "bind,ratchet:3,floss:2"),
+    ("prebound", "stage,ratchet:3,floss:2"),
+];
 
 /// Flags of `demo`.
 #[derive(clap::Args, Debug)]
 pub struct DemoArgs {
     /// Run one act on this scenario, a TOML file or the name of a built-in one (`cordon
     /// scenarios` lists them), with its own plan or `--plan`. Default: the two acts, `paper`
-    /// (bind) then `prebound` (stage, ratchet:3, floss:2).
+    /// (bind, ratchet:3, floss:2) then `prebound` (stage, ratchet:3, floss:2).
     #[arg(long, value_name = "NAME|FILE")]
     pub scenario: Option<String>,
     /// Output folder: `summary.json`, `snapshots/<act>-<scenario>/NN-<phase>.svg`,

@@ -18,7 +18,7 @@ use std::sync::{mpsc, Arc};
 #[derive(clap::Args, Debug)]
 pub struct TrialsArgs {
     /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists
-    /// them). Default: `paper`, or `prebound` in a build without it.
+    /// them). Default: `paper`.
     #[arg(value_name = "SCENARIO", default_value = DEMO_SCENARIO)]
     pub scenario: String,
     /// Number of trials, in 1..=1000000: seeds S, S+1, ..., S+N-1.

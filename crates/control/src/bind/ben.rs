@@ -1,7 +1,7 @@
 //! Ben's part of binding (paper section 2.2, Figure 1): go to the corner of the box nearest
 //! the rope and Bonnie, align with the box's diagonal through it, creep in until a claw
 //! touches the rope, stop, then press the rope against the corner and hold; when the
-//! retensioned rope pushes him back, back off and go home (where he started), out of the
+//! retensioned rope pushes him back, back off and park (`BenParams::park`), out of the
 //! way.
 //!
 //! Finding the corner is perception the paper does not detail; cordon hands Ben the
@@ -39,6 +39,11 @@ pub struct BenParams {
     pub pushed_back_m: f64,
     /// How far he backs off afterwards before heading home, m.
     pub back_off_m: f64,
+    /// Where he parks when done, in his odometry frame [forward, left] of where he started,
+    /// m. Default [−0.5, −2.0]: on the paper scene, out of the line between Bonnie and
+    /// Clyde along which the group is ratcheted next (parked where he started, the
+    /// group was towed into him).
+    pub park: [f64; 2],
 }
 
 impl Default for BenParams {
@@ -56,6 +61,7 @@ impl Default for BenParams {
             hold_power: 0.14,
             pushed_back_m: 0.01,
             back_off_m: 0.3,
+            park: [-0.5, -2.0],
         }
     }
 }
@@ -182,7 +188,7 @@ impl Controller for BenBind {
                     if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
                         return c;
                     }
-                    self.go = GoTo::new([0.0, 0.0], obs.odometry.heading, p.speed_mps, p.power);
+                    self.go = GoTo::new(p.park, obs.odometry.heading, p.speed_mps, p.power);
                     self.stall.arm(obs);
                     BenState::Home
                 }

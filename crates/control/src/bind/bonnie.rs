@@ -47,8 +47,10 @@ pub struct BonnieParams {
     pub circle_power: f64,
     /// Torso turn of the move round, rad (the paper: about 135°).
     pub circle_rad: f64,
-    /// Backing along the move round before the last turn, m: the turn wraps the rope a
-    /// quarter round her rim (0.27 m), which a taut rope would not give.
+    /// Driving towards the group half-way through the last turn, m: the turn wraps the rope
+    /// a quarter round her rim (0.27 m), which a taut rope would not give. (Backing along
+    /// the move round instead takes her *away* from the group: it tightened the rope from
+    /// 19 to 59 N and the turn stalled 73° short at 84 N, measured.)
     pub ease_m: f64,
     /// Final turn to face the group, rad (the paper: 90°; clockwise, the group on her
     /// right).
@@ -103,9 +105,11 @@ pub enum BonnieState {
     Unface,
     /// Moving round in rotational compliance.
     Circle,
-    /// Backing a little to ease the rope.
+    /// The first half of the turn to face the group.
+    HalfFace,
+    /// Driving a little towards the group to ease the rope.
     Ease,
-    /// Turning to face the group.
+    /// Turning the rest of the way to face the group.
     FaceGroup,
     /// Finished.
     Done,
@@ -124,6 +128,8 @@ pub struct BonnieBind {
     stop: StopDetector,
     start_heading: Option<f64>,
     face: Option<TurnBy>,
+    /// Odometry heading that faces the group, rad (set when the move round ends).
+    face_heading: Option<f64>,
     arc: Option<CompliantArc>,
 }
 
@@ -139,6 +145,7 @@ impl BonnieBind {
             stop: StopDetector::new(1.0, 1.0),
             start_heading: None,
             face: None,
+            face_heading: None,
             arc: None,
         }
     }
@@ -224,13 +231,26 @@ impl Controller for BonnieBind {
                         BonnieState::Circle
                     }
                 },
-                BonnieState::FaceGroup => {
-                    let turn = self.face.get_or_insert(TurnBy::new(p.face_group_rad, 0.3));
+                BonnieState::HalfFace | BonnieState::FaceGroup => {
+                    let face = *self
+                        .face_heading
+                        .get_or_insert(obs.odometry.heading + p.face_group_rad);
+                    let by = match self.state {
+                        BonnieState::HalfFace => 0.5 * p.face_group_rad,
+                        _ => face - obs.odometry.heading,
+                    };
+                    let turn = self.face.get_or_insert(TurnBy::new(by, 0.3));
                     if let Some(c) = turn.step(obs, ev) {
                         return c;
                     }
-                    ev.emit("facing the group");
-                    BonnieState::Done
+                    self.face = None;
+                    if self.state == BonnieState::HalfFace {
+                        self.drive = Some(DriveBy::new(p.ease_m, p.slack_speed_mps, 0.5));
+                        BonnieState::Ease
+                    } else {
+                        ev.emit("facing the group");
+                        BonnieState::Done
+                    }
                 }
                 BonnieState::Circle => {
                     let arc = self.arc.as_mut().expect("an arc runs in this state");
@@ -241,8 +261,7 @@ impl Controller for BonnieBind {
                     if !arc.turned() {
                         BonnieState::Failed
                     } else {
-                        self.drive = Some(DriveBy::new(-p.ease_m, p.slack_speed_mps, 0.5));
-                        BonnieState::Ease
+                        BonnieState::HalfFace
                     }
                 }
                 BonnieState::Ease => {
@@ -268,6 +287,7 @@ impl Controller for BonnieBind {
             BonnieState::Retension => "retensioning",
             BonnieState::Unface => "turning back",
             BonnieState::Circle => "rotationally compliant: moving round",
+            BonnieState::HalfFace => "turning half-way to the group",
             BonnieState::Ease => "easing the rope",
             BonnieState::FaceGroup => "turning to face the group",
             BonnieState::Done => "dormant",

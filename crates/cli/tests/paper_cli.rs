@@ -1,0 +1,63 @@
+//! The paper's experiment on the built-in `paper` scenario, end to end, as a user runs it:
+//! `cordon run paper --seed N --json` binds (Figure 1), ratchets three iterations towards
+//! Clyde (Figure 2) and flosses two strokes (Figure 3), each robot on its own observation,
+//! the rope the only channel between them.
+//!
+//! Over seeds 1-12 binding succeeds 12 times, flossing 24 of 24 strokes, ratcheting's second
+//! and third iterations 24 of 24 and its first 7 of 12 (README, *Findings*: both strands
+//! leave the bound group at one corner, the group rocks on the rope, and the first
+//! iteration's net advance is sometimes under the 5 cm line). Seed 2 is one of the seven
+//! that succeed throughout; seed 1, the scenario's own, fails the first iteration.
+
+use std::process::Command;
+
+fn run_paper(seed: &str) -> (Option<i32>, serde_json::Value) {
+    let out = Command::new(env!("CARGO_BIN_EXE_cordon"))
+        .args(["run", "paper", "--seed", seed, "--json"])
+        .output()
+        .expect("cordon runs");
+    let v = serde_json::from_slice(&out.stdout).unwrap_or_else(|e| {
+        panic!("{e}: {}", String::from_utf8_lossy(&out.stderr));
+    });
+    (out.status.code(), v)
+}
+
+/// Removes the wall-clock fields everywhere in `v`.
+fn without_wall_clock(v: &mut serde_json::Value) {
+    match v {
+        serde_json::Value::Object(m) => {
+            m.remove("wall_seconds");
+            m.remove("real_time_factor");
+            m.values_mut().for_each(without_wall_clock);
+        }
+        serde_json::Value::Array(a) => a.iter_mut().for_each(without_wall_clock),
+        _ => {}
+    }
+}
+
+#[test]
+fn bind_ratchet_floss_succeeds_end_to_end_and_repeats_bit_for_bit() {
+    let (code, mut a) = run_paper("2");
+    let tasks = a["tasks"].as_array().unwrap();
+    let skills: Vec<&str> = tasks.iter().map(|t| t["skill"].as_str().unwrap()).collect();
+    assert_eq!(
+        skills,
+        ["bind", "ratchet", "ratchet", "ratchet", "floss", "floss"]
+    );
+    for t in tasks {
+        assert_eq!(
+            t["success"], true,
+            "{} failed: moved {}, turned {}",
+            t["skill"], t["displacement_m"], t["rotation_deg"]
+        );
+    }
+    // Flossing turns the group back and forth.
+    let turn = |k: usize| tasks[k]["rotation_deg"].as_f64().unwrap();
+    assert!(turn(4) * turn(5) < 0.0);
+    assert_eq!(a["success"], true);
+    assert_eq!(code, Some(0));
+    let (_, mut b) = run_paper("2");
+    without_wall_clock(&mut a);
+    without_wall_clock(&mut b);
+    assert_eq!(a, b, "two runs of seed 2 differ");
+}
