@@ -224,7 +224,8 @@ fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
         let out = dir.join(format!("out{k}"));
         let run = cordon(&["demo", "--json", "--out", out.to_str().unwrap()]);
         let err = String::from_utf8_lossy(&run.stderr);
-        let mut v: serde_json::Value = serde_json::from_slice(&run.stdout).unwrap();
+        let mut v: serde_json::Value =
+            serde_json::from_slice(&run.stdout).unwrap_or_else(|e| panic!("{e}: {err}"));
         let all_ok = v["success"] == true;
         assert_eq!(run.status.code(), Some(if all_ok { 0 } else { 3 }), "{err}");
         let acts = v["acts"].as_array().unwrap();

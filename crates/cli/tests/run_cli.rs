@@ -27,6 +27,15 @@ fn bad_input_exits_2_and_names_it() {
     }
 }
 
+/// With no SCENARIO, `run` runs the built-in `paper` (its errors name the scenario).
+#[test]
+fn the_default_scenario_is_paper() {
+    let out = cordon(&["run", "--set", "robot.1.battery=2"]);
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("paper: robot.1.battery"), "{err}");
+}
+
 #[test]
 fn a_staged_plan_reports_json() {
     let out = cordon(&["run", "prebound", "--plan", "stage", "--json"]);

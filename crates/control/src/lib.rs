@@ -105,8 +105,10 @@ impl Observation {
 pub enum Axis {
     /// Pursue a velocity target (m/s forward, rad/s for turning) with at most `power` of the
     /// drive's full force (torque), power in [0, 1], scaled by the battery. Holding still is
-    /// a target of 0; *translational compliance* is a target of 0 at a power so low that
-    /// the rope tows the robot; *digging in* is a target of 0 (or backwards) at full power.
+    /// a target of 0 (a turn target of 0 holds with the steering's holding torque, which a
+    /// geared steering has more of than it turns with); *translational compliance* is a
+    /// target of 0 at a power so low that the rope tows the robot; *digging in* is a target
+    /// of 0 (or backwards) at full power.
     Velocity {
         /// Target, m/s or rad/s.
         target: f64,

@@ -107,7 +107,7 @@ pub(crate) fn solve_floor_friction(
     // The impulse is bounded by μ·m·g·h and, like the chain's own, moves the particle with
     // its stabilised mass (see `rope`): under tension that mass is several times m, and a
     // bound on the velocity change alone let the floor hold 3.4× its Coulomb force in
-    // tension (a 70 N rope read 71.1 N at its anchor).
+    // tension (once the rope's strain was right, a 70 N rope read up to 71.1 N along it).
     for r in &model.ropes {
         for i in r.first..r.first + r.nodes() {
             if model.particle_inv_mass[i] == 0.0 {

@@ -28,8 +28,9 @@ use crate::state::State;
 use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Scratch};
 use crate::DVec2;
 
-/// Fraction of a segment's remaining stretch the velocity solve closes per substep
-/// (Baumgarte-style). 1 over-reacts to the stretch rope–body contacts create when they push
+/// Fraction β of a segment's remaining stretch the velocity solve closes per substep
+/// (Baumgarte-style); with the softness β·α/h² it also sets the rope's damping,
+/// c = (1/β − 1)·h·EA/L. 1 over-reacts to the stretch rope–body contacts create when they push
 /// particles out, and the chain and contacts then excite each other; 0.2 is stable in every
 /// scene tested (tests/laws.rs), and the drift projection removes the rest.
 const DRIFT_RATE: f64 = 0.2;
@@ -182,7 +183,7 @@ fn node_shift(model: &Model, ch: &ChainScratch, state: &mut State, node: Node, p
 }
 
 /// The direct velocity solve of every rope: one Thomas solve per rope of
-/// (J M̃⁻¹ Jᵀ + α/h²) λ = −J v over its taut segments, λ the impulses (N·s). Accumulates
+/// (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h over its taut segments, λ the impulses (N·s). Accumulates
 /// tensions (−λ/h) and end forces.
 pub(crate) fn solve_chain_velocities(
     model: &Model,

@@ -531,6 +531,58 @@ pub fn rope_drags_heavy_box() -> LawRow {
     )
 }
 
+/// A rope's pull reaches a body through contact, not only through a tie: a 5 kg box
+/// (μs 0.5, μk 0.4) with a rope laid in a U round its far side, both ends pulled by 1 kg
+/// force pullers with 1.2·μs·m·g in all, accelerates with its tow at
+/// (F − μk·m·g)/(m + 2 kg + m_rope) (rope–floor μ 0; a from v(5 s) − v(2 s); tolerance 5 %).
+/// The lumped geometric stiffness (see `rope`) adds some inertia to the taut rope's
+/// particles, which slows the tow by a little (−2 % here). Until 2026-12-13 contacts moved a
+/// particle with its true mass and the chain with its stabilised one, and the box got about
+/// 80 % of the rope's pull (a = 0.54 instead of 1.3 m/s², measured).
+pub fn rope_tows_box_through_contact() -> LawRow {
+    let (m, f) = (5.0, 1.2 * MU_S * 5.0 * G);
+    let outcome = (|| {
+        let mut b = WorldBuilder::new();
+        b.add_body(
+            BodyDef::rectangle(0.5, 0.5, m, DVec2::ZERO, 0.0).with_floor_friction(MU_S, MU_K),
+        );
+        let (a0, a1) = (DVec2::new(-0.2, 1.5), DVec2::new(0.2, 1.5));
+        let pull = Drive::Force(DVec2::new(0.0, f / 2.0));
+        let p0 = b.add_puller(PullerDef::new(a0, pull));
+        let p1 = b.add_puller(PullerDef::new(a1, pull));
+        let path = vec![a0, DVec2::new(-0.26, -0.26), DVec2::new(0.26, -0.26), a1];
+        let mut rope =
+            RopeDef::new(path, 110).with_ends(RopeEnd::Puller(p0), RopeEnd::Puller(p1));
+        rope.floor_friction = 0.0;
+        let density = rope.linear_density;
+        b.add_rope(rope);
+        let mut w = build(b)?;
+        let n = (1.0 / w.model().params.timestep).round() as usize;
+        steps(&mut w, 2 * n)?;
+        let v1 = w.state().body_velocity[0].y;
+        steps(&mut w, 3 * n)?;
+        let v2 = w.state().body_velocity[0].y;
+        let a = (v2 - v1) / (3.0 * n as f64 * w.model().params.timestep);
+        Ok((a, w.model().ropes[0].length * density))
+    })();
+    let m_rope = outcome.as_ref().map_or(0.0, |&(_, mr)| mr);
+    let expected = (f - MU_K * m * G) / (m + 2.0 + m_rope);
+    row(
+        "rope tow through contact: (F − μk·m·g)/(m + pullers + rope) (m/s²)".into(),
+        expected,
+        0.05,
+        Scale::Relative,
+        outcome.map(|(a, _)| {
+            Measured::new(
+                a,
+                format!(
+                    "5 kg box, μs = {MU_S}, μk = {MU_K}, rope in a U round it, F = {f:.3} N on two 1 kg pullers, rope {m_rope:.3} kg"
+                ),
+            )
+        }),
+    )
+}
+
 /// A world left alone (the three-box scene with idle pullers) stays still: the largest
 /// displacement of any body or rope particle over 5 s is 0 (absolute, tolerance 1 nm), and
 /// the kinetic energy stays below 1e-18 J.
@@ -650,7 +702,7 @@ pub fn determinism() -> LawRow {
 /// Every law, in a fixed order: static hold, kinetic acceleration (for each of
 /// [`KINETIC_PULL_FACTORS`]), stopping distance, spin-down, capstan (for each of
 /// [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), rope stretch, rope tension, elastic strain,
-/// heavy-box drag, rest, energy, determinism. About half a second in release.
+/// heavy-box drag, tow through contact, rest, energy, determinism. About half a second in release.
 pub fn all() -> Vec<LawRow> {
     let mut rows = vec![static_hold()];
     rows.extend(
@@ -669,6 +721,7 @@ pub fn all() -> Vec<LawRow> {
     rows.push(rope_tension());
     rows.push(rope_elastic_strain());
     rows.push(rope_drags_heavy_box());
+    rows.push(rope_tows_box_through_contact());
     rows.push(rest());
     rows.push(energy_never_grows());
     rows.push(determinism());

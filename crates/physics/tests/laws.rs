@@ -127,6 +127,13 @@ fn c_rope_drags_a_heavy_box_without_stretching() {
     check(validation::rope_drags_heavy_box());
 }
 
+/// A rope's pull reaches a box through contact: a box towed by a rope looped round it
+/// accelerates with its tow at (F − μk·m·g)/(m + pullers + rope).
+#[test]
+fn rope_tows_a_box_through_contact() {
+    check(validation::rope_tows_box_through_contact());
+}
+
 /// (d) A world left alone stays exactly still.
 #[test]
 fn d_world_left_alone_stays_still() {
@@ -171,7 +178,7 @@ fn validation_rows_are_consistent() {
         1 + validation::KINETIC_PULL_FACTORS.len()
             + 2
             + validation::CAPSTAN_MUS.len() * validation::CAPSTAN_ANGLES_DEG.len()
-            + 7
+            + 8
     );
     assert!(rows[0].law.starts_with("static hold"));
     assert!(rows.last().unwrap().law.starts_with("determinism"));

@@ -65,7 +65,8 @@ impl RobotSpec {
     ///
     /// Drive: 150 N forward at full power (a B14 pulls a 4–15 lb rope with margin), 8 N·m of
     /// turning and 30 N·m of holding a heading (the full pull on the 0.17 m rim is 25.5 N·m:
-    /// with the rope tied at the side it must hold that to pull straight); wheels grip sideways to μ ≈ 0.6 (176 N); steering breakaway 1.9 N·m (23.75 %
+    /// with the rope tied at the side it must hold that to pull straight); wheels grip
+    /// sideways to μ ≈ 0.6 (176 N); steering breakaway 1.9 N·m (23.75 %
     /// of full torque: not a round power level, as on a real drive; at exactly 25 % the
     /// calibration's 1 % search lands on breakaway itself, and a robot biased there turns on
     /// its own), so a few newtons on the 0.17 m rim turn a robot biased just below it; no

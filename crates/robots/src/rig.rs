@@ -62,7 +62,9 @@ impl Robot {
 ///   (the motor's net force: the drive train's rolling resistance is the body's floor
 ///   friction). [`Axis::Bias`] forward: a constant force of power × battery × full force
 ///   (a velocity target of ±1 m/s it never reaches under load).
-/// - Turn [`Axis::Velocity`]: the target with power × battery × full torque.
+/// - Turn [`Axis::Velocity`]: the target with power × battery × full torque; a target of
+///   exactly 0 (holding the heading) with power × battery × the steering's holding torque
+///   (`hold_torque_nm`).
 ///   [`Axis::Bias`]: the steering's own friction (a hold at `turn_friction_nm`, not scaled
 ///   by the battery) and a motor torque of power × battery × full torque, so the robot turns
 ///   only when the rope adds enough torque to break away: rotational compliance.

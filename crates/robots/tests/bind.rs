@@ -61,8 +61,8 @@ fn the_paper_scene_binds_through_the_rope_signals_in_order() {
         "Bonnie and Clyde {apart:.0}° apart round the group"
     );
     // The group was bound where it stood (the robots pull a slack rope round it): it moves
-    // 0.10-0.16 m (file scenario, seeds 1-12; 0.158 m here), most of it while Ben presses
-    // the rope into his corner and while Bonnie moves round against Clyde's held steering.
+    // 0.08-0.18 m (file scenario, seeds 1-12), most of it while Ben presses the rope into
+    // his corner and while Bonnie moves round against Clyde's held steering (seed 1).
     assert!(
         r.displacement_m[0].hypot(r.displacement_m[1]) < 0.2,
         "{:?}",

@@ -1,4 +1,4 @@
-//! `cordon run`: a scenario's robots carry out a task plan (stage, ratchet:N, floss:N).
+//! `cordon run`: a scenario's robots carry out a task plan (bind, stage, ratchet:N, floss:N).
 
 use crate::commands::sim::load;
 use crate::error::{CliError, CliResult};
@@ -16,7 +16,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Args, Debug)]
 pub struct RunArgs {
     /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists them).
-    #[arg(value_name = "SCENARIO", default_value = "paper")]
+    #[arg(value_name = "SCENARIO", default_value = crate::commands::demo::DEMO_SCENARIO)]
     pub scenario: String,
     /// The task plan, comma-separated, replacing the scenario's `plan`: `bind` (needs a
     /// Pioneer), `stage`, `ratchet:N` (N iterations towards the robot holding the rope's end),

@@ -37,10 +37,11 @@ pub struct BenParams {
     pub hold_power: f64,
     /// Being pushed back this far tells him the job is done, m.
     pub pushed_back_m: f64,
-    /// How far he backs off afterwards before heading home, m.
+    /// How far he backs off afterwards before heading to his park, m.
     pub back_off_m: f64,
     /// Where he parks when done, in his odometry frame [forward, left] of where he started,
-    /// m. Default [−0.5, −2.0]: on the paper scene, out of the line between Bonnie and
+    /// m. Scene-specific; the default [−0.5, −2.0] is for the paper scene: out of the line
+    /// between Bonnie and
     /// Clyde along which the group is ratcheted next (parked where he started, the
     /// group was towed into him).
     pub park: [f64; 2],
@@ -81,7 +82,7 @@ pub enum BenState {
     Hold,
     /// Backing off.
     BackOff,
-    /// Going home, out of the way.
+    /// Going to his park, out of the way.
     Home,
     /// Finished.
     Done,
@@ -204,7 +205,7 @@ impl Controller for BenBind {
                             self.stall.arm(obs);
                         }
                         if commanded != 0.0 && self.stall.update(obs, commanded) {
-                            ev.emit("way home blocked: staying here");
+                            ev.emit("way to the park blocked: staying here");
                             BenState::Done
                         } else {
                             return c;
@@ -225,7 +226,7 @@ impl Controller for BenBind {
             BenState::Press => "pressing the rope into the corner",
             BenState::Hold => "holding the rope",
             BenState::BackOff => "backing off",
-            BenState::Home => "going home",
+            BenState::Home => "going to park",
             BenState::Done => "dormant",
             BenState::Failed => "dormant: no rope found",
         }
