@@ -551,8 +551,7 @@ pub fn rope_tows_box_through_contact() -> LawRow {
         let p0 = b.add_puller(PullerDef::new(a0, pull));
         let p1 = b.add_puller(PullerDef::new(a1, pull));
         let path = vec![a0, DVec2::new(-0.26, -0.26), DVec2::new(0.26, -0.26), a1];
-        let mut rope =
-            RopeDef::new(path, 110).with_ends(RopeEnd::Puller(p0), RopeEnd::Puller(p1));
+        let mut rope = RopeDef::new(path, 110).with_ends(RopeEnd::Puller(p0), RopeEnd::Puller(p1));
         rope.floor_friction = 0.0;
         let density = rope.linear_density;
         b.add_rope(rope);
