@@ -187,10 +187,12 @@ fn a_controller_sees_only_its_observations() {
 /// Not so here. Measured with the physics at f9e3a9e (the capstan law reproduced, two-point
 /// box contacts): at μ = 0 the first iteration advanced the group +0.189 m (−0.338 m sideways,
 /// −27°), more than at μ = 0.3 (+0.143 m): the loop, pulled tight round three boxes, drags
-/// them by their corners without any friction. Before f9e3a9e the world blew up at μ = 0
+/// them by their corners without any friction. After the rope-contact fix (2026-12-13):
+/// +0.135 m (−0.378 m sideways, −37°) against +0.106 m at μ = 0.3, seed 1.
+/// Before f9e3a9e the world blew up at μ = 0
 /// (a box at 64 m/s 8 s into the first tow). Ignored: the paper's claim is not reproduced.
 #[test]
-#[ignore = "not reproduced: at μ = 0 the loop drags the group by its corners (+0.189 m); see the doc comment"]
+#[ignore = "not reproduced: at μ = 0 the loop drags the group by its corners (+0.135 m); see the doc comment"]
 fn without_rope_friction_ratcheting_no_longer_advances() {
     let scene = PreboundScene {
         rope_friction: 0.0,
