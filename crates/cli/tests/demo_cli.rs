@@ -2,6 +2,8 @@
 //! a plan whose task fails still writes them and exits 3; bad input exits 2 naming the flag,
 //! with nothing written.
 
+mod common;
+use common::without_wall_clock;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -197,19 +199,6 @@ fn bad_input_exits_2_names_the_flag_and_writes_nothing() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("--out"));
     assert_eq!(names(&dir), ["a-file"]);
     let _ = std::fs::remove_dir_all(&dir);
-}
-
-/// Removes the wall-clock fields (`wall_seconds`, `real_time_factor`) everywhere in `v`.
-fn without_wall_clock(v: &mut serde_json::Value) {
-    match v {
-        serde_json::Value::Object(m) => {
-            m.remove("wall_seconds");
-            m.remove("real_time_factor");
-            m.values_mut().for_each(without_wall_clock);
-        }
-        serde_json::Value::Array(a) => a.iter_mut().for_each(without_wall_clock),
-        _ => {}
-    }
 }
 
 /// The default demo runs the paper's experiment on `paper` and the manipulation act on

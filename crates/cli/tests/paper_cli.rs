@@ -10,6 +10,8 @@
 //! back what its shorter tow gained). This test holds what works, for seed 2, and that the
 //! run repeats bit for bit; the first iteration is left unasserted, not asserted to fail.
 
+mod common;
+use common::without_wall_clock;
 use std::process::Command;
 
 fn run_paper(seed: &str) -> (Option<i32>, serde_json::Value) {
@@ -21,19 +23,6 @@ fn run_paper(seed: &str) -> (Option<i32>, serde_json::Value) {
         panic!("{e}: {}", String::from_utf8_lossy(&out.stderr));
     });
     (out.status.code(), v)
-}
-
-/// Removes the wall-clock fields everywhere in `v`.
-fn without_wall_clock(v: &mut serde_json::Value) {
-    match v {
-        serde_json::Value::Object(m) => {
-            m.remove("wall_seconds");
-            m.remove("real_time_factor");
-            m.values_mut().for_each(without_wall_clock);
-        }
-        serde_json::Value::Array(a) => a.iter_mut().for_each(without_wall_clock),
-        _ => {}
-    }
 }
 
 #[test]
