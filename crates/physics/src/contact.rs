@@ -202,7 +202,7 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
             // The particle moves with the stabilised mass the chain moved it with (see
             // `rope`): with its true mass it would hand the body only m/m̃ of the chain's
             // push (a box towed by a rope looped round it got 80 % of 2T, measured).
-            let wp = scratch.chain.node_w[i];
+            let wp = scratch.chain.particle_w(i);
             // Tension on either side of the particle in the last substep, N.
             let s0 = scratch.segment_first[ri];
             let taut = (k > 0
@@ -353,7 +353,7 @@ fn solve_particle_friction(model: &Model, state: &mut State, scratch: &Scratch, 
         let t = perp(c.normal);
         let vrel = state.particle_velocity[i] - body_point_velocity(state, b, off);
         let vt = vrel.dot(t);
-        let wp = scratch.chain.node_w[i];
+        let wp = scratch.chain.particle_w(i);
         let w = wp + body_mobility(bm, off, t);
         let limit = c.mu * c.lambda * inv_h;
         let j = (-vt / w).clamp(-limit, limit);

@@ -114,7 +114,7 @@ pub(crate) fn solve_floor_friction(
                 continue;
             }
             let dv_max =
-                r.floor_friction * g * h * model.particle_mass[i] * scratch.chain.node_w[i];
+                r.floor_friction * g * h * model.particle_mass[i] * scratch.chain.particle_w(i);
             let v = state.particle_velocity[i];
             let s = v.length();
             let dv = if s <= dv_max { -v } else { -v * (dv_max / s) };

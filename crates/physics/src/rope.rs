@@ -53,9 +53,8 @@ pub(crate) struct ChainScratch {
     /// Tension of each segment in the previous substep, N (for the geometric stiffness).
     pub tension_prev: Vec<f64>,
     /// Inverse of each particle's stabilised mass in the chain solve, 1/kg (flat over
-    /// particles). Other impulses on a particle (the floor's friction) go through it too,
-    /// so that the chain's tensions feel them at their true size.
-    pub node_w: Vec<f64>,
+    /// particles); see [`ChainScratch::particle_w`].
+    node_w: Vec<f64>,
     /// Per particle: the chain's positional impulse on it in this pass, kg·m.
     impulse: Vec<DVec2>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
@@ -89,6 +88,14 @@ impl ChainScratch {
             dp: vec![0.0; segments],
             lambda: vec![0.0; segments],
         }
+    }
+
+    /// Inverse of the mass particle `i` moves with in this substep, 1/kg: its stabilised
+    /// mass in the chain solve (set each substep before anything else acts on it). Every
+    /// other impulse on a particle (contacts, their friction, the floor's) must go through
+    /// it too, or the chain's tensions feel that impulse at the wrong size.
+    pub fn particle_w(&self, i: usize) -> f64 {
+        self.node_w[i]
     }
 }
 
