@@ -202,9 +202,7 @@ fn bad_input_exits_2_names_the_flag_and_writes_nothing() {
 }
 
 /// The default demo runs the paper's experiment on `paper` and the manipulation act on
-/// `prebound`, and repeats bit for bit. Its exit status says whether every task succeeded
-/// (0) or the plan ran with a task failed (3), and matches `success`: with seed 1 the first
-/// ratchet iteration on `paper` advances the group too little (README, *Findings*).
+/// `prebound`, every task succeeding (exit status 0), and repeats bit for bit.
 #[test]
 fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
     let dir = scratch("demo-default");
@@ -215,8 +213,8 @@ fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
         let err = String::from_utf8_lossy(&run.stderr);
         let mut v: serde_json::Value =
             serde_json::from_slice(&run.stdout).unwrap_or_else(|e| panic!("{e}: {err}"));
-        let all_ok = v["success"] == true;
-        assert_eq!(run.status.code(), Some(if all_ok { 0 } else { 3 }), "{err}");
+        assert_eq!(run.status.code(), Some(0), "{err}");
+        assert_eq!(v["success"], true);
         let acts = v["acts"].as_array().unwrap();
         assert_eq!(acts.len(), 2);
         assert_eq!(acts[0]["scenario"], "paper");
@@ -233,15 +231,15 @@ fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
                 "ratchet", "ratchet", "floss", "floss"
             ]
         );
-        // Binding, flossing, and the manipulation act succeed; `success` is their conjunction.
-        let ok: Vec<bool> = acts
-            .iter()
-            .flat_map(|a| a["tasks"].as_array().unwrap())
-            .map(|t| t["success"] == true)
-            .collect();
-        assert!(ok[0] && ok[4] && ok[5], "paper: {}", acts[0]["tasks"]);
-        assert!(ok[6..].iter().all(|&x| x), "prebound: {}", acts[1]["tasks"]);
-        assert_eq!(all_ok, ok.iter().all(|&x| x));
+        for a in acts {
+            let tasks = a["tasks"].as_array().unwrap();
+            assert!(
+                tasks.iter().all(|t| t["success"] == true),
+                "{}: {}",
+                a["scenario"],
+                a["tasks"]
+            );
+        }
         without_wall_clock(&mut v);
         runs.push(v);
     }

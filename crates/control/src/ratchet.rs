@@ -10,8 +10,10 @@
 //!    as its rope allows: in the first iteration when its bump ring touches a box; later when
 //!    its odometry has travelled the length it measured in the first iteration. The active
 //!    robot **notices the stop signal** as its measured speed below 0.65 of its command.
-//! 4. **Release and reversal**: the active robot immediately drives back towards the group,
-//!    the passive robot waits 1.5 s (the rope goes slack, so it will slip around the group)
+//! 4. **Release and reversal**: the active robot immediately drives back towards the group;
+//!    the passive robot, its heels dug in long enough for the signal to be noticed, stops
+//!    holding and waits 1.5 s compliant at low power (the paper: Fp = Fa < 1 lb), so the
+//!    rope goes slack on both sides and will slip round the group rather than roll it back,
 //!    and then pulls away from the group, towing the rope round the group, while the active
 //!    robot approaches it: until its bump ring touches a box in the first iteration, until its
 //!    odometry has covered the length it measured then in later ones. There it digs in; the
@@ -52,7 +54,12 @@ pub struct RatchetParams {
     pub approach_speed_mps: f64,
     /// Power of the approach, fraction.
     pub approach_power: f64,
-    /// The passive robot's wait before pulling away, s (the paper: about 1.5 s).
+    /// How long the passive robot digs its heels in, s: long enough for the active robot to
+    /// notice the speed drop (its tow power against the dug-in robot takes about 1 s to
+    /// fall below 0.65 of its speed, then the debounce).
+    pub signal_hold_s: f64,
+    /// The passive robot's wait, tension released, before pulling away, s (the paper: about
+    /// 1.5 s).
     pub release_delay_s: f64,
     /// How long a robot digs in, s.
     pub dig_in_s: f64,
@@ -91,6 +98,7 @@ impl Default for RatchetParams {
             tug_threshold_m: 0.015,
             approach_speed_mps: 0.1,
             approach_power: 0.5,
+            signal_hold_s: 1.5,
             release_delay_s: 1.5,
             dig_in_s: 4.0,
             pause_s: 3.0,
@@ -287,6 +295,9 @@ pub enum PassiveState {
     Towed,
     /// Digging in: the stop signal.
     DigIn,
+    /// Waiting with the tension released (compliant at low power) while the active robot
+    /// returns towards the group: the rope goes slack on both sides.
+    Release,
     /// Pulling away from the group; the rope slips round it.
     Pull,
     /// Pause between iterations, the tension released (compliant at low power).
@@ -386,6 +397,17 @@ impl Controller for RatchetPassive {
                 }
             }
             PassiveState::DigIn => {
+                if elapsed >= p.signal_hold_s {
+                    transition(
+                        &mut self.state,
+                        PassiveState::Release,
+                        &mut self.since,
+                        t,
+                        ev,
+                    );
+                }
+            }
+            PassiveState::Release => {
                 if elapsed >= p.release_delay_s {
                     self.stop.arm(obs);
                     transition(&mut self.state, PassiveState::Pull, &mut self.since, t, ev);
@@ -430,7 +452,7 @@ impl Controller for RatchetPassive {
             // "Digs its heels in": full power against the motion, Vp → 0.
             PassiveState::DigIn => Command::DORMANT,
             PassiveState::Pull => Command::drive(-p.tow_speed_mps, p.slip_power),
-            PassiveState::Pause | PassiveState::Done => {
+            PassiveState::Release | PassiveState::Pause | PassiveState::Done => {
                 Command::translationally_compliant(p.release_power)
             }
         }
@@ -441,6 +463,7 @@ impl Controller for RatchetPassive {
             PassiveState::Tug => "passive: tug",
             PassiveState::Towed => "passive: towed",
             PassiveState::DigIn => "passive: dig in",
+            PassiveState::Release => "passive: release",
             PassiveState::Pull => "passive: pull away",
             PassiveState::Pause => "passive: pause",
             PassiveState::Done => "done",

@@ -193,7 +193,7 @@ fn ratchet_active_uses_measured_length_from_the_second_iteration() {
 }
 
 #[test]
-fn ratchet_passive_tugs_is_towed_digs_in_waits_and_pulls_gently() {
+fn ratchet_passive_tugs_is_towed_digs_in_releases_and_pulls_gently() {
     let p = RatchetParams::default();
     let mut b = RatchetPassive::new(p);
     let mut s = Script::new();
@@ -217,12 +217,23 @@ fn ratchet_passive_tugs_is_towed_digs_in_waits_and_pulls_gently() {
     assert_eq!(b.state(), PassiveState::DigIn);
     assert_eq!(c, Command::DORMANT);
     assert!(b.measured_length_m().unwrap() > 0.0);
-    // Waits the release delay before pulling away.
+    // Holds the stop signal, then waits the release delay with the tension released
+    // (compliant at low power, not dug in) before pulling away.
     let t_dig = s.t;
     while b.state() == PassiveState::DigIn {
         s.tick(&mut b, 0.0, false);
     }
-    assert!((s.t - t_dig - p.release_delay_s).abs() <= DT + 1e-9);
+    assert!((s.t - t_dig - p.signal_hold_s).abs() <= DT + 1e-9);
+    assert_eq!(b.state(), PassiveState::Release);
+    let t_release = s.t;
+    while b.state() == PassiveState::Release {
+        let c = s.tick(&mut b, 0.0, false);
+        if b.state() == PassiveState::Release {
+            assert_eq!(forward_target(&c), 0.0);
+            assert!((forward_power(&c) - p.release_power).abs() < 1e-12);
+        }
+    }
+    assert!((s.t - t_release - p.release_delay_s).abs() <= DT + 1e-9);
     let c = s.tick(&mut b, -p.tow_speed_mps, false);
     assert_eq!(b.state(), PassiveState::Pull);
     assert!(forward_target(&c) < 0.0);

@@ -94,8 +94,8 @@ fn a_low_battery_passive_robots_stop_signal_is_missed() {
         .find(|e| e.robot == "Bonnie" && e.what.starts_with("stop signal sent"))
         .expect("Bonnie never dug in")
         .time_s;
-    // Her dig-in lasts the release delay; Clyde's detector needs its debounce on top.
-    let window = sent + p.release_delay_s + p.stop_debounce_s;
+    // Her dig-in lasts `signal_hold_s`; Clyde's detector needs its debounce on top.
+    let window = sent + p.signal_hold_s + p.stop_debounce_s;
     let noticed_in_time = log.iter().any(|e| {
         e.robot == "Clyde"
             && e.what.starts_with("stop signal noticed")
