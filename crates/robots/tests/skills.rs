@@ -188,11 +188,16 @@ fn a_controller_sees_only_its_observations() {
 /// box contacts): at μ = 0 the first iteration advanced the group +0.189 m (−0.338 m sideways,
 /// −27°), more than at μ = 0.3 (+0.143 m): the loop, pulled tight round three boxes, drags
 /// them by their corners without any friction. After the rope-contact fix (2026-12-13):
-/// +0.135 m (−0.378 m sideways, −37°) against +0.106 m at μ = 0.3, seed 1.
+/// +0.135 m (−0.378 m sideways, −37°) against +0.106 m at μ = 0.3, seed 1. Since the
+/// passive robot releases the tension after its stop signal (the rope slips round the group
+/// in the reverse pull instead of rolling it back): +0.525 m (−0.325 m sideways, −165°)
+/// against +0.172 m (−0.334 m, −53°) at μ = 0.3. Without friction the strands' tension is
+/// the same on both sides, but they leave the group crossed, offset from each other, and
+/// their couple turns the group inside the loop (a non-round group turning in a loop moves).
 /// Before f9e3a9e the world blew up at μ = 0
 /// (a box at 64 m/s 8 s into the first tow). Ignored: the paper's claim is not reproduced.
 #[test]
-#[ignore = "not reproduced: at μ = 0 the loop drags the group by its corners (+0.135 m); see the doc comment"]
+#[ignore = "not reproduced: at μ = 0 the group still advances (+0.525 m); see the doc comment"]
 fn without_rope_friction_ratcheting_no_longer_advances() {
     let scene = PreboundScene {
         rope_friction: 0.0,
