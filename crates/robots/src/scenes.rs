@@ -215,17 +215,23 @@ pub struct PaperScene {
 pub const PAPER_ROBOTS: [&str; 3] = ["Bonnie", "Clyde", "Ben"];
 
 impl Default for PaperScene {
-    /// The pre-bound scene's boxes; Bonnie at (−2.8, −0.15) facing north, the rope tied at
+    /// The pre-bound scene's boxes; Bonnie at (−2.8, −0.45) facing north, the rope tied at
     /// her right rim; the rope laid under the group (through (∓0.3, −0.42)) to Clyde, who
     /// faces north with it tied at his left rim, 0.3 m of it slack (his calibration's
     /// quarter turn swings the tie point round his back, which a taut rope would not
     /// allow); Ben at (−1.0, −1.5) facing north. Each circling robot has the group on the
     /// side its rope is tied: Clyde on his left (counter-clockwise), Bonnie on her right.
+    ///
+    /// Bonnie stands 0.3 m south of the line through the group's centre so that Clyde's
+    /// 180° circle ends short of her strand, "less than two feet from the length of rope
+    /// running from Bonnie to the box nearest to her" (0.42-0.61 m, seeds 1-5), and his 45°
+    /// move crosses it. At (−2.8, −0.15) he ended his circle on top of it (0.10 m from his
+    /// centre), so there was no crossing to fail.
     fn default() -> Self {
         let pre = PreboundScene::default();
         let (slack, length) = (0.3, 5.5);
         let r = RobotSpec::b14().radius_m;
-        let bonnie = [-2.8, -0.15];
+        let bonnie = [-2.8, -0.45];
         let via = vec![[-0.3, -0.42], [0.3, -0.42]];
         // Clyde where the rope, run Bonnie → via → Clyde's left rim, is `slack` short of
         // its length.

@@ -84,10 +84,16 @@ fn binding_is_deterministic_for_a_seed() {
 }
 
 /// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Not reproduced: without
-/// her slack all of seeds 1-8 still bind (measured with `SKIP_SLACK=1 cargo run --release
-/// -p robots --example bind -- SEED`). Clyde crosses at the paper's Fa ≈ 1 lb (7.5 N of drive),
-/// and her strand, held only through the capstan round the group and Ben's pinch, carries
-/// less than the 2 N at which a rope meets a B14's body, so he drives over it either way.
+/// her slack 7 of seeds 1-8 still bind (seed 6 does not; measured 2026-12-13 with the paper
+/// scene's Bonnie at (−2.8, −0.45), where Clyde's circle ends 0.35-0.61 m short of her
+/// strand, and with the skip holding her still for as long as each slack move would take,
+/// so that every later timing is the protocol's own). What happens (seed 1): her strand,
+/// held by Ben's pinch and her brakes, stays at 16 N, and Clyde's crossing runs into it
+/// (15-21 N against his body for 3.5 s); that pull drags Ben's claw back, Ben takes it for
+/// Bonnie's retension signal and leaves (171.7 s, against 175.1 s with the slack), the
+/// strand, released, drops to the floor and Clyde drives over it. (With Bonnie at
+/// (−2.8, −0.15) Clyde ended his circle on top of her strand, so there was nothing to
+/// cross: seeds 1-8 all bound.)
 #[test]
 #[ignore = "not reproduced: without her slack seeds 1-8 all still bind"]
 fn without_bonnies_slack_the_crossing_fails() {

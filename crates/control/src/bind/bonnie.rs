@@ -55,7 +55,9 @@ pub struct BonnieParams {
     /// Final turn to face the group, rad (the paper: 90°; clockwise, the group on her
     /// right).
     pub face_group_rad: f64,
-    /// Skip giving slack (a failure the tests inject: Clyde's crossing then fails).
+    /// Skip giving slack (a failure the tests inject: Clyde's crossing then fails): she
+    /// holds still, dormant, for as long as each slack move would take, so the rest of the
+    /// protocol keeps its timing.
     pub skip_slack: bool,
 }
 
@@ -154,6 +156,15 @@ impl BonnieBind {
     pub fn state(&self) -> BonnieState {
         self.state
     }
+
+    /// The length of the slack move under way, m.
+    fn slack_move_m(&self) -> f64 {
+        if self.state == BonnieState::Slack1 {
+            self.p.slack1_m
+        } else {
+            self.p.slack2_m
+        }
+    }
 }
 
 impl Controller for BonnieBind {
@@ -180,15 +191,17 @@ impl Controller for BonnieBind {
                         "dragged {:.3} m: Ben is almost in position",
                         self.moved.moved_m(obs)
                     ));
-                    if p.skip_slack {
-                        BonnieState::WaitCross
-                    } else {
-                        self.drive = Some(DriveBy::new(p.slack1_m, p.slack_speed_mps, 1.0));
-                        BonnieState::Slack1
-                    }
+                    self.drive = Some(DriveBy::new(p.slack1_m, p.slack_speed_mps, 1.0));
+                    BonnieState::Slack1
                 }
                 BonnieState::Slack1 | BonnieState::Slack2 => {
-                    if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
+                    if p.skip_slack {
+                        // The injected failure: she holds still for as long as the slack
+                        // move would take, so every later timing is the protocol's own.
+                        if t - self.since < self.slack_move_m() / p.slack_speed_mps {
+                            return Command::DORMANT;
+                        }
+                    } else if let Some(c) = self.drive.as_mut().and_then(|d| d.step(obs)) {
                         return c;
                     }
                     if self.state == BonnieState::Slack1 {
