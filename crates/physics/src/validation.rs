@@ -27,8 +27,8 @@
 //! fails today; the last to pass was the elastic strain T/EA (see `rope`).
 
 use crate::{
-    scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, World,
-    WorldBuilder, STANDARD_GRAVITY,
+    scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, SolverParams,
+    World, WorldBuilder, STANDARD_GRAVITY,
 };
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -387,6 +387,130 @@ pub fn capstan(mu: f64, phi_deg: f64) -> LawRow {
     )
 }
 
+/// What a rope is slid round in [`sliding_wrap`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum WrapBody {
+    /// A fixed disk of radius 0.2 m.
+    Disk,
+    /// A fixed 0.4 × 0.4 m box: the 180° wrap turns over two 90° corners.
+    Box,
+}
+
+/// The rope slid round a fixed body at 0.1 m/s: in along the top from the left, round the
+/// right side, out along the bottom to the left (a 180° wrap), the leading end on a
+/// velocity puller, the trailing end held back with 20 N; 3.9 cm segments and 32 substeps
+/// (the robot scenes'), no floor friction. Returns the leading and trailing tensions, N,
+/// averaged over 8 s of steady sliding.
+fn sliding_wrap_tensions(body: WrapBody, mu: f64) -> Result<(f64, f64), String> {
+    let (half, rope_r, seg, hold) = (0.2, 0.003, 0.039, 20.0);
+    let mut b = WorldBuilder::new().params(SolverParams {
+        substeps: 32,
+        ..SolverParams::default()
+    });
+    let shape = match body {
+        WrapBody::Disk => Shape::Disk { radius: half },
+        WrapBody::Box => Shape::Rectangle {
+            length: 2.0 * half,
+            width: 2.0 * half,
+        },
+    };
+    b.add_body(BodyDef::new(shape, MassSpec::Fixed, DVec2::ZERO, 0.0));
+    let y = half + rope_r;
+    let mut path = vec![DVec2::new(-1.5, y), DVec2::new(half, y)];
+    match body {
+        WrapBody::Box => {
+            path.push(DVec2::new(y, 0.0));
+            path.push(DVec2::new(half, -y));
+        }
+        WrapBody::Disk => {
+            path.pop();
+            path.push(DVec2::new(0.0, y));
+            for k in 1..12 {
+                let a = PI / 2.0 - PI * k as f64 / 12.0;
+                path.push(DVec2::from_angle(a) * y);
+            }
+            path.push(DVec2::new(0.0, -y));
+        }
+    }
+    path.push(DVec2::new(-1.5, -y));
+    let len: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let limit = DVec2::new(500.0, 500.0);
+    let lead = b.add_puller(PullerDef::new(
+        path[0],
+        Drive::Velocity {
+            target: DVec2::ZERO,
+            max_force: limit,
+        },
+    ));
+    let trail = b.add_puller(PullerDef::new(
+        *path.last().expect("a path"),
+        Drive::Force(DVec2::new(-hold, 0.0)),
+    ));
+    let mut rope = RopeDef::new(path, (len / seg).round() as usize)
+        .with_ends(RopeEnd::Puller(lead), RopeEnd::Puller(trail));
+    rope.body_friction = mu;
+    rope.floor_friction = 0.0;
+    rope.radius = rope_r;
+    b.add_rope(rope);
+    let mut w = build(b)?;
+    steps(&mut w, 60)?;
+    w.set_puller_drive(
+        lead,
+        Drive::Velocity {
+            target: DVec2::new(-0.1, 0.0),
+            max_force: limit,
+        },
+    );
+    steps(&mut w, 120)?;
+    let (mut lead_sum, mut trail_sum, n) = (0.0, 0.0, 480);
+    for _ in 0..n {
+        steps(&mut w, 1)?;
+        let t = w.segment_tension(0);
+        lead_sum += t[0];
+        trail_sum += t[t.len() - 1];
+    }
+    let slid = w.state().puller_position[lead].x - (-1.5);
+    if slid > -0.7 {
+        return Err(format!(
+            "the rope did not slide (the lead moved {slid:.3} m)"
+        ));
+    }
+    Ok((lead_sum / n as f64, trail_sum / n as f64))
+}
+
+/// The capstan law while sliding, T_lead/T_trail = e^(μπ), for a rope slid round a fixed
+/// disk or box (180°). Over a box the whole turn happens at two corners.
+pub fn sliding_wrap(body: WrapBody, mu: f64) -> LawRow {
+    let what = match body {
+        WrapBody::Disk => "a disk",
+        WrapBody::Box => "a box's two corners",
+    };
+    let outcome = sliding_wrap_tensions(body, mu).map(|(lead, trail)| {
+        Measured::new(
+            lead / trail,
+            format!(
+                "slid at 0.1 m/s against 20 N, 3.9 cm segments, 32 substeps; \
+                 T_lead = {lead:.2} N, T_trail = {trail:.2} N (means over 8 s)"
+            ),
+        )
+    });
+    row(
+        format!("sliding wrap round {what}, μ = {mu}, φ = 180°: T_lead/T_trail = e^(μφ) (ratio)"),
+        (mu * PI).exp(),
+        0.05,
+        Scale::Relative,
+        outcome,
+    )
+}
+
+/// The bodies and coefficients of [`sliding_wrap`] in [`all`].
+pub const SLIDING_WRAPS: [(WrapBody, f64); 4] = [
+    (WrapBody::Disk, 0.0),
+    (WrapBody::Disk, 0.3),
+    (WrapBody::Box, 0.0),
+    (WrapBody::Box, 0.3),
+];
+
 /// The held-rope experiment: a 2 m, 110-segment rope, one end on a fixed puller, the other
 /// pulled with `t` N for 2 s. Returns the world and the rope's axial stiffness EA (N).
 fn held_rope(t: f64) -> Result<(World, f64), String> {
@@ -700,7 +824,7 @@ pub fn determinism() -> LawRow {
 
 /// Every law, in a fixed order: static hold, kinetic acceleration (for each of
 /// [`KINETIC_PULL_FACTORS`]), stopping distance, spin-down, capstan (for each of
-/// [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), rope stretch, rope tension, elastic strain,
+/// [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), sliding wraps ([`SLIDING_WRAPS`]), rope stretch, rope tension, elastic strain,
 /// heavy-box drag, tow through contact, rest, energy, determinism. About half a second in release.
 pub fn all() -> Vec<LawRow> {
     let mut rows = vec![static_hold()];
@@ -716,6 +840,7 @@ pub fn all() -> Vec<LawRow> {
             rows.push(capstan(mu, phi));
         }
     }
+    rows.extend(SLIDING_WRAPS.iter().map(|&(b, mu)| sliding_wrap(b, mu)));
     rows.push(rope_stretch());
     rows.push(rope_tension());
     rows.push(rope_elastic_strain());

@@ -106,6 +106,45 @@ fn b_capstan_law_mu_0_3() {
 
 /// (c) A rope held at one end and pulled with 70 N at the other stretches under 1 %, and its
 /// multipliers (every segment, and the force on the anchor) read 70 N.
+/// (b) A frictionless rope slides round a disk with the same tension on both sides.
+#[test]
+fn b_frictionless_wrap_round_a_disk_holds_no_tension_difference() {
+    check(validation::sliding_wrap(validation::WrapBody::Disk, 0.0));
+}
+
+/// (b) Sliding, the capstan ratio round a disk is e^(μφ). Measured 2.30 against 2.57 at
+/// μ = 0.3 (the onset-of-slip rows pass; 2.29-2.31 at 16-64 substeps): while it slides the
+/// rope's carried friction holds 10 % less.
+#[test]
+#[ignore = "not reproduced: sliding capstan ratio round a disk 2.30 against e^(0.3·π) = 2.57"]
+fn b_sliding_capstan_round_a_disk() {
+    check(validation::sliding_wrap(validation::WrapBody::Disk, 0.3));
+}
+
+/// (b) Round a box the turn happens at its corners. A particle rope cuts a corner with the
+/// segment between the last particle on one face and the first on the next (segments do
+/// not collide with bodies), so the turn is taken at a particle on a face, whose contact
+/// normal is the face's: the face takes a share of the tension (T_out ≈ T_in·sin θ, θ the
+/// chord's angle to the face) and the rope holds a tension difference with no friction at
+/// all. Measured: T_lead/T_trail = 2.96 at μ = 0 (expected 1) and 4.29 at μ = 0.3 (expected
+/// 2.57), at the robot scenes' 3.9 cm segments and 32 substeps. It grows with the substeps
+/// (μ = 0: 1.77, 2.13, 2.73, 2.96, 3.23 at 8, 16, 24, 32, 48; stuck at 64) and shrinks with
+/// finer segments (2.47 at 2 cm, 1.84 at 1 cm), so it is not the geometry alone: each
+/// substep's projection of the corner particle along the face normal takes a share too.
+/// The fix to try first is segment–vertex contacts (README, *Findings*).
+#[test]
+#[ignore = "not reproduced: a frictionless rope holds T_lead/T_trail = 2.96 over a box's two corners"]
+fn b_frictionless_wrap_round_a_box_holds_no_tension_difference() {
+    check(validation::sliding_wrap(validation::WrapBody::Box, 0.0));
+}
+
+/// (b) The sliding capstan ratio over a box's two corners (see the test above).
+#[test]
+#[ignore = "not reproduced: T_lead/T_trail = 4.29 over a box's two corners against e^(0.3·π) = 2.57"]
+fn b_sliding_capstan_round_a_box() {
+    check(validation::sliding_wrap(validation::WrapBody::Box, 0.3));
+}
+
 #[test]
 fn c_rope_stretch_at_70_newtons() {
     check(validation::rope_stretch());
@@ -178,6 +217,7 @@ fn validation_rows_are_consistent() {
         1 + validation::KINETIC_PULL_FACTORS.len()
             + 2
             + validation::CAPSTAN_MUS.len() * validation::CAPSTAN_ANGLES_DEG.len()
+            + validation::SLIDING_WRAPS.len()
             + 8
     );
     assert!(rows[0].law.starts_with("static hold"));
