@@ -191,9 +191,11 @@ fn a_controller_sees_only_its_observations() {
 /// +0.135 m (−0.378 m sideways, −37°) against +0.106 m at μ = 0.3, seed 1. Since the
 /// passive robot releases the tension after its stop signal (the rope slips round the group
 /// in the reverse pull instead of rolling it back): +0.525 m (−0.325 m sideways, −165°)
-/// against +0.172 m (−0.334 m, −53°) at μ = 0.3. Without friction the strands' tension is
-/// the same on both sides, but they leave the group crossed, offset from each other, and
-/// their couple turns the group inside the loop (a non-round group turning in a loop moves).
+/// against +0.172 m (−0.334 m, −53°) at μ = 0.3. Without friction the two strands should
+/// pull with the same tension; in the tow they read 31-36 N on Bonnie's side and 46-53 N on
+/// Clyde's (seed 1, 24-27 s): the rope holds a tension difference at the boxes' corners with
+/// no friction at all (physics `tests/laws.rs`, the sliding wrap round a box: 2.96 at μ = 0),
+/// and that difference drags the group.
 /// Before f9e3a9e the world blew up at μ = 0
 /// (a box at 64 m/s 8 s into the first tow). Ignored: the paper's claim is not reproduced.
 #[test]
