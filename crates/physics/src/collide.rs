@@ -34,6 +34,27 @@ impl Collider {
         }
     }
 
+    /// The collider a rope meets, and its corner radius ρ (m): a rectangle with its
+    /// corners rounded to `corner_radius` (at most a quarter of its shorter side), as the
+    /// rectangle shrunk by ρ, against which the rope's particles are tested with their
+    /// radius plus ρ (`SolverParams::rope_corner_radius` says why). Disks, polygons and a
+    /// zero radius: the body's own collider.
+    pub fn for_rope(shape: &Shape, corner_radius: f64) -> (Self, f64) {
+        match shape {
+            Shape::Rectangle { length, width } if corner_radius > 0.0 => {
+                let rho = corner_radius.min(0.25 * length.min(*width));
+                (
+                    Collider::Cuboid(Cuboid::new(DVec2::new(
+                        0.5 * length - rho,
+                        0.5 * width - rho,
+                    ))),
+                    rho,
+                )
+            }
+            other => (Self::new(other), 0.0),
+        }
+    }
+
     fn shape(&self) -> &dyn ParryShape {
         match self {
             Collider::Cuboid(c) => c,
@@ -366,6 +387,20 @@ impl Narrowphase {
             other => details::contact_convex_polyhedron_ball(&pos12, other.shape(), &ball, 0.0),
         }?;
         Some(c.into())
+    }
+
+    /// [`Narrowphase::particle_contact`] against a rope collider with corner radius `rho`
+    /// ([`Collider::for_rope`]): the shrunk body against the particle grown by `rho`, the
+    /// contact point moved out onto the rounded outline.
+    pub fn rope_contact(
+        &mut self,
+        (body, rho): &(Collider, f64),
+        local: DVec2,
+        radius: f64,
+    ) -> Option<LocalContact> {
+        let mut c = self.particle_contact(body, local, radius + rho)?;
+        c.point1 += c.normal1 * *rho;
+        Some(c)
     }
 }
 

@@ -232,8 +232,8 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
                 }
                 let rot = DVec2::from_angle(state.body_angle[b]);
                 let local = DVec2::new(rot.x, -rot.y).rotate(p - xb);
-                let Some(c) = scratch.narrowphase.particle_contact(
-                    &scratch.colliders[b],
+                let Some(c) = scratch.narrowphase.rope_contact(
+                    &scratch.rope_colliders[b],
                     local,
                     r.radius + margin,
                 ) else {

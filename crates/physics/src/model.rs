@@ -353,6 +353,16 @@ pub struct SolverParams {
     pub max_speed: f64,
     /// Angular speed above which a body is declared exploded, rad/s. Default 200.
     pub max_angular_speed: f64,
+    /// Radius, m, ≥ 0, to which the rope sees rectangles' corners rounded (at most a quarter
+    /// of the shorter side). Default 0: sharp corners. A chain of straight segments cannot
+    /// turn round a sharp corner: the segment across it cuts the corner and the turn is
+    /// taken at a particle on a face, so a frictionless rope holds a tension difference
+    /// there (a 2.96 ratio over a box's two corners, `cordon validate`). Rounded to one
+    /// segment length it slides as round a disk (1.02), but the sliding capstan ratio at
+    /// μ = 0.3 falls to 1.80 against 2.57, and the robots' protocols, tuned on sharp
+    /// corners, then fail (README, *Findings*).
+    #[serde(default)]
+    pub rope_corner_radius: f64,
 }
 
 impl Default for SolverParams {
@@ -364,6 +374,7 @@ impl Default for SolverParams {
             gravity: STANDARD_GRAVITY,
             max_speed: 50.0,
             max_angular_speed: 200.0,
+            rope_corner_radius: 0.0,
         }
     }
 }

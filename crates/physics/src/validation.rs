@@ -401,10 +401,15 @@ pub enum WrapBody {
 /// velocity puller, the trailing end held back with 20 N; 3.9 cm segments and 32 substeps
 /// (the robot scenes'), no floor friction. Returns the leading and trailing tensions, N,
 /// averaged over 8 s of steady sliding.
-fn sliding_wrap_tensions(body: WrapBody, mu: f64) -> Result<(f64, f64), String> {
+fn sliding_wrap_tensions(
+    body: WrapBody,
+    mu: f64,
+    corner_radius: f64,
+) -> Result<(f64, f64), String> {
     let (half, rope_r, seg, hold) = (0.2, 0.003, 0.039, 20.0);
     let mut b = WorldBuilder::new().params(SolverParams {
         substeps: 32,
+        rope_corner_radius: corner_radius,
         ..SolverParams::default()
     });
     let shape = match body {
@@ -481,11 +486,18 @@ fn sliding_wrap_tensions(body: WrapBody, mu: f64) -> Result<(f64, f64), String> 
 /// The capstan law while sliding, T_lead/T_trail = e^(μπ), for a rope slid round a fixed
 /// disk or box (180°). Over a box the whole turn happens at two corners.
 pub fn sliding_wrap(body: WrapBody, mu: f64) -> LawRow {
-    let what = match body {
-        WrapBody::Disk => "a disk",
-        WrapBody::Box => "a box's two corners",
+    sliding_wrap_rounded(body, mu, 0.0)
+}
+
+/// [`sliding_wrap`] with the rope seeing the box's corners rounded to `corner_radius` m
+/// (`SolverParams::rope_corner_radius`).
+pub fn sliding_wrap_rounded(body: WrapBody, mu: f64, corner_radius: f64) -> LawRow {
+    let what = match (body, corner_radius > 0.0) {
+        (WrapBody::Disk, _) => "a disk".to_string(),
+        (WrapBody::Box, false) => "a box's two corners".to_string(),
+        (WrapBody::Box, true) => format!("a box's two corners rounded to {corner_radius} m"),
     };
-    let outcome = sliding_wrap_tensions(body, mu).map(|(lead, trail)| {
+    let outcome = sliding_wrap_tensions(body, mu, corner_radius).map(|(lead, trail)| {
         Measured::new(
             lead / trail,
             format!(

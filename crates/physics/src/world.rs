@@ -20,6 +20,9 @@ pub struct World {
 #[derive(Debug, Clone)]
 pub(crate) struct Scratch {
     pub colliders: Vec<Collider>,
+    /// What the rope meets of each body: its collider with the corners rounded, and the
+    /// rounding radius, m (see [`Collider::for_rope`]).
+    pub rope_colliders: Vec<(Collider, f64)>,
     pub narrowphase: Narrowphase,
     /// Positions and angles at the start of the substep.
     pub body_prev_position: Vec<DVec2>,
@@ -106,6 +109,11 @@ impl World {
                 .bodies
                 .iter()
                 .map(|b| Collider::new(&b.shape))
+                .collect(),
+            rope_colliders: model
+                .bodies
+                .iter()
+                .map(|b| Collider::for_rope(&b.shape, model.params.rope_corner_radius))
                 .collect(),
             narrowphase: Narrowphase::new(),
             body_prev_position: state.body_position.clone(),

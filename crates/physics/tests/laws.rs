@@ -138,6 +138,19 @@ fn b_frictionless_wrap_round_a_box_holds_no_tension_difference() {
     check(validation::sliding_wrap(validation::WrapBody::Box, 0.0));
 }
 
+/// (b) Rounded to one segment length for the rope (`SolverParams::rope_corner_radius`), the
+/// corners let a frictionless rope slide as round a disk (measured 1.02). Not the default:
+/// at μ = 0.3 the sliding ratio then reads 1.80 against 2.57, and the robots' protocols,
+/// tuned on sharp corners, fail (README, *Findings*).
+#[test]
+fn b_frictionless_wrap_round_rounded_box_corners_holds_no_tension_difference() {
+    check(validation::sliding_wrap_rounded(
+        validation::WrapBody::Box,
+        0.0,
+        0.039,
+    ));
+}
+
 /// (b) The sliding capstan ratio over a box's two corners (see the test above).
 #[test]
 #[ignore = "not reproduced: T_lead/T_trail = 4.29 over a box's two corners against e^(0.3·π) = 2.57"]

@@ -207,6 +207,7 @@ impl Scenario {
             timestep: f.world.dt,
             substeps: f.world.substeps,
             gravity: f.world.gravity,
+            rope_corner_radius: f.world.rope_corner_radius,
             ..SolverParams::default()
         });
         for bx in &f.boxes {

@@ -100,6 +100,8 @@ pub struct WorldSection {
     pub floor_static_friction: f64,
     /// Default kinetic floor friction μk of the boxes, in [0, μs]. Default 0.4.
     pub floor_kinetic_friction: f64,
+    /// Radius to which the rope sees the boxes' corners rounded, m, in [0, 1]. Default 0.
+    pub rope_corner_radius: f64,
 }
 
 impl Default for WorldSection {
@@ -111,6 +113,7 @@ impl Default for WorldSection {
             duration: 10.0,
             floor_static_friction: 0.5,
             floor_kinetic_friction: 0.4,
+            rope_corner_radius: 0.0,
         }
     }
 }
@@ -301,6 +304,7 @@ impl ScenarioFile {
             ));
         }
         positive_le("world.duration", w.duration, 1e5)?;
+        finite_in("world.rope_corner_radius", w.rope_corner_radius, 0.0, 1.0)?;
         finite_in(
             "world.floor_static_friction",
             w.floor_static_friction,
