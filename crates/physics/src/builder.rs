@@ -275,6 +275,10 @@ impl WorldBuilder {
                 })
                 .collect(),
             body_sliding: vec![false; nb],
+            body_floor_impulse: bodies
+                .iter()
+                .map(|m| vec![DVec2::ZERO; m.support_points.len()])
+                .collect(),
             body_force: vec![DVec2::ZERO; nb],
             body_torque: vec![0.0; nb],
             body_drive: vec![None; nb],

@@ -1,23 +1,41 @@
 //! Floor friction: Coulomb, static and kinetic, through each body's support points.
 //!
-//! Per substep and body, on velocities (positions then follow the velocity change × h):
+//! Per substep and body, on velocities (positions then follow the velocity change × h), the
+//! implicit Coulomb step: support-point impulses pᵢ, each within μ·Nᵢ·h, that leave the
+//! body with the least kinetic energy (the principle of maximum dissipation). At its
+//! solution each point that still slides feels its full μ·Nᵢ exactly against its own
+//! velocity, and the body stops when the floor can stop it within the substep. Because the
+//! points are coupled through the body's mass *and* inertia, sliding and turning share the
+//! friction budget (a box pulled at a corner both slides and turns), instead of having
+//! separate linear and angular caps.
 //!
 //! 1. **Stick test.** The impulse that stops the body, (P, L) = (−m·v, −I·ω), is shared
 //!    among the support points in the load-weighted least-norm way,
 //!    fᵢ = (Nᵢ/N)·P + Nᵢ·rᵢ⊥·L / Σⱼ Nⱼ|rⱼ|² (exact because the centre of pressure is the
-//!    centre of mass). If every |fᵢ| ≤ μ·Nᵢ·h the floor holds: the body stops exactly, so a
-//!    body held by static friction does not creep. μ is μs for a body that was sticking
-//!    and μk for one that was sliding (a sliding body stops when kinetic friction can stop
-//!    it within the substep).
-//! 2. **Sliding.** Otherwise each point feels μk·Nᵢ against its own velocity, summed into
-//!    a force and torque on the body and applied implicitly (the velocities at the end of
-//!    the substep set the directions; a few fixed-point iterations). Because the points are coupled through the body's mass *and* inertia,
-//!    sliding and turning share the friction budget (a box pulled at a corner both slides
-//!    and turns), instead of having separate linear and angular caps.
+//!    centre of mass), on top of the impulses the points gave in the last substep
+//!    ([`State::body_floor_impulse`]: a body held by the same load as then), and if that
+//!    fails alone. If every point stays within μ·Nᵢ·h the floor holds: the body stops
+//!    exactly, so a body held by static friction does not creep. μ is μs for a body that
+//!    was sticking and μk for one that was sliding (a sliding body stops when kinetic
+//!    friction can stop it within the substep).
+//! 2. **The points' solve.** Otherwise projected Gauss–Seidel over the points, from the
+//!    last substep's impulses, finds them with the same μ; after each sweep the stick test
+//!    is asked again of the motion left, on top of the impulses found so far (the
+//!    least-norm share is not the only way to stop a body that both slides and turns, and
+//!    in the three-box loop a held box often needs another). If it holds the body stops
+//!    exactly; if the sweeps converge first the body slides, and a body that was sticking
+//!    breaks away and is solved again with μk.
+//!
+//! The points' solve replaced fixed-point iteration of the sliding step
+//! (v ← v₀ − h·M⁻¹·F(v), F summing μk·Nᵢ against each point's velocity): at a few mm/s
+//! with a little spin that map is discontinuous and does not converge; it flipped the spin
+//! and took off as little as 80 % of μk·m·g, so a pull below μk·m·g kept a body sliding at
+//! 2-4 mm/s for ever (the three-box loop with 8 kg boxes, and one box pushed at
+//! 0.8·μk·m·g: `validation::kinetic_hold`).
 //!
 //! Rope particles: each feels μ_floor·m·g against its velocity, the same way.
 
-use crate::model::Model;
+use crate::model::{BodyModel, Model};
 use crate::state::State;
 use crate::world::{perp, Scratch};
 use crate::DVec2;
@@ -35,69 +53,66 @@ pub(crate) fn solve_floor_friction(
         }
         let v0 = state.body_velocity[b];
         let w0 = state.body_angular_velocity[b];
+        let p = &mut state.body_floor_impulse[b][..];
         if v0 == DVec2::ZERO && w0 == 0.0 {
             state.body_sliding[b] = false;
+            p.iter_mut().for_each(|p| *p = DVec2::ZERO);
             continue;
         }
         let rot = DVec2::from_angle(state.body_angle[b]);
+        let n = bm.support_points.len();
+        let (arms, steps) = (&mut scratch.floor_arm[..n], &mut scratch.floor_step[..n]);
+        for ((a, s), &q) in arms
+            .iter_mut()
+            .zip(steps.iter_mut())
+            .zip(&bm.support_points)
+        {
+            *a = rot.rotate(q);
+            *s = 1.0 / (bm.inv_mass + bm.inv_inertia * q.length_squared());
+        }
+        let body = Support::new(bm, arms, steps);
         let ff = bm.floor_friction;
-        let mu = if state.body_sliding[b] {
+        let sliding = state.body_sliding[b];
+        let mu = if sliding {
             ff.kinetic_coeff
         } else {
             ff.static_coeff
         };
-        // 1. Stick test on the least-norm distribution.
-        let total: f64 = bm.support_loads.iter().sum();
-        let spin: f64 = bm
-            .support_points
-            .iter()
-            .zip(&bm.support_loads)
-            .map(|(p, n)| n * p.length_squared())
-            .sum();
-        let p_per_n = -v0 * (bm.mass / total);
-        let l_per_spin = -w0 * bm.inertia / spin;
-        let budget = mu * h;
-        let holds = bm.support_points.iter().all(|&p| {
-            let r = rot.rotate(p);
-            (p_per_n + perp(r) * l_per_spin).length() <= budget
-        });
-        if holds {
-            state.body_velocity[b] = DVec2::ZERO;
-            state.body_angular_velocity[b] = 0.0;
-            state.body_position[b] -= v0 * h;
-            state.body_angle[b] -= w0 * h;
-            state.body_sliding[b] = false;
-            continue;
-        }
-        // 2. Kinetic: the implicit friction step ξ = ξ₀ − h·M⁻¹·F(ξ), where F sums
-        // μk·Nᵢ against each point's velocity, by fixed-point iteration (Jacobi over the
-        // points, so no point order biases the result).
-        state.body_sliding[b] = true;
-        let (im, ii) = (bm.inv_mass, bm.inv_inertia);
-        let mut v = v0;
-        let mut w = w0;
-        for _ in 0..model.params.floor_iterations {
-            let mut force = DVec2::ZERO;
-            let mut torque = 0.0;
-            for (&p, &load) in bm.support_points.iter().zip(&bm.support_loads) {
-                let r = rot.rotate(p);
-                let vp = v + perp(r) * w;
-                let s = vp.length();
-                if s > 0.0 {
-                    let f = -vp * (ff.kinetic_coeff * load / s);
-                    force += f;
-                    torque += geom::cross(r, f);
+        let sweeps = model.params.floor_iterations;
+        // 1. Stick test: on the last substep's impulses (a body held by the same load as
+        // then), then on the least-norm share alone.
+        body.clamp(p, mu * h);
+        let can_stop = body.can_stop(v0, w0, mu * h);
+        let mut held = false;
+        if can_stop {
+            let warm = &mut scratch.floor_warm[..p.len()];
+            warm.copy_from_slice(p);
+            let (v, w) = body.after(p, v0, w0);
+            held = body.try_stop(p, v, w, mu * h);
+            if !held {
+                p.iter_mut().for_each(|p| *p = DVec2::ZERO);
+                held = body.try_stop(p, v0, w0, mu * h);
+                if !held {
+                    p.copy_from_slice(warm);
                 }
             }
-            v = v0 + force * (im * h);
-            w = w0 + torque * (ii * h);
         }
-        // Friction cannot reverse the motion: if it would, the body stops.
-        if v.dot(v0) * bm.mass + w * w0 * bm.inertia <= 0.0 {
-            v = DVec2::ZERO;
-            w = 0.0;
-            state.body_sliding[b] = false;
-        }
+        let slide = if held {
+            None
+        } else {
+            // 2. The points' solve, from the last substep's impulses; a body that was
+            // sticking and breaks away slides with μk (which cannot stop it either).
+            match body.solve(p, v0, w0, mu * h, sweeps, can_stop) {
+                Some(_) if !sliding => {
+                    let budget = ff.kinetic_coeff * h;
+                    body.clamp(p, budget);
+                    body.solve(p, v0, w0, budget, sweeps, false)
+                }
+                slide => slide,
+            }
+        };
+        let (v, w) = slide.unwrap_or((DVec2::ZERO, 0.0));
+        state.body_sliding[b] = slide.is_some();
         state.body_velocity[b] = v;
         state.body_angular_velocity[b] = w;
         state.body_position[b] += (v - v0) * h;
@@ -123,3 +138,161 @@ pub(crate) fn solve_floor_friction(
         }
     }
 }
+
+/// A body's support points as the floor's solve sees them: world-frame arms, loads, mass.
+struct Support<'a> {
+    arms: &'a [DVec2],
+    /// Each point's Gauss–Seidel step, 1/(1/m + |r|²/I), kg.
+    steps: &'a [f64],
+    loads: &'a [f64],
+    mass: f64,
+    inertia: f64,
+    inv_mass: f64,
+    inv_inertia: f64,
+    /// Σ Nᵢ, N; Σ Nᵢ·|rᵢ|, N·m; Σ Nᵢ·|rᵢ|², N·m².
+    total: f64,
+    reach: f64,
+    spin: f64,
+}
+
+impl<'a> Support<'a> {
+    fn new(bm: &'a BodyModel, arms: &'a [DVec2], steps: &'a [f64]) -> Self {
+        let loads = &bm.support_loads[..];
+        Self {
+            arms,
+            steps,
+            loads,
+            mass: bm.mass,
+            inertia: bm.inertia,
+            inv_mass: bm.inv_mass,
+            inv_inertia: bm.inv_inertia,
+            total: loads.iter().sum(),
+            reach: arms.iter().zip(loads).map(|(r, n)| n * r.length()).sum(),
+            spin: arms
+                .iter()
+                .zip(loads)
+                .map(|(r, n)| n * r.length_squared())
+                .sum(),
+        }
+    }
+
+    /// Clamps each impulse in `p` to μ·Nᵢ·h (`budget` = μ·h).
+    fn clamp(&self, p: &mut [DVec2], budget: f64) {
+        for (pi, &load) in p.iter_mut().zip(self.loads) {
+            *pi = pi.clamp_length_max(budget * load);
+        }
+    }
+
+    /// The body's velocity and angular velocity after the impulses `p` from (`v0`, `w0`).
+    fn after(&self, p: &[DVec2], v0: DVec2, w0: f64) -> (DVec2, f64) {
+        let (mut v, mut w) = (v0, w0);
+        for (&r, &pi) in self.arms.iter().zip(p) {
+            v += pi * self.inv_mass;
+            w += geom::cross(r, pi) * self.inv_inertia;
+        }
+        (v, w)
+    }
+
+    /// Whether the floor could stop a body moving at (`v0`, `w0`) at all: the momentum and
+    /// the angular momentum each within what all the points together give,
+    /// m·|v| ≤ μ·h·Σ Nᵢ and I·|ω| ≤ μ·h·Σ Nᵢ·|rᵢ| (`budget` = μ·h), both necessary.
+    fn can_stop(&self, v0: DVec2, w0: f64, budget: f64) -> bool {
+        let limit = budget * (1.0 + STOP_ROUNDING);
+        self.mass * v0.length() <= limit * self.total
+            && self.inertia * w0.abs() <= limit * self.reach
+    }
+
+    /// Whether the floor can stop a body that, after the impulses `p` (N·s), still moves at
+    /// (`v`, `w`): the least-norm share of the impulse that stops it (see the module
+    /// documentation), added to `p`, must keep every point within μ·Nᵢ·h (`budget` = μ·h),
+    /// up to [`STOP_ROUNDING`]. If it can, `p` becomes those stopping impulses.
+    fn try_stop(&self, p: &mut [DVec2], v: DVec2, w: f64, budget: f64) -> bool {
+        let p_per_n = -v * (self.mass / self.total);
+        let l_per_spin = -w * self.inertia / self.spin;
+        let limit = budget * (1.0 + STOP_ROUNDING);
+        let share = |r: DVec2, load: f64| (p_per_n + perp(r) * l_per_spin) * load;
+        let ok = self
+            .arms
+            .iter()
+            .zip(self.loads)
+            .zip(p.iter())
+            .all(|((&r, &load), &pi)| (pi + share(r, load)).length() <= limit * load);
+        if ok {
+            for ((&r, &load), pi) in self.arms.iter().zip(self.loads).zip(p.iter_mut()) {
+                *pi += share(r, load);
+            }
+        }
+        ok
+    }
+
+    /// The implicit Coulomb step of the body on its support points: the impulses pᵢ, each
+    /// within μ·Nᵢ·h (`budget` = μ·h), that minimise its kinetic energy after the substep,
+    /// ½‖ξ‖²_M with ξ = ξ₀ + M⁻¹ Σ Jᵢᵀ pᵢ. Projected Gauss–Seidel over the points from the
+    /// impulses in `p` (updated in place): each point's step is 1/λ_max of its 2 × 2
+    /// mobility (1/m + |r|²/I), a scalar, so that at the fixed point each saturated impulse
+    /// is exactly against its point's velocity. At most `sweeps` sweeps; after each, if
+    /// `may_stop`, the stick test on what is left. Returns `None` when the floor stops the
+    /// body (`p` then holds the stopping impulses), else its velocity and angular velocity.
+    fn solve(
+        &self,
+        p: &mut [DVec2],
+        v0: DVec2,
+        w0: f64,
+        budget: f64,
+        sweeps: usize,
+        may_stop: bool,
+    ) -> Option<(DVec2, f64)> {
+        let (im, ii) = (self.inv_mass, self.inv_inertia);
+        let (mut v, mut w) = self.after(p, v0, w0);
+        // A sweep's change, as a point at the body's radius of gyration sees it, against
+        // what the whole budget μ·N·h changes the speed by.
+        let gyration2 = self.inertia * im;
+        let fraction = if may_stop {
+            STOP_TOLERANCE
+        } else {
+            SLIDE_TOLERANCE
+        };
+        let tol = fraction * budget * self.total * im;
+        for _ in 0..sweeps {
+            let (v_start, w_start) = (v, w);
+            for (((&r, &load), &step), pi) in self
+                .arms
+                .iter()
+                .zip(self.loads)
+                .zip(self.steps)
+                .zip(p.iter_mut())
+            {
+                let vp = v + perp(r) * w;
+                let next = (*pi - vp * step).clamp_length_max(budget * load);
+                let d = next - *pi;
+                *pi = next;
+                v += d * im;
+                w += geom::cross(r, d) * ii;
+            }
+            if may_stop && self.try_stop(p, v, w, budget) {
+                return None;
+            }
+            let change2 = (v - v_start).length_squared() + (w - w_start).powi(2) * gyration2;
+            if change2 <= tol * tol {
+                break;
+            }
+        }
+        Some((v, w))
+    }
+}
+
+/// How far past μ·Nᵢ·h, relatively, a point's impulse may go when the stick test completes
+/// the points' solve. A body held at its limit has points at exactly μ·Nᵢ·h; what the
+/// sweeps leave of its motion (10⁻⁹ of it or less) would otherwise push them past it by
+/// rounding and break the body away.
+const STOP_ROUNDING: f64 = 1e-9;
+
+/// The points' solve stops when a sweep changes the body's velocity by no more than this
+/// fraction of what its whole friction budget μ·N·h changes it by: for a body the floor
+/// might stop, so that one it can hold is not let go for want of sweeps (the stick test
+/// after each sweep ends the solve then)...
+const STOP_TOLERANCE: f64 = 1e-12;
+
+/// ... and for one it cannot stop this substep (its momentum or angular momentum beyond
+/// what all the points give), whose velocity it only has to get right.
+const SLIDE_TOLERANCE: f64 = 1e-6;

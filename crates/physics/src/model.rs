@@ -345,7 +345,9 @@ pub struct SolverParams {
     pub timestep: f64,
     /// Substeps per step, ≥ 1. Default 16, so h = 1/960 s.
     pub substeps: usize,
-    /// Fixed-point iterations of a sliding body's implicit floor friction, ≥ 1. Default 4.
+    /// Most Gauss–Seidel sweeps over a body's support points in its implicit floor friction
+    /// (the solve usually ends sooner, on convergence or when the floor holds the body),
+    /// ≥ 1. Default 64.
     pub floor_iterations: usize,
     /// Gravity, m/s², ≥ 0: it only sets the floor's normal loads. Default 9.81.
     pub gravity: f64,
@@ -360,7 +362,7 @@ impl Default for SolverParams {
         Self {
             timestep: 1.0 / 60.0,
             substeps: 16,
-            floor_iterations: 4,
+            floor_iterations: 64,
             gravity: STANDARD_GRAVITY,
             max_speed: 50.0,
             max_angular_speed: 200.0,

@@ -24,6 +24,10 @@ pub struct State {
     /// Whether each body was sliding on the floor at the end of the last substep (its floor
     /// friction is then kinetic until it sticks again).
     pub body_sliding: Vec<bool>,
+    /// Floor friction impulse on each of each body's support points in the last substep,
+    /// N·s, world frame (per body, in the order of its [`crate::BodyModel::support_points`]):
+    /// where the next substep's floor solve starts.
+    pub body_floor_impulse: Vec<Vec<DVec2>>,
     /// External force on each body's centre of mass, N, world frame (an input: it persists
     /// until changed).
     pub body_force: Vec<DVec2>,
@@ -86,6 +90,7 @@ impl State {
             .chain(&self.rope_end_force)
             .chain(&self.puller_drive_force)
             .chain(&self.body_drive_force)
+            .chain(self.body_floor_impulse.iter().flatten())
         {
             h.f(v.x);
             h.f(v.y);

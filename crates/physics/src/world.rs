@@ -41,6 +41,11 @@ pub(crate) struct Scratch {
     /// Contacts found in this substep's position solve, for the friction solve.
     pub particle_contacts: Vec<ParticleContact>,
     pub body_contacts: Vec<BodyContact>,
+    /// Per support point of the body the floor is solving: its arm in the world frame, m,
+    /// its Gauss–Seidel step, kg, and the impulse it started the substep with, N·s.
+    pub floor_arm: Vec<DVec2>,
+    pub floor_step: Vec<f64>,
+    pub floor_warm: Vec<DVec2>,
     /// Contacts dropped because the buffers were full (a diagnostic, never expected).
     pub dropped_contacts: u64,
 }
@@ -101,6 +106,12 @@ impl World {
             .iter()
             .filter(|b| b.rope_contact.ever())
             .count();
+        let max_support = model
+            .bodies
+            .iter()
+            .map(|b| b.support_points.len())
+            .max()
+            .unwrap_or(0);
         let scratch = Scratch {
             colliders: model
                 .bodies
@@ -123,6 +134,9 @@ impl World {
             // A particle touches at most a couple of bodies at once; room for four each.
             particle_contacts: Vec::with_capacity(np * rope_bodies.min(4) + 1),
             body_contacts: Vec::with_capacity(nb * nb.saturating_sub(1) / 2 + 1),
+            floor_arm: vec![DVec2::ZERO; max_support],
+            floor_step: vec![0.0; max_support],
+            floor_warm: vec![DVec2::ZERO; max_support],
             dropped_contacts: 0,
         };
         let mut w = Self {
