@@ -9,10 +9,17 @@ use crate::{BodyDef, Drive, PullerDef, RopeDef, RopeEnd, World, WorldBuilder};
 /// pullers that pull in +y at `speed` m/s with at most `max_force` N per axis (the
 /// benchmark uses 0.2 m/s and 40 N).
 pub fn three_boxes_loop(segments: usize, speed: f64, max_force: f64) -> World {
+    three_boxes_loop_of(5.0, segments, speed, max_force)
+}
+
+/// [`three_boxes_loop`] with boxes of `box_mass` kg each. Above 5.4 kg each (16.2 kg
+/// together) the drives' full 2 × 39.7 N is below the group's static friction μs·m·g.
+pub fn three_boxes_loop_of(box_mass: f64, segments: usize, speed: f64, max_force: f64) -> World {
     let mut b = WorldBuilder::new();
     for (x, l, w) in [(-0.7, 0.6, 0.4), (0.0, 0.5, 0.5), (0.7, 0.4, 0.4)] {
         b.add_body(
-            BodyDef::rectangle(l, w, 5.0, DVec2::new(x, 0.0), 0.0).with_floor_friction(0.5, 0.4),
+            BodyDef::rectangle(l, w, box_mass, DVec2::new(x, 0.0), 0.0)
+                .with_floor_friction(0.5, 0.4),
         );
     }
     let drive = Drive::Velocity {

@@ -252,6 +252,49 @@ pub fn kinetic_stopping_distance() -> LawRow {
     )
 }
 
+/// Kinetic friction stops a box it can hold, however slowly it slides and turns: a 10 kg box
+/// sliding at 5 mm/s and turning at 0.02 rad/s (μs 0.5, μk 0.4), pushed through its centre
+/// along its motion at 0.8·μk·m·g, stops within milliseconds and stays still: its drift
+/// from 1 s to 10 s is 0 (absolute, tolerance 1 mm). (Fixed-point iteration of the sliding
+/// step kept it sliding at 2.5 mm/s for ever: at a few mm/s with a little spin it took off
+/// only part of μk·m·g.)
+pub fn kinetic_hold() -> LawRow {
+    let f = 0.8 * MU_K * BOX_MASS * G;
+    let outcome = (|| {
+        let mut b = WorldBuilder::new();
+        b.add_body(
+            BodyDef::rectangle(0.5, 0.4, BOX_MASS, DVec2::ZERO, 0.0)
+                .with_floor_friction(MU_S, MU_K)
+                .with_velocity(DVec2::new(0.005, 0.0), 0.02),
+        );
+        let mut w = build(b)?;
+        w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
+        let n = (1.0 / w.model().params.timestep).round() as usize;
+        steps(&mut w, n)?;
+        let x1 = w.state().body_position[0];
+        steps(&mut w, 9 * n)?;
+        let s = w.state();
+        let drift = s.body_position[0].distance(x1);
+        let (v, om) = (s.body_velocity[0], s.body_angular_velocity[0]);
+        Ok(Measured::new(
+            drift,
+            format!(
+                "10 kg box at 5 mm/s and 0.02 rad/s, μs = {MU_S}, μk = {MU_K}, F = {f:.3} N = 0.8·μk·m·g, from 1 s to 10 s"
+            ),
+        )
+        .require(v == DVec2::ZERO && om == 0.0, || {
+            format!("still moving at 10 s: v = {v} m/s, ω = {om} rad/s")
+        }))
+    })();
+    row(
+        "kinetic hold: drift in 1-10 s, box at 5 mm/s, 0.02 rad/s, F = 0.8·μk·m·g (m)".into(),
+        0.0,
+        1e-3,
+        Scale::Absolute,
+        outcome,
+    )
+}
+
 /// A 0.2 m, 30 kg disk spinning at 10 rad/s (μk 0.4) decelerates at (4/3)·μk·g/R (uniform
 /// pressure) through its ring of support points (tolerance 2 %), without moving its centre.
 pub fn spin_down() -> LawRow {
@@ -710,6 +753,7 @@ pub fn all() -> Vec<LawRow> {
             .map(|&f| kinetic_acceleration(f)),
     );
     rows.push(kinetic_stopping_distance());
+    rows.push(kinetic_hold());
     rows.push(spin_down());
     for mu in CAPSTAN_MUS {
         for phi in CAPSTAN_ANGLES_DEG {

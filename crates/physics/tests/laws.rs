@@ -45,6 +45,13 @@ fn a_kinetic_stopping_distance() {
     check(validation::kinetic_stopping_distance());
 }
 
+/// (a) Kinetic friction stops a box pushed below μk·m·g even while it slides slowly and
+/// turns, and then static friction holds it: no creep.
+#[test]
+fn a_kinetic_friction_stops_a_slow_turning_box() {
+    check(validation::kinetic_hold());
+}
+
 /// (a) A spinning disk decelerates at (4/3)·μk·g/R (uniform pressure), through its ring of
 /// support points.
 #[test]
@@ -176,7 +183,7 @@ fn validation_rows_are_consistent() {
     assert_eq!(
         rows.len(),
         1 + validation::KINETIC_PULL_FACTORS.len()
-            + 2
+            + 3
             + validation::CAPSTAN_MUS.len() * validation::CAPSTAN_ANGLES_DEG.len()
             + 8
     );
@@ -225,6 +232,41 @@ fn pullers_drag_the_bound_group() {
     );
     assert!(ys[0] > 0.1 && ys[2] > 0.1, "the outer boxes did not move");
     assert!(ys.iter().sum::<f64>() / 3.0 > 0.1, "the group did not move");
+}
+
+/// With 8 kg boxes the loop's pull, the drives' 2 × 39.7 N, is below the group's kinetic
+/// friction (μk·m·g = 94 N) and static friction (118 N): once the loop is tight the group
+/// stands exactly still. Before the floor solved its implicit friction step exactly, the
+/// boxes crept on in the drives' direction at 3-4 mm/s (the floor took off 80-96 % of
+/// μk·m·g from boxes sliding at a few mm/s with a little spin).
+#[test]
+fn heavy_bound_group_stands_still() {
+    let mut w = scenes::three_boxes_loop_of(8.0, 110, 0.2, 40.0);
+    let dt = w.model().params.timestep;
+    w.step_n((20.0 / dt).round() as usize).unwrap();
+    let start = w.state().body_position.clone();
+    let mut fastest: f64 = 0.0;
+    for _ in 0..(20.0 / dt).round() as usize {
+        w.step().unwrap();
+        let s = w.state();
+        for v in &s.body_velocity {
+            fastest = fastest.max(v.length());
+        }
+        // The drives pull with their full 40 N (along y) all the while.
+        for f in &s.puller_drive_force {
+            assert!(f.y > 39.0, "a drive pulls {f} N only");
+        }
+    }
+    let s = w.state();
+    let drift = s
+        .body_position
+        .iter()
+        .zip(&start)
+        .map(|(a, b)| a.distance(*b))
+        .fold(0.0, f64::max);
+    eprintln!("from 20 s to 40 s: fastest box {fastest:e} m/s, largest drift {drift:e} m");
+    assert!(fastest < 1e-3, "a box moves at {fastest} m/s");
+    assert!(drift < 1e-3, "a box crept {drift} m");
 }
 
 /// The rope bound around the three boxes stays under 1 % stretch. NOT YET REPRODUCED:
