@@ -77,15 +77,25 @@ pub fn random_starts(base: &Scenario, count: usize, seed: u64) -> Vec<Vec<Pose>>
 
 /// Runs the built-in `lasso` from each start and settles the potential from the same start.
 pub fn run_trials(count: usize, seed: u64) -> Result<Vec<TighteningTrial>, ScenarioError> {
+    run_trials_with(count, seed, &[])
+}
+
+/// [`run_trials`] with scenario overrides (`FIELD=VALUE`, as `cordon sim --set`) applied to
+/// every start, e.g. `world.rope_corner_radius=0.039`.
+pub fn run_trials_with(
+    count: usize,
+    seed: u64,
+    overrides: &[String],
+) -> Result<Vec<TighteningTrial>, ScenarioError> {
     let text = scenario::built_in("lasso").expect("built-in");
-    let base = scenario::load(text, &[])?;
+    let base = scenario::load(text, overrides)?;
     let dims = base.box_dims();
     let mut trials = Vec::new();
     for start in random_starts(&base, count, seed) {
-        let sets: Vec<String> = start
+        let sets: Vec<String> = overrides
             .iter()
-            .enumerate()
-            .map(|(k, p)| {
+            .cloned()
+            .chain(start.iter().enumerate().map(|(k, p)| {
                 format!(
                     "box.{}.pose=[{}, {}, {}]",
                     k + 1,
@@ -93,7 +103,7 @@ pub fn run_trials(count: usize, seed: u64) -> Result<Vec<TighteningTrial>, Scena
                     p.position.y,
                     p.heading.to_degrees()
                 )
-            })
+            }))
             .collect();
         let sc = scenario::load(text, &sets)?;
         let (report, world) =

@@ -8,12 +8,24 @@
 /// (3.35-3.59 m). The simulated loops end with the pullers stalled at their 40 N limit and
 /// the loop's far side held by friction at the boxes' corners (12 N against 40 N from the
 /// built-in start): 2 of 10 end with all three touching, both below the descent's minimum
-/// (3.47 vs 3.55 m, 3.46 vs 3.57 m); 7 with one or two pairs touching; 1 with none. `cargo test --release -p lab --test tightening
-/// -- --ignored --nocapture` prints each trial.
+/// (3.47 vs 3.55 m, 3.46 vs 3.57 m); 7 with one or two pairs touching; 1 with none.
+/// Rerun 2026-12-13 23:58 after the floor fix: the same (0 of 10; 2 all touching). The
+/// corners' grip is an artifact (the sliding wrap round a box in `cordon validate`: a
+/// frictionless rope holds a 2.96 ratio over two corners); with the rope seeing the corners
+/// rounded to one segment (`CORDON_TIGHTENING_SET=world.rope_corner_radius=0.039`): 2 of 10
+/// agree, 6 of 10 end with all three touching, and the simulated perimeters are on average
+/// 3.0 % from the descent's (5.9 % with sharp corners), three of them below it (a lower
+/// minimum than the descent's). `cargo test --release -p lab --test tightening -- --ignored
+/// --nocapture` prints each trial.
 #[test]
 #[ignore]
 fn lasso_ends_where_the_potential_settles() {
-    let trials = lab::tightening::run_trials(10, 1).unwrap();
+    // CORDON_TIGHTENING_SET="world.rope_corner_radius=0.039" runs the same starts with
+    // overrides (comma-separated).
+    let sets: Vec<String> = std::env::var("CORDON_TIGHTENING_SET")
+        .map(|v| v.split(',').map(str::to_string).collect())
+        .unwrap_or_default();
+    let trials = lab::tightening::run_trials_with(10, 1, &sets).unwrap();
     for t in &trials {
         eprintln!(
             "perimeter {:.3} -> sim {:.3} / settle {:.3}; touching {:?} vs {:?}; agree {}",
