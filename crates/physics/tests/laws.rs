@@ -327,9 +327,10 @@ fn heavy_bound_group_stands_still() {
 /// of which T/EA is 0.23 %. The rest comes with the rope–box contacts (a straight rope
 /// stretches exactly T/EA) and is not located yet: one more drift sweep and contact pass per
 /// substep brought it to 1.10 % but changed how the group moves. Still 1.57 % after the
-/// strain fix of 2026-12-13.
+/// strain fix of 2026-12-13; 1.20 % after the floor fix the same day. A suspect: the rope
+/// cutting the boxes' corners (the sliding wrap round a box, `cordon validate`).
 #[test]
-#[ignore = "loop-scene strain 1.56 % > 1 %: see the comment"]
+#[ignore = "loop-scene strain 1.20 % > 1 %: see the comment"]
 fn bound_rope_stretches_under_one_percent() {
     let mut w = scenes::three_boxes_loop(110, 0.2, 40.0);
     w.step_n(600).unwrap();
