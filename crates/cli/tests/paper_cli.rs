@@ -4,8 +4,8 @@
 //! the rope the only channel between them.
 //!
 //! The claim, for seed 2: the plan bind, ratchet:3, floss:2 succeeds end to end
-//! (exit status 0), and the run repeats bit for bit. (Seeds 1-12 all succeed: README,
-//! *Findings*.)
+//! (exit status 0), and the run repeats bit for bit. (11 of seeds 1-12 succeed; seed 9
+//! misses a stop signal: README, *Findings*.)
 
 mod common;
 use common::without_wall_clock;

@@ -37,8 +37,9 @@ pub struct RatchetParams {
     /// low, so that it slides the slack rope round the group instead of dragging the group
     /// back (the paper: Fp = Fa < 1 lb in this phase).
     pub slip_power: f64,
-    /// Power of the passive robot's compliance between iterations (the tension released),
-    /// fraction; below `wait_power`, so the waiting active robot is not dragged.
+    /// Power of the passive robot's compliance in its release (after the stop signal) and
+    /// between iterations (the tension released), fraction; below `wait_power`, so the
+    /// waiting active robot is not dragged.
     pub release_power: f64,
     /// Power of the active robot's compliance while it waits for the tug, fraction.
     pub wait_power: f64,
@@ -55,13 +56,14 @@ pub struct RatchetParams {
     /// Power of the approach, fraction.
     pub approach_power: f64,
     /// How long the passive robot digs its heels in, s: long enough for the active robot to
-    /// notice the speed drop (its tow power against the dug-in robot takes about 1 s to
-    /// fall below 0.65 of its speed, then the debounce).
+    /// notice (its speed takes about 1.1 s to fall below 0.65 of its command against the
+    /// dug-in robot, then the 0.25 s debounce: a margin of 0.15 s, which a weak or late
+    /// dig-in misses, as in seed 9 of `paper`).
     pub signal_hold_s: f64,
     /// The passive robot's wait, tension released, before pulling away, s (the paper: about
-    /// 1.5 s).
+    /// 1.5 s; from its stop signal to its pull that makes `signal_hold_s` + this, 3 s).
     pub release_delay_s: f64,
-    /// How long a robot digs in, s.
+    /// How long the active robot digs in at the end of its approach (its stop signal), s.
     pub dig_in_s: f64,
     /// Pause after an iteration before the next tug, s.
     pub pause_s: f64,

@@ -58,6 +58,18 @@ fn bad_input_names_the_field() {
     refused(&["box.9.mass=1"], "box.9.mass");
     refused(&["world.dt=0"], "world.dt");
     refused(&["world.substeps=0"], "world.substeps");
+    refused(
+        &["world.rope_corner_radius=-0.1"],
+        "world.rope_corner_radius",
+    );
+    refused(
+        &["world.rope_corner_radius=nan"],
+        "world.rope_corner_radius",
+    );
+    refused(
+        &["world.rope_corner_radius=2.0"],
+        "world.rope_corner_radius",
+    );
     refused(&["puller.1.max_force=[-1.0, 1.0]"], "puller.1.max_force");
     refused(&["mass"], "--set");
     assert!(load("name = ", &[]).is_err());

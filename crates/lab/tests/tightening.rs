@@ -21,9 +21,9 @@
 #[ignore]
 fn lasso_ends_where_the_potential_settles() {
     // CORDON_TIGHTENING_SET="world.rope_corner_radius=0.039" runs the same starts with
-    // overrides (comma-separated).
+    // overrides (separated by `;`, since values may hold commas).
     let sets: Vec<String> = std::env::var("CORDON_TIGHTENING_SET")
-        .map(|v| v.split(',').map(str::to_string).collect())
+        .map(|v| v.split(';').map(str::to_string).collect())
         .unwrap_or_default();
     let trials = lab::tightening::run_trials_with(10, 1, &sets).unwrap();
     for t in &trials {

@@ -100,6 +100,7 @@ impl WorldBuilder {
         non_negative("params.gravity", p.gravity)?;
         positive("params.max_speed", p.max_speed)?;
         positive("params.max_angular_speed", p.max_angular_speed)?;
+        non_negative("params.rope_corner_radius", p.rope_corner_radius)?;
 
         let mut bodies = Vec::with_capacity(self.bodies.len());
         for (i, d) in self.bodies.iter().enumerate() {

@@ -34,8 +34,9 @@ impl Collider {
         }
     }
 
-    /// The collider a rope meets, and its corner radius ρ (m): a rectangle with its
-    /// corners rounded to `corner_radius` (at most a quarter of its shorter side), as the
+    /// The collider a rope meets, and its corner radius ρ (m): a rectangle (a box, or the
+    /// Pioneer's body) with its corners rounded to `corner_radius` (at most a quarter of its
+    /// shorter side), as the
     /// rectangle shrunk by ρ, against which the rope's particles are tested with their
     /// radius plus ρ (`SolverParams::rope_corner_radius` says why). Disks, polygons and a
     /// zero radius: the body's own collider.
@@ -398,8 +399,14 @@ impl Narrowphase {
         local: DVec2,
         radius: f64,
     ) -> Option<LocalContact> {
+        if *rho == 0.0 {
+            return self.particle_contact(body, local, radius);
+        }
         let mut c = self.particle_contact(body, local, radius + rho)?;
+        // Both points onto the rounded outline and the particle's own surface (the frames
+        // differ by a translation only).
         c.point1 += c.normal1 * *rho;
+        c.point2 += c.normal1 * *rho;
         Some(c)
     }
 }
@@ -408,6 +415,74 @@ impl Narrowphase {
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// With no rounding the rope meets the body's own collider, exactly.
+    #[test]
+    fn an_unrounded_rope_collider_is_the_body() {
+        let mut np = Narrowphase::new();
+        let shapes = [
+            Shape::Rectangle {
+                length: 0.4,
+                width: 0.3,
+            },
+            Shape::Disk { radius: 0.2 },
+        ];
+        for shape in &shapes {
+            let body = Collider::new(shape);
+            let rope = Collider::for_rope(shape, 0.0);
+            assert_eq!(rope.1, 0.0);
+            for p in [DVec2::new(0.203, 0.05), DVec2::new(0.21, 0.16)] {
+                let a = np.particle_contact(&body, p, 0.003);
+                let b = np.rope_contact(&rope, p, 0.003);
+                assert_eq!(
+                    a.map(|c| (c.point1, c.normal1, c.dist)),
+                    b.map(|c| (c.point1, c.normal1, c.dist))
+                );
+            }
+        }
+        // A disk is never rounded.
+        assert_eq!(Collider::for_rope(&shapes[1], 0.05).1, 0.0);
+    }
+
+    /// Rounded, a rectangle's corner is a quarter circle of radius ρ (capped at a quarter of
+    /// the shorter side), its faces where they were.
+    #[test]
+    fn a_rounded_corner_is_a_quarter_circle() {
+        let shape = Shape::Rectangle {
+            length: 0.4,
+            width: 0.4,
+        };
+        let mut np = Narrowphase::new();
+        let rope = Collider::for_rope(&shape, 0.04);
+        assert_eq!(rope.1, 0.04);
+        assert_eq!(
+            Collider::for_rope(&shape, 0.5).1,
+            0.1,
+            "capped at a quarter of 0.4 m"
+        );
+        let r = 0.003;
+        // Off the corner along the diagonal, 1 mm into the rounded outline: the distance is
+        // to the arc centred at (0.16, 0.16), the normal radial. (At the sharp corner,
+        // (0.2, 0.2), the particle no longer touches.)
+        let centre = DVec2::new(0.16, 0.16);
+        let p = centre + DVec2::new(1.0, 1.0).normalize() * (0.04 + r - 0.001);
+        assert!(np.rope_contact(&rope, DVec2::new(0.2, 0.2), r).is_none());
+        let c = np.rope_contact(&rope, p, r).expect("touching");
+        let expected = (p - centre).length() - 0.04 - r;
+        assert!(
+            (c.dist - expected).abs() < 1e-12,
+            "{} vs {expected}",
+            c.dist
+        );
+        assert!((c.normal1 - (p - centre).normalize()).length() < 1e-12);
+        assert!((c.point1 - (centre + c.normal1 * 0.04)).length() < 1e-12);
+        // Mid-face: as with the sharp box.
+        let q = DVec2::new(0.0, 0.202);
+        let sharp = np.particle_contact(&Collider::new(&shape), q, r).unwrap();
+        let round = np.rope_contact(&rope, q, r).unwrap();
+        assert!((sharp.dist - round.dist).abs() < 1e-12);
+        assert!((sharp.point1 - round.point1).length() < 1e-12);
+    }
 
     fn boxes(a: (f64, f64), b: (f64, f64)) -> (Collider, Collider) {
         let r = |(l, w): (f64, f64)| {

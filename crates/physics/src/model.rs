@@ -355,8 +355,8 @@ pub struct SolverParams {
     pub max_speed: f64,
     /// Angular speed above which a body is declared exploded, rad/s. Default 200.
     pub max_angular_speed: f64,
-    /// Radius, m, ≥ 0, to which the rope sees rectangles' corners rounded (at most a quarter
-    /// of the shorter side). Default 0: sharp corners. A chain of straight segments cannot
+    /// Radius, m, ≥ 0, to which the rope sees every rectangle's corners rounded (the boxes'
+    /// and the Pioneer's; at most a quarter of the shorter side). Default 0: sharp corners. A chain of straight segments cannot
     /// turn round a sharp corner: the segment across it cuts the corner and the turn is
     /// taken at a particle on a face, so a frictionless rope holds a tension difference
     /// there (a 2.96 ratio over a box's two corners, `cordon validate`). Rounded to one

@@ -23,8 +23,9 @@
 //!
 //! # Known gaps
 //!
-//! A row that fails is one of the engine's open problems, not a tolerance to widen. None
-//! fails today; the last to pass was the elastic strain T/EA (see `rope`).
+//! A row that fails is one of the engine's open problems, not a tolerance to widen. Three
+//! fail today, all sliding wraps ([`sliding_wrap`]): round a disk at μ = 0.3 (10 % low) and
+//! round a box's corners at μ = 0 and 0.3 (the rope cuts the corners; README, *Findings*).
 
 use crate::{
     scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, SolverParams,
@@ -878,9 +879,10 @@ pub fn determinism() -> LawRow {
 }
 
 /// Every law, in a fixed order: static hold, kinetic acceleration (for each of
-/// [`KINETIC_PULL_FACTORS`]), stopping distance, spin-down, capstan (for each of
-/// [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), sliding wraps ([`SLIDING_WRAPS`]), rope stretch, rope tension, elastic strain,
-/// heavy-box drag, tow through contact, rest, energy, determinism. About half a second in release.
+/// [`KINETIC_PULL_FACTORS`]), stopping distance, kinetic hold, spin-down, capstan (for each
+/// of [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), sliding wraps ([`SLIDING_WRAPS`]), rope
+/// stretch, rope tension, elastic strain, heavy-box drag, tow through contact, rest, energy,
+/// determinism. About a second in release.
 pub fn all() -> Vec<LawRow> {
     let mut rows = vec![static_hold()];
     rows.extend(

@@ -111,8 +111,6 @@ fn b_capstan_law_mu_0_3() {
     check_capstan(0.3);
 }
 
-/// (c) A rope held at one end and pulled with 70 N at the other stretches under 1 %, and its
-/// multipliers (every segment, and the force on the anchor) read 70 N.
 /// (b) A frictionless rope slides round a disk with the same tension on both sides.
 #[test]
 fn b_frictionless_wrap_round_a_disk_holds_no_tension_difference() {
@@ -158,13 +156,16 @@ fn b_frictionless_wrap_round_rounded_box_corners_holds_no_tension_difference() {
     ));
 }
 
-/// (b) The sliding capstan ratio over a box's two corners (see the test above).
+/// (b) The sliding capstan ratio over a box's two corners (see
+/// `b_frictionless_wrap_round_a_box_holds_no_tension_difference`).
 #[test]
 #[ignore = "not reproduced: T_lead/T_trail = 4.29 over a box's two corners against e^(0.3·π) = 2.57"]
 fn b_sliding_capstan_round_a_box() {
     check(validation::sliding_wrap(validation::WrapBody::Box, 0.3));
 }
 
+/// (c) A rope held at one end and pulled with 70 N at the other stretches under 1 %, and its
+/// multipliers (every segment, and the force on the anchor) read 70 N.
 #[test]
 fn c_rope_stretch_at_70_newtons() {
     check(validation::rope_stretch());
@@ -289,7 +290,7 @@ fn pullers_drag_the_bound_group() {
 
 /// With 8 kg boxes the loop's pull, the drives' 2 × 39.7 N, is below the group's kinetic
 /// friction (μk·m·g = 94 N) and static friction (118 N): once the loop is tight the group
-/// stands exactly still. Before the floor solved its implicit friction step exactly, the
+/// stands still (asserted: under the 1 mm/s and 1 mm of drift; measured: exactly 0). Before the floor solved its implicit friction step exactly, the
 /// boxes crept on in the drives' direction at 3-4 mm/s (the floor took off 80-96 % of
 /// μk·m·g from boxes sliding at a few mm/s with a little spin).
 #[test]
@@ -426,6 +427,13 @@ fn non_finite_input_is_reported() {
 /// Bad input is refused with the field's name.
 #[test]
 fn invalid_input_names_the_field() {
+    let mut b = WorldBuilder::new().params(SolverParams {
+        rope_corner_radius: -0.01,
+        ..SolverParams::default()
+    });
+    b.add_body(BodyDef::rectangle(0.5, 0.4, 1.0, DVec2::ZERO, 0.0));
+    let e = b.build().unwrap_err().to_string();
+    assert!(e.contains("params.rope_corner_radius"), "{e}");
     let mut b = WorldBuilder::new();
     b.add_body(BodyDef::rectangle(0.5, 0.4, 10.0, DVec2::ZERO, 0.0).with_floor_friction(0.3, 0.4));
     let err = b.build().unwrap_err().to_string();

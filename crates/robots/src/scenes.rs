@@ -222,9 +222,10 @@ impl Default for PaperScene {
     /// allow); Ben at (−1.0, −1.5) facing north. Each circling robot has the group on the
     /// side its rope is tied: Clyde on his left (counter-clockwise), Bonnie on her right.
     ///
-    /// Bonnie stands 0.3 m south of the line through the group's centre so that Clyde's
-    /// 180° circle ends short of her strand, "less than two feet from the length of rope
-    /// running from Bonnie to the box nearest to her" (0.42-0.61 m, seeds 1-5), and his 45°
+    /// Bonnie stands 0.45 m south of the group's centre (0.3 m further than before) so that
+    /// Clyde's 180° circle ends short of her strand, "less than two feet from the length of
+    /// rope running from Bonnie to the box nearest to her" (0.35-0.61 m in 11 of seeds 1-12;
+    /// 0.14 m in seed 6), and his 45°
     /// move crosses it. At (−2.8, −0.15) he ended his circle on top of it (0.10 m from his
     /// centre), so there was no crossing to fail.
     fn default() -> Self {

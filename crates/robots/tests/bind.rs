@@ -85,7 +85,7 @@ fn binding_is_deterministic_for_a_seed() {
 
 /// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Not reproduced: without
 /// her slack 7 of seeds 1-8 still bind (seed 6 does not; measured 2026-12-13 with the paper
-/// scene's Bonnie at (−2.8, −0.45), where Clyde's circle ends 0.35-0.61 m short of her
+/// scene's Bonnie at (−2.8, −0.45), where Clyde's circle ends 0.35-0.61 m short of her (seed 6: 0.14 m)
 /// strand, and with the skip holding her still for as long as each slack move would take,
 /// so that every later timing is the protocol's own). What happens (seed 1): her strand,
 /// held by Ben's pinch and her brakes, stays at 16 N, and Clyde's crossing runs into it
@@ -95,7 +95,7 @@ fn binding_is_deterministic_for_a_seed() {
 /// (−2.8, −0.15) Clyde ended his circle on top of her strand, so there was nothing to
 /// cross: seeds 1-8 all bound.)
 #[test]
-#[ignore = "not reproduced: without her slack seeds 1-8 all still bind"]
+#[ignore = "not reproduced: without her slack 7 of seeds 1-8 still bind"]
 fn without_bonnies_slack_the_crossing_fails() {
     let mut p = BindParams::default();
     p.bonnie.skip_slack = true;

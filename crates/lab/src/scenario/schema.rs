@@ -100,7 +100,8 @@ pub struct WorldSection {
     pub floor_static_friction: f64,
     /// Default kinetic floor friction μk of the boxes, in [0, μs]. Default 0.4.
     pub floor_kinetic_friction: f64,
-    /// Radius to which the rope sees the boxes' corners rounded, m, in [0, 1]. Default 0.
+    /// Radius to which the rope sees every rectangle's corners rounded (the boxes', the
+    /// Pioneer's), m, in [0, 1]. Default 0.
     pub rope_corner_radius: f64,
 }
 
