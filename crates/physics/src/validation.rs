@@ -255,7 +255,8 @@ pub fn kinetic_stopping_distance() -> LawRow {
 
 /// Kinetic friction stops a box it can hold, however slowly it slides and turns: a 10 kg box
 /// sliding at 5 mm/s and turning at 0.02 rad/s (μs 0.5, μk 0.4), pushed through its centre
-/// along its motion at 0.8·μk·m·g, stops within milliseconds and stays still: its drift
+/// along its motion at 0.8·μk·m·g, stops within milliseconds (at rest at 0.05 s; the net
+/// 0.2·μk·m·g stops it in 6.4 ms) and stays still: its drift
 /// from 1 s to 10 s is 0 (absolute, tolerance 1 mm). (Fixed-point iteration of the sliding
 /// step kept it sliding at 2.5 mm/s for ever: at a few mm/s with a little spin it took off
 /// only part of μk·m·g.)
@@ -271,7 +272,13 @@ pub fn kinetic_hold() -> LawRow {
         let mut w = build(b)?;
         w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
         let n = (1.0 / w.model().params.timestep).round() as usize;
-        steps(&mut w, n)?;
+        // The net 0.2·μk·m·g stops 5 mm/s in 6.4 ms: at rest after three 1/60 s steps.
+        steps(&mut w, 3)?;
+        let early = (
+            w.state().body_velocity[0],
+            w.state().body_angular_velocity[0],
+        );
+        steps(&mut w, n - 3)?;
         let x1 = w.state().body_position[0];
         steps(&mut w, 9 * n)?;
         let s = w.state();
@@ -283,6 +290,12 @@ pub fn kinetic_hold() -> LawRow {
                 "10 kg box at 5 mm/s and 0.02 rad/s, μs = {MU_S}, μk = {MU_K}, F = {f:.3} N = 0.8·μk·m·g, from 1 s to 10 s"
             ),
         )
+        .require(early.0 == DVec2::ZERO && early.1 == 0.0, || {
+            format!(
+                "still moving at 0.05 s: v = {} m/s, ω = {} rad/s",
+                early.0, early.1
+            )
+        })
         .require(v == DVec2::ZERO && om == 0.0, || {
             format!("still moving at 10 s: v = {v} m/s, ω = {om} rad/s")
         }))
