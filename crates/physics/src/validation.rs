@@ -349,6 +349,23 @@ pub const CAPSTAN_MUS: [f64; 2] = [0.1, 0.3];
 /// The wrap angles of [`capstan`] in [`all`], degrees.
 pub const CAPSTAN_ANGLES_DEG: [f64; 3] = [90.0, 180.0, 360.0];
 
+/// A rope along `path` from puller `ends.0` to puller `ends.1`, rope–body friction `mu`, no
+/// floor friction (the wrap experiments measure the body's friction alone), radius m.
+fn rope_between_pullers(
+    path: Vec<DVec2>,
+    segments: usize,
+    (start, end): (usize, usize),
+    mu: f64,
+    radius: f64,
+) -> RopeDef {
+    let mut rope =
+        RopeDef::new(path, segments).with_ends(RopeEnd::Puller(start), RopeEnd::Puller(end));
+    rope.body_friction = mu;
+    rope.floor_friction = 0.0;
+    rope.radius = radius;
+    rope
+}
+
 /// Rope over a fixed 0.25 m drum, 50 N on the high side: (T_low, T_high) measured from the
 /// multipliers at the onset of slip, while the low side's force is lowered slowly from 50 N.
 fn capstan_onset(mu: f64, phi: f64) -> Result<(f64, f64), String> {
@@ -382,12 +399,13 @@ fn capstan_onset(mu: f64, phi: f64) -> Result<(f64, f64), String> {
         Drive::Force(DVec2::new(-f_high, 0.0)),
     ));
     let high = b.add_puller(PullerDef::new(p_end, Drive::Force(tangent * f_high)));
-    let mut rope =
-        RopeDef::new(path, segments).with_ends(RopeEnd::Puller(low), RopeEnd::Puller(high));
-    rope.body_friction = mu;
-    rope.floor_friction = 0.0;
-    rope.radius = rope_r;
-    b.add_rope(rope);
+    b.add_rope(rope_between_pullers(
+        path,
+        segments,
+        (low, high),
+        mu,
+        rope_r,
+    ));
     let mut w = build(b)?;
     // Settle with equal forces (friction holds any tension difference up to the capstan).
     steps(&mut w, 30)?;
@@ -508,12 +526,14 @@ fn sliding_wrap_tensions(
         *path.last().expect("a path"),
         Drive::Force(DVec2::new(-hold, 0.0)),
     ));
-    let mut rope = RopeDef::new(path, (len / seg).round() as usize)
-        .with_ends(RopeEnd::Puller(lead), RopeEnd::Puller(trail));
-    rope.body_friction = mu;
-    rope.floor_friction = 0.0;
-    rope.radius = rope_r;
-    b.add_rope(rope);
+    let segments = (len / seg).round() as usize;
+    b.add_rope(rope_between_pullers(
+        path,
+        segments,
+        (lead, trail),
+        mu,
+        rope_r,
+    ));
     let mut w = build(b)?;
     steps(&mut w, 60)?;
     w.set_puller_drive(
