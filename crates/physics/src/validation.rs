@@ -496,14 +496,14 @@ fn sliding_wrap_tensions(
     };
     b.add_body(BodyDef::new(shape, MassSpec::Fixed, DVec2::ZERO, 0.0));
     let y = half + rope_r;
-    let mut path = vec![DVec2::new(-1.5, y), DVec2::new(half, y)];
+    let mut path = vec![DVec2::new(-1.5, y)];
     match body {
-        WrapBody::Box => {
-            path.push(DVec2::new(y, 0.0));
-            path.push(DVec2::new(half, -y));
-        }
+        WrapBody::Box => path.extend([
+            DVec2::new(half, y),
+            DVec2::new(y, 0.0),
+            DVec2::new(half, -y),
+        ]),
         WrapBody::Disk => {
-            path.pop();
             path.push(DVec2::new(0.0, y));
             for k in 1..12 {
                 let a = PI / 2.0 - PI * k as f64 / 12.0;

@@ -191,7 +191,8 @@ impl Controller for BonnieBind {
                         "dragged {:.3} m: Ben is almost in position",
                         self.moved.moved_m(obs)
                     ));
-                    self.drive = Some(DriveBy::new(p.slack1_m, p.slack_speed_mps, 1.0));
+                    self.drive =
+                        (!p.skip_slack).then(|| DriveBy::new(p.slack1_m, p.slack_speed_mps, 1.0));
                     BonnieState::Slack1
                 }
                 BonnieState::Slack1 | BonnieState::Slack2 => {
@@ -214,7 +215,8 @@ impl Controller for BonnieBind {
                     if t - self.since < p.slack_pause_s {
                         return Command::DORMANT;
                     }
-                    self.drive = Some(DriveBy::new(p.slack2_m, p.slack_speed_mps, 1.0));
+                    self.drive =
+                        (!p.skip_slack).then(|| DriveBy::new(p.slack2_m, p.slack_speed_mps, 1.0));
                     BonnieState::Slack2
                 }
                 BonnieState::WaitCross => {
