@@ -366,7 +366,7 @@ fn bad_puller_bodies_name_the_field() {
         "puller.1.floor_static_friction"
     );
     // A typo is refused, not ignored.
-    assert_eq!(point("puller.1.radus=0.2"), "file");
+    assert_eq!(point("puller.1.radus=0.2"), "puller.1.radus");
     // Touching a box is not overlapping it: box 1's top face is at y = 0.2.
     load(
         built_in("tightening-drives").unwrap(),

@@ -70,7 +70,7 @@ fn robot_fields_are_validated() {
     refused(&["robot.2.name=\"Bonnie\""], "robot.2.name");
     refused(&["robot.2.holds=\"start\""], "robot.2.holds");
     refused(&["robot.1.pose=[-2.0, 0.0, 0.0]"], "rope.path");
-    refused(&["robot.1.kind=\"rwi\""], "file");
+    refused(&["robot.1.kind=\"rwi\""], "robot.1.kind");
     refused(&["control_rate_hz=0"], "control_rate_hz");
     refused(&["plan=[\"ratchet:0\"]"], "plan");
     refused(&["plan=[\"jump\"]"], "plan");

@@ -42,6 +42,13 @@ fn overrides_change_the_scenario() {
     assert_eq!(s.file.world.duration, 1.0);
     let s = load(tightening(), &["puller.1.velocity=[0.0, 0.1]".into()]).unwrap();
     assert_eq!(s.file.pullers[0].velocity, Some([0.0, 0.1]));
+    let s = load(tightening(), &[]).unwrap();
+    assert!(
+        s.file.world.rope_drift_projection,
+        "the default keeps the sweep"
+    );
+    let s = load(tightening(), &["world.rope_drift_projection=false".into()]).unwrap();
+    assert!(!s.file.world.rope_drift_projection);
 }
 
 #[test]
@@ -69,6 +76,10 @@ fn bad_input_names_the_field() {
     refused(
         &["world.rope_corner_radius=2.0"],
         "world.rope_corner_radius",
+    );
+    refused(
+        &["world.rope_drift_projection=0"],
+        "world.rope_drift_projection",
     );
     refused(&["puller.1.max_force=[-1.0, 1.0]"], "puller.1.max_force");
     refused(&["mass"], "--set");

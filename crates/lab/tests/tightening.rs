@@ -15,7 +15,12 @@
 /// rounded to one segment (`CORDON_TIGHTENING_SET=world.rope_corner_radius=0.039`): 2 of 10
 /// agree, 6 of 10 end with all three touching, and the simulated perimeters are on average
 /// 3.0 % from the descent's (5.9 % with sharp corners), three of them below it (a lower
-/// minimum than the descent's). `cargo test --release -p lab --test tightening -- --ignored
+/// minimum than the descent's). Under the corrected rope model, where every wrap law holds
+/// (`CORDON_TIGHTENING_SET="world.rope_corner_radius=0.078;world.rope_drift_projection=false"`,
+/// 2026-12-14): 3 of 10 agree, 8 of 10 all touching, 7 of 10 with the descent's contacts,
+/// perimeters 2.3 % from the descent's on average; three of the seven that disagree end
+/// with the descent's contacts below its minimum, by 2.9-4.6 %.
+/// `cargo test --release -p lab --test tightening -- --ignored
 /// --nocapture` prints each trial.
 #[test]
 #[ignore]

@@ -365,6 +365,18 @@ pub struct SolverParams {
     /// corners, then fail (README, *Findings*).
     #[serde(default)]
     pub rope_corner_radius: f64,
+    /// Whether each substep ends the rope's velocity solve with one nonlinear projection
+    /// sweep of its taut segments (the *rope drift* stage of [`World::step`](crate::World::step)).
+    /// Default true. The sweep moves particles along the rope outside the friction model,
+    /// so a rope sliding round a body loses grip: the sliding capstan ratio round a disk at
+    /// μ = 0.3 is 2.30 with it and 2.57 (exact) without (`cordon validate`); the stretch
+    /// laws hold either way.
+    #[serde(default = "default_true")]
+    pub rope_drift_projection: bool,
+}
+
+fn default_true() -> bool {
+    true
 }
 
 impl Default for SolverParams {
@@ -377,6 +389,7 @@ impl Default for SolverParams {
             max_speed: 50.0,
             max_angular_speed: 200.0,
             rope_corner_radius: 0.0,
+            rope_drift_projection: true,
         }
     }
 }

@@ -476,15 +476,12 @@ pub enum WrapBody {
 /// velocity puller, the trailing end held back with 20 N; 3.9 cm segments and 32 substeps
 /// (the robot scenes'), no floor friction. Returns the leading and trailing tensions, N,
 /// averaged over 8 s of steady sliding.
-fn sliding_wrap_tensions(
-    body: WrapBody,
-    mu: f64,
-    corner_radius: f64,
-) -> Result<(f64, f64), String> {
+fn sliding_wrap_tensions(body: WrapBody, mu: f64, rope: RopeOptions) -> Result<(f64, f64), String> {
     let (half, rope_r, seg, hold) = (0.2, 0.003, 0.039, 20.0);
     let mut b = WorldBuilder::new().params(SolverParams {
         substeps: 32,
-        rope_corner_radius: corner_radius,
+        rope_corner_radius: rope.corner_radius,
+        rope_drift_projection: rope.drift_projection,
         ..SolverParams::default()
     });
     let shape = match body {
@@ -563,18 +560,70 @@ fn sliding_wrap_tensions(
 /// The capstan law while sliding, T_lead/T_trail = e^(μπ), for a rope slid round a fixed
 /// disk or box (180°). Over a box the whole turn happens at two corners.
 pub fn sliding_wrap(body: WrapBody, mu: f64) -> LawRow {
-    sliding_wrap_rounded(body, mu, 0.0)
+    sliding_wrap_with(body, mu, RopeOptions::DEFAULT)
+}
+
+/// The rope-model options of [`SolverParams`] that the wrap experiments vary.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RopeOptions {
+    /// `SolverParams::rope_corner_radius`, m.
+    pub corner_radius: f64,
+    /// `SolverParams::rope_drift_projection`.
+    pub drift_projection: bool,
+}
+
+impl RopeOptions {
+    /// The solver's defaults: sharp corners, the drift sweep on.
+    pub const DEFAULT: Self = Self {
+        corner_radius: 0.0,
+        drift_projection: true,
+    };
+    /// The rope model under which every wrap law holds (not the default: the robots'
+    /// protocols, tuned on the default, fail on it; README, *Findings*): no drift sweep,
+    /// corners rounded to 0.078 m, two of the robot scenes' segments (at one segment,
+    /// 0.039 m, the box's sliding ratio at μ = 0.3 is 1.80: too little of the turn lies on
+    /// the arc).
+    pub const CORRECTED: Self = Self {
+        corner_radius: 0.078,
+        drift_projection: false,
+    };
+
+    fn describe(self) -> String {
+        let mut parts = Vec::new();
+        if self.corner_radius > 0.0 {
+            parts.push(format!("corners rounded to {} m", self.corner_radius));
+        }
+        if !self.drift_projection {
+            parts.push("no drift sweep".to_string());
+        }
+        if parts.is_empty() {
+            String::new()
+        } else {
+            format!(" [option: {}]", parts.join(", "))
+        }
+    }
 }
 
 /// [`sliding_wrap`] with the rope seeing the box's corners rounded to `corner_radius` m
 /// (`SolverParams::rope_corner_radius`).
 pub fn sliding_wrap_rounded(body: WrapBody, mu: f64, corner_radius: f64) -> LawRow {
-    let what = match (body, corner_radius > 0.0) {
-        (WrapBody::Disk, _) => "a disk".to_string(),
-        (WrapBody::Box, false) => "a box's two corners".to_string(),
-        (WrapBody::Box, true) => format!("a box's two corners rounded to {corner_radius} m"),
+    sliding_wrap_with(
+        body,
+        mu,
+        RopeOptions {
+            corner_radius,
+            ..RopeOptions::DEFAULT
+        },
+    )
+}
+
+/// [`sliding_wrap`] under the given rope-model options.
+pub fn sliding_wrap_with(body: WrapBody, mu: f64, rope: RopeOptions) -> LawRow {
+    let what = match body {
+        WrapBody::Disk => "a disk",
+        WrapBody::Box => "a box's two corners",
     };
-    let outcome = sliding_wrap_tensions(body, mu, corner_radius).map(|(lead, trail)| {
+    let outcome = sliding_wrap_tensions(body, mu, rope).map(|(lead, trail)| {
         Measured::new(
             lead / trail,
             format!(
@@ -584,7 +633,10 @@ pub fn sliding_wrap_rounded(body: WrapBody, mu: f64, corner_radius: f64) -> LawR
         )
     });
     row(
-        format!("sliding wrap round {what}, μ = {mu}, φ = 180°: T_lead/T_trail = e^(μφ) (ratio)"),
+        format!(
+            "sliding wrap round {what}, μ = {mu}, φ = 180°: T_lead/T_trail = e^(μφ){} (ratio)",
+            rope.describe()
+        ),
         (mu * PI).exp(),
         0.05,
         Scale::Relative,
@@ -932,6 +984,11 @@ pub fn all() -> Vec<LawRow> {
         }
     }
     rows.extend(SLIDING_WRAPS.iter().map(|&(b, mu)| sliding_wrap(b, mu)));
+    rows.extend(
+        SLIDING_WRAPS
+            .iter()
+            .map(|&(b, mu)| sliding_wrap_with(b, mu, RopeOptions::CORRECTED)),
+    );
     rows.push(rope_stretch());
     rows.push(rope_tension());
     rows.push(rope_elastic_strain());

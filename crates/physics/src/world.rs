@@ -266,7 +266,7 @@ impl World {
     ///    the friction force each particle resting on a body carries;
     /// 3. **predict** positions from velocities;
     /// 4. **rope drift**: one nonlinear projection sweep removes the chain's second-order
-    ///    stretch;
+    ///    stretch (unless `SolverParams::rope_drift_projection` is off);
     /// 5. **body contacts**: body–body penetration projected out, two points per face;
     /// 6. **rope contacts**: particles projected out of bodies, and those resting on one
     ///    found;
@@ -288,7 +288,9 @@ impl World {
             self.scratch.particle_contacts.clear();
             rope::solve_chain_velocities(&self.model, &mut self.state, &mut self.scratch, h);
             self.predict_positions(h);
-            rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch, h);
+            if self.model.params.rope_drift_projection {
+                rope::project_chain_drift(&self.model, &mut self.state, &mut self.scratch, h);
+            }
             contact::solve_body_contacts(&self.model, &mut self.state, &mut self.scratch);
             contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch);
             self.update_velocities(h);

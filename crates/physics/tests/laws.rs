@@ -164,6 +164,41 @@ fn b_sliding_capstan_round_a_box() {
     check(validation::sliding_wrap(validation::WrapBody::Box, 0.3));
 }
 
+/// (b) Under the corrected rope model (`validation::RopeOptions::CORRECTED`: no drift
+/// sweep, corners rounded to two segments) the sliding capstan ratio round a disk is
+/// e^(μφ): the drift sweep's projection moves particles along the rope outside the
+/// friction model, which is what the default loses.
+#[test]
+fn b_corrected_rope_sliding_capstan_round_a_disk() {
+    check(validation::sliding_wrap_with(
+        validation::WrapBody::Disk,
+        0.3,
+        validation::RopeOptions::CORRECTED,
+    ));
+}
+
+/// (b) Under the corrected rope model a frictionless rope slides over a box's corners with
+/// no tension difference.
+#[test]
+fn b_corrected_rope_frictionless_wrap_round_a_box() {
+    check(validation::sliding_wrap_with(
+        validation::WrapBody::Box,
+        0.0,
+        validation::RopeOptions::CORRECTED,
+    ));
+}
+
+/// (b) Under the corrected rope model the sliding capstan ratio over a box's two corners is
+/// e^(μφ).
+#[test]
+fn b_corrected_rope_sliding_capstan_round_a_box() {
+    check(validation::sliding_wrap_with(
+        validation::WrapBody::Box,
+        0.3,
+        validation::RopeOptions::CORRECTED,
+    ));
+}
+
 /// (c) A rope held at one end and pulled with 70 N at the other stretches under 1 %, and its
 /// multipliers (every segment, and the force on the anchor) read 70 N.
 #[test]
@@ -238,7 +273,7 @@ fn validation_rows_are_consistent() {
         1 + validation::KINETIC_PULL_FACTORS.len()
             + 3
             + validation::CAPSTAN_MUS.len() * validation::CAPSTAN_ANGLES_DEG.len()
-            + validation::SLIDING_WRAPS.len()
+            + 2 * validation::SLIDING_WRAPS.len() // the default rope and the corrected option
             + 8
     );
     assert!(rows[0].law.starts_with("static hold"));

@@ -263,7 +263,9 @@ impl Rig {
         let nodes = self.world.rope_nodes(rope);
         let lp = crate::metrics::first_loop(nodes)?;
         let rm = &self.world.model().ropes[rope];
-        let tol = 0.5 * rm.segment_length + rm.radius;
+        // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
+        let rho = self.world.model().params.rope_corner_radius;
+        let tol = 0.5 * rm.segment_length + rm.radius + (std::f64::consts::SQRT_2 - 1.0) * rho;
         Some(
             self.boxes
                 .iter()

@@ -68,10 +68,32 @@ pub fn load(text: &str, overrides: &[String]) -> Result<Scenario, ScenarioError>
     let mut table: toml::Table =
         toml::from_str(text).map_err(|e| err("file", format!("not valid TOML: {e}")))?;
     apply_overrides(&mut table, overrides)?;
-    let file: ScenarioFile = table
-        .try_into()
-        .map_err(|e: toml::de::Error| err("file", e.message().to_string()))?;
+    let file: ScenarioFile =
+        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+            let field = dotted_path(e.path());
+            let reason = e.into_inner().message().to_string();
+            if field.is_empty() {
+                err("file", reason)
+            } else {
+                err(&field, reason)
+            }
+        })?;
     file.validate()
+}
+
+/// A deserializer's path in the scenario's own spelling: dotted, arrays of tables counted
+/// from 1 (`box.2.mass`), as `--set` takes them.
+fn dotted_path(path: &serde_path_to_error::Path) -> String {
+    use serde_path_to_error::Segment;
+    path.iter()
+        .filter_map(|seg| match seg {
+            Segment::Seq { index } => Some((index + 1).to_string()),
+            Segment::Map { key } => Some(key.clone()),
+            Segment::Enum { variant } => Some(variant.clone()),
+            Segment::Unknown => None,
+        })
+        .collect::<Vec<_>>()
+        .join(".")
 }
 
 /// What the world made of a file's `[[puller]]`: a point puller or a body.
@@ -208,6 +230,7 @@ impl Scenario {
             substeps: f.world.substeps,
             gravity: f.world.gravity,
             rope_corner_radius: f.world.rope_corner_radius,
+            rope_drift_projection: f.world.rope_drift_projection,
             ..SolverParams::default()
         });
         for bx in &f.boxes {

@@ -103,6 +103,8 @@ pub struct WorldSection {
     /// Radius to which the rope sees every rectangle's corners rounded (the boxes', the
     /// Pioneer's), m, in [0, 1]. Default 0.
     pub rope_corner_radius: f64,
+    /// Whether the rope's drift projection sweep runs each substep. Default true.
+    pub rope_drift_projection: bool,
 }
 
 impl Default for WorldSection {
@@ -115,6 +117,7 @@ impl Default for WorldSection {
             floor_static_friction: 0.5,
             floor_kinetic_friction: 0.4,
             rope_corner_radius: 0.0,
+            rope_drift_projection: true,
         }
     }
 }
