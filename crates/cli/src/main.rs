@@ -75,6 +75,14 @@ enum AnalyzeCommand {
 }
 
 fn main() {
+    // Rust ignores SIGPIPE, so printing into a closed pipe (`cordon … --json | head`)
+    // panics; a command-line tool should end quietly there, as the shell's tools do.
+    #[cfg(unix)]
+    // SAFETY: called first thing in main, before any thread exists; SIG_DFL is a valid
+    // disposition for SIGPIPE.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     let cli = Cli::parse();
     // A panic is a crash, exit 1 like any failure (not Rust's 101); the hook has printed it.
     let result = std::panic::catch_unwind(|| dispatch(cli)).unwrap_or_else(|_| {

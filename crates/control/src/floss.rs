@@ -16,9 +16,13 @@ use crate::signals::{MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Numbers of the flossing protocol.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A scenario's `[floss]` section sets any of these but the count, which the plan gives; every
+/// field is optional (its default here).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct FlossParams {
     /// Strokes to run in total (both robots), ≥ 1.
+    #[serde(skip)]
     pub strokes: usize,
     /// Speed of the active pull, m/s.
     pub pull_speed_mps: f64,
@@ -46,6 +50,12 @@ pub struct FlossParams {
     pub stop_debounce_s: f64,
     /// Safety limit on one stroke, s.
     pub stroke_timeout_s: f64,
+    /// The starting passive robot tugs again when it has not been towed (moved more than
+    /// `towed_min_m`) this long after its tug, s, as in ratcheting: a tug spent taking up
+    /// the slack the last skill left is retried rather than waited out.
+    pub tug_retry_s: f64,
+    /// Travel that counts as being towed for the tug retry, m.
+    pub towed_min_m: f64,
 }
 
 impl Default for FlossParams {
@@ -65,6 +75,8 @@ impl Default for FlossParams {
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
             stroke_timeout_s: 40.0,
+            tug_retry_s: 5.0,
+            towed_min_m: 0.05,
         }
     }
 }
@@ -93,6 +105,8 @@ pub struct Flosser {
     state: FlossState,
     since: f64,
     started: bool,
+    /// When the controller first ran, s (the start tug's retries stop a stroke timeout on).
+    started_at_s: f64,
     strokes: usize,
     noticed: usize,
     tug: MoveDetector,
@@ -112,6 +126,7 @@ impl Flosser {
             },
             since: 0.0,
             started: false,
+            started_at_s: 0.0,
             strokes: 0,
             noticed: 0,
             tug: MoveDetector::new(p.tug_threshold_m),
@@ -154,6 +169,7 @@ impl Controller for Flosser {
         if !self.started {
             self.started = true;
             self.since = t;
+            self.started_at_s = t;
             if self.state == FlossState::Tug {
                 ev.emit("tug sent");
             }
@@ -194,6 +210,13 @@ impl Controller for Flosser {
             }
             FlossState::Towed => {
                 let towed = obs.odometry.distance(&self.mark);
+                // Only the start tug is retried: later strokes start on the stop signal.
+                let retrying = self.strokes == 0 && t - self.started_at_s < p.stroke_timeout_s;
+                if retrying && towed <= p.towed_min_m && elapsed > p.tug_retry_s {
+                    ev.emit("not towed: tug again");
+                    transition(&mut self.state, FlossState::Tug, &mut self.since, t, ev);
+                    return Command::drive(-p.tug_speed_mps, p.tug_power);
+                }
                 if towed >= p.stroke_m || elapsed > p.stroke_timeout_s {
                     if towed < p.stroke_m {
                         ev.emit("timeout: towed");

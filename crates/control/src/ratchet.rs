@@ -23,9 +23,13 @@ use crate::signals::{MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Numbers of the ratcheting protocol (the paper's where it gives them).
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A scenario's `[ratchet]` section sets any of these but the count, which the plan gives; every
+/// field is optional (its default here).
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[serde(default, deny_unknown_fields)]
 pub struct RatchetParams {
     /// Iterations to run, ≥ 1.
+    #[serde(skip)]
     pub iterations: usize,
     /// Speed of the tow (active) and of the pull (passive), m/s.
     pub tow_speed_mps: f64,

@@ -72,6 +72,12 @@ fn robot_fields_are_validated() {
     refused(&["robot.1.pose=[-2.0, 0.0, 0.0]"], "rope.path");
     refused(&["robot.1.kind=\"rwi\""], "robot.1.kind");
     refused(&["control_rate_hz=0"], "control_rate_hz");
+    refused(&["ratchet.dig_in_s=-1"], "ratchet.dig_in_s");
+    refused(&["ratchet.tow_power=1.2"], "ratchet.tow_power");
+    refused(&["floss.pull_speed_mps=0"], "floss.pull_speed_mps");
+    refused(&["floss.stroke_m=nan"], "floss.stroke_m");
+    refused(&["floss.strokes=3"], "floss.strokes"); // the plan gives the count
+    refused(&["ratchet.dig_in=4"], "ratchet.dig_in");
     refused(&["plan=[\"ratchet:0\"]"], "plan");
     refused(&["plan=[\"jump\"]"], "plan");
     refused(
@@ -89,4 +95,22 @@ fn plans_and_batteries_override() {
     .unwrap();
     assert_eq!(sc.file.plan, vec!["floss:3".to_string()]);
     assert_eq!(sc.build_rig().unwrap().robots[0].battery, 0.5);
+}
+
+#[test]
+fn protocol_sections_override_the_defaults() {
+    let sc = load(prebound(), &[]).unwrap();
+    assert_eq!(sc.file.ratchet, control::ratchet::RatchetParams::default());
+    assert_eq!(sc.file.floss, control::floss::FlossParams::default());
+    let sc = load(
+        prebound(),
+        &["ratchet.dig_in_s=6".into(), "floss.tug_power=0.5".into()],
+    )
+    .unwrap();
+    assert_eq!(sc.file.ratchet.dig_in_s, 6.0);
+    assert_eq!(
+        sc.file.ratchet.tow_power, 0.8,
+        "the rest keep their defaults"
+    );
+    assert_eq!(sc.file.floss.tug_power, 0.5);
 }

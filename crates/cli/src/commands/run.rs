@@ -239,8 +239,8 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
             std::slice::from_ref(step),
             bonnie,
             clyde,
-            Default::default(),
-            Default::default(),
+            sc.file.ratchet,
+            sc.file.floss,
             &mut |r: &Rig| {
                 if let (Some(rec), None) = (recorder.as_mut(), replay_error.as_ref()) {
                     if let Err(e) = record(rec, r, false) {

@@ -37,6 +37,42 @@ pub struct ScenarioFile {
     /// Rate at which robot controllers run, Hz, in [1, 1000]. Default 20.
     #[serde(default = "default_control_rate")]
     pub control_rate_hz: f64,
+    /// `[ratchet]`: the ratcheting protocol's numbers (every field optional; the count comes
+    /// from the plan). README, *Scenario files*.
+    #[serde(default)]
+    pub ratchet: control::ratchet::RatchetParams,
+    /// `[floss]`: the flossing protocol's numbers, as `[ratchet]`.
+    #[serde(default)]
+    pub floss: control::floss::FlossParams,
+}
+
+/// Checks a protocol section field by field, by the unit its name ends in: `_power` a
+/// fraction of full force in [0, 1], `_mps` a speed in (0, 5] m/s, `_s` a duration in
+/// [0, 10⁴] s, `_m` a length in [0, 100] m.
+fn check_protocol<T: Serialize>(section: &str, params: &T) -> Result<(), ScenarioError> {
+    let table = toml::Table::try_from(params)
+        .map_err(|e| err(section, format!("cannot be read back: {e}")))?;
+    for (name, value) in &table {
+        let field = format!("{section}.{name}");
+        let Some(v) = value.as_float() else {
+            return Err(err(field, "must be a number"));
+        };
+        if name.ends_with("_power") {
+            finite_in(&field, v, 0.0, 1.0)?;
+        } else if name.ends_with("_mps") {
+            positive_le(&field, v, 5.0)?;
+        } else if name.ends_with("_s") {
+            finite_in(&field, v, 0.0, 1e4)?;
+        } else if name.ends_with("_m") {
+            finite_in(&field, v, 0.0, 100.0)?;
+        } else {
+            return Err(err(
+                field,
+                "has no unit this check knows (a bug: name it by its unit)",
+            ));
+        }
+    }
+    Ok(())
 }
 
 fn default_control_rate() -> f64 {
@@ -483,6 +519,8 @@ impl ScenarioFile {
 
     fn check_robots(&self) -> Result<(), ScenarioError> {
         finite_in("control_rate_hz", self.control_rate_hz, 1.0, 1000.0)?;
+        check_protocol("ratchet", &self.ratchet)?;
+        check_protocol("floss", &self.floss)?;
         match robots::plan::parse_plan(&self.plan) {
             Err(e) => return Err(err("plan", e)),
             Ok(steps)
