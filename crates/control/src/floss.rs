@@ -16,6 +16,7 @@ use crate::signals::{MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Numbers of the flossing protocol.
+///
 /// A scenario's `[floss]` section sets any of these but the count, which the plan gives; every
 /// field is optional (its default here).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

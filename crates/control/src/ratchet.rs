@@ -23,6 +23,7 @@ use crate::signals::{MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Numbers of the ratcheting protocol (the paper's where it gives them).
+///
 /// A scenario's `[ratchet]` section sets any of these but the count, which the plan gives; every
 /// field is optional (its default here).
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]

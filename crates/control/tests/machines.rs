@@ -296,6 +296,42 @@ fn flossers_alternate_roles_on_the_stop_signal() {
     assert_eq!(a.signals_noticed(), 2);
 }
 
+/// The starting passive flosser tugs again when nobody tows it, as the ratchet's does, but
+/// only until a stroke timeout after it started; a stroke's passive robot never re-tugs.
+#[test]
+fn flosser_retries_an_unanswered_start_tug() {
+    let p = FlossParams {
+        strokes: 2,
+        ..Default::default()
+    };
+    let mut b = Flosser::new(p, false);
+    let mut s = Script::new();
+    let mut tugs = 0;
+    let mut was_tug = true;
+    // Nobody answers: it stands still for two stroke timeouts.
+    while s.t < 2.0 * p.stroke_timeout_s {
+        let cmd = s.tick(&mut b, 0.0, false);
+        let tugging = b.state() == FlossState::Tug;
+        if tugging && !was_tug {
+            tugs += 1;
+            assert!(
+                forward_target(&cmd) < 0.0,
+                "a tug drives away from the group"
+            );
+        }
+        was_tug = tugging;
+    }
+    // Retry k comes (just after) k·(tug_s + tug_retry_s) from the start, while that is
+    // within the stroke timeout: 8, 16, 24, 32 s with the defaults.
+    let period = p.tug_s + p.tug_retry_s;
+    let expected = (p.stroke_timeout_s / period).ceil() as usize - 1;
+    assert_eq!(tugs, expected, "retries within the first stroke timeout");
+    assert_eq!(s.log.matching("not towed: tug again").count(), expected);
+    // Then it gives up waiting and digs in: the stroke times out as before.
+    assert_ne!(b.state(), FlossState::Tug);
+    assert!(s.log.matching("timeout: towed").count() >= 1);
+}
+
 #[test]
 fn event_sink_stamps_robot_and_time() {
     let mut log = EventLog::new();
