@@ -332,6 +332,30 @@ fn flosser_retries_an_unanswered_start_tug() {
     assert!(s.log.matching("timeout: towed").count() >= 1);
 }
 
+/// A turn the rope lets creep (never still, never there) gives up after its timeout and
+/// says so, rather than turning for ever.
+#[test]
+fn a_creeping_turn_times_out() {
+    use control::bind::moves::TurnBy;
+    let mut turn = TurnBy::new(1.0, 0.3);
+    let mut log = EventLog::new();
+    let mut t = 0.0;
+    let mut heading = 0.0;
+    let rate = 0.025; // rad/s: too fast to count as held, too slow to get there in time
+    while t < 60.0 {
+        let mut o = obs(t, 0.0, 0.0);
+        o.odometry.heading = heading;
+        o.turn_rate_radps = rate;
+        if turn.step(&o, &mut log.sink("R", t)).is_none() {
+            break;
+        }
+        heading += rate * DT;
+        t += DT;
+    }
+    assert!((19.9..21.0).contains(&t), "the turn ended at {t:.2} s");
+    assert_eq!(log.matching("turn timed out").count(), 1);
+}
+
 #[test]
 fn event_sink_stamps_robot_and_time() {
     let mut log = EventLog::new();

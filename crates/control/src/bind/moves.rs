@@ -122,8 +122,9 @@ impl GoTo {
     }
 }
 
-/// Turns on the spot by a signed angle (rad) from where it starts; ends when there, or when
-/// the rope holds it (drive at full torque, encoders still for `STALL_S`), which it then
+/// Turns on the spot by a signed angle (rad) from where it starts; ends when there, when
+/// the rope holds it (drive at full torque, encoders still for `STALL_S`), or when it has
+/// tried for `TURN_TIMEOUT_S` (the rope letting it creep, never quite still), which it then
 /// reports.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurnBy {
@@ -132,11 +133,15 @@ pub struct TurnBy {
     /// Turn rate, rad/s.
     pub rate_radps: f64,
     target: Option<f64>,
+    started_s: Option<f64>,
     stalled_since: Option<f64>,
 }
 
 /// How long a commanded turn must be still to count as held, s.
 const STALL_S: f64 = 1.0;
+
+/// The longest a turn tries, s (a free quarter turn at 0.3 rad/s takes 5 s).
+const TURN_TIMEOUT_S: f64 = 20.0;
 
 impl TurnBy {
     /// A turn by `by_rad` at up to `rate_radps`.
@@ -145,6 +150,7 @@ impl TurnBy {
             by_rad,
             rate_radps,
             target: None,
+            started_s: None,
             stalled_since: None,
         }
     }
@@ -155,6 +161,14 @@ impl TurnBy {
             .target
             .get_or_insert(obs.odometry.heading + self.by_rad);
         let c = turn_to(obs, target, self.rate_radps)?;
+        let started = *self.started_s.get_or_insert(obs.time_s);
+        if obs.time_s - started > TURN_TIMEOUT_S {
+            ev.emit(format!(
+                "turn timed out {:.0}° short",
+                (target - obs.odometry.heading).abs().to_degrees()
+            ));
+            return None;
+        }
         // Held: commanded to turn briskly (not just creeping in on the target) but still.
         if obs.turn_rate_radps.abs() >= 0.02 || c.turn.target().abs() < 0.05 {
             self.stalled_since = None;
