@@ -34,7 +34,10 @@ pub struct RatchetParams {
     pub iterations: usize,
     /// Speed of the tow (active) and of the pull (passive), m/s.
     pub tow_speed_mps: f64,
-    /// Power of the tow and of the pull, fraction of full force.
+    /// Power of the tow, fraction of full force. Default 0.7 (105 N at full battery): the
+    /// passive robot's dig-in (full power, 150 N) must out-hold it with a margin, or the
+    /// stop signal is missed; at 0.8 (120 N) it was missed in one of 12 `paper` runs and,
+    /// on the corrected rope (README, *The physics*), whenever the group turned in its loop.
     pub tow_power: f64,
     /// Power of translational compliance while being towed, fraction of full force.
     pub compliance_power: f64,
@@ -94,7 +97,7 @@ impl Default for RatchetParams {
         Self {
             iterations: 1,
             tow_speed_mps: 0.1,
-            tow_power: 0.8,
+            tow_power: 0.7,
             compliance_power: 0.25,
             slip_power: 0.3,
             release_power: 0.1,

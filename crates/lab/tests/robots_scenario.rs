@@ -109,7 +109,8 @@ fn protocol_sections_override_the_defaults() {
     .unwrap();
     assert_eq!(sc.file.ratchet.dig_in_s, 6.0);
     assert_eq!(
-        sc.file.ratchet.tow_power, 0.8,
+        sc.file.ratchet.tow_power,
+        control::ratchet::RatchetParams::default().tow_power,
         "the rest keep their defaults"
     );
     assert_eq!(sc.file.floss.tug_power, 0.5);

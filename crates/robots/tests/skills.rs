@@ -73,11 +73,11 @@ fn flossing_turns_the_group_back_and_forth() {
 
 #[test]
 fn a_low_battery_passive_robots_stop_signal_is_missed() {
-    // At 55 % battery Bonnie digs in with 82.5 N against Clyde's 120 N tow: Clyde does not
+    // At 55 % battery Bonnie digs in with 82.5 N against Clyde's 105 N tow: Clyde does not
     // slow below 0.65 of his command while she digs in, so he misses her stop signal and tows
     // on (at full battery she holds 150 N and he notices within a second: see the ratchet
-    // test). The window is narrow: at 60 % the group's own drag on top of her 90 N slows him
-    // enough to notice, and at 50 % or less her tug is never answered, so she never digs in.
+    // test). At 50 % it is missed too; at 60 % the group's own drag on top of her 90 N slows
+    // him enough to notice.
     let scene = PreboundScene {
         battery: [0.55, 1.0],
         ..Default::default()
