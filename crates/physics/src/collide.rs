@@ -41,17 +41,15 @@ impl Collider {
     /// radius plus ρ (`SolverParams::rope_corner_radius` says why). Disks, polygons and a
     /// zero radius: the body's own collider.
     pub fn for_rope(shape: &Shape, corner_radius: f64) -> (Self, f64) {
+        let rho = shape.rope_corner_radius(corner_radius);
         match shape {
-            Shape::Rectangle { length, width } if corner_radius > 0.0 => {
-                let rho = corner_radius.min(0.25 * length.min(*width));
-                (
-                    Collider::Cuboid(Cuboid::new(DVec2::new(
-                        0.5 * length - rho,
-                        0.5 * width - rho,
-                    ))),
-                    rho,
-                )
-            }
+            Shape::Rectangle { length, width } if rho > 0.0 => (
+                Collider::Cuboid(Cuboid::new(DVec2::new(
+                    0.5 * length - rho,
+                    0.5 * width - rho,
+                ))),
+                rho,
+            ),
             other => (Self::new(other), 0.0),
         }
     }

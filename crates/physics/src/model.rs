@@ -39,6 +39,18 @@ impl Shape {
             Shape::Polygon(p) => p.area(),
         }
     }
+
+    /// The radius, m, to which the rope sees this shape's corners rounded when
+    /// `SolverParams::rope_corner_radius` is `requested` m: a rectangle's, capped at a quarter
+    /// of its shorter side; 0 for disks and polygons, whose outline the rope meets as it is.
+    pub fn rope_corner_radius(&self, requested: f64) -> f64 {
+        match self {
+            Shape::Rectangle { length, width } if requested > 0.0 => {
+                requested.min(0.25 * length.min(*width))
+            }
+            _ => 0.0,
+        }
+    }
 }
 
 /// How the mass of a body is given.
@@ -508,5 +520,22 @@ impl Model {
     /// Number of rope particles (all ropes, tied nodes included).
     pub fn particle_count(&self) -> usize {
         self.particle_inv_mass.len()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn rope_corner_radius_is_capped_and_only_for_rectangles() {
+        let r = Shape::Rectangle {
+            length: 0.8,
+            width: 0.2,
+        };
+        assert_eq!(r.rope_corner_radius(0.0), 0.0);
+        assert_eq!(r.rope_corner_radius(0.03), 0.03);
+        assert_eq!(r.rope_corner_radius(0.2), 0.05, "a quarter of the shorter side");
+        assert_eq!(Shape::Disk { radius: 0.3 }.rope_corner_radius(0.1), 0.0);
     }
 }

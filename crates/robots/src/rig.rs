@@ -263,14 +263,15 @@ impl Rig {
         let nodes = self.world.rope_nodes(rope);
         let lp = crate::metrics::first_loop(nodes)?;
         let rm = &self.world.model().ropes[rope];
-        // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
-        let rho = self.world.model().params.rope_corner_radius;
-        let tol = 0.5 * rm.segment_length + rm.radius + (std::f64::consts::SQRT_2 - 1.0) * rho;
-        Some(
-            self.boxes
-                .iter()
-                .all(|&b| crate::metrics::encloses(&self.world, &lp, b, tol)),
-        )
+        let model = self.world.model();
+        Some(self.boxes.iter().all(|&b| {
+            // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
+            let rho = model.bodies[b]
+                .shape
+                .rope_corner_radius(model.params.rope_corner_radius);
+            let tol = 0.5 * rm.segment_length + rm.radius + (std::f64::consts::SQRT_2 - 1.0) * rho;
+            crate::metrics::encloses(&self.world, &lp, b, tol)
+        }))
     }
 
     /// Largest segment tension of the rope, N (for reports and checks, never controllers).
