@@ -6,7 +6,7 @@
 use lab::scenario::{built_in, load};
 use physics::DVec2;
 
-/// The corrected rope (`physics::validation::RopeOptions::CORRECTED`) as scenario overrides.
+/// The corrected rope (`physics::RopeModelOptions::CORRECTED`) as scenario overrides.
 const CORRECTED: [&str; 2] = [
     "world.rope_drift_projection=false",
     "world.rope_corner_radius=0.078",

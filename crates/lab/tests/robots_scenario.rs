@@ -38,6 +38,29 @@ fn prebound_file_is_the_prebound_scene() {
     assert_eq!(a.robots[1].name, "Clyde");
 }
 
+/// The in-code scene takes the corrected rope model as the file takes its two overrides.
+#[test]
+fn the_corrected_rope_is_the_same_in_the_file_and_the_scene() {
+    let set = [
+        "world.rope_drift_projection=false".to_string(),
+        "world.rope_corner_radius=0.078".to_string(),
+    ];
+    let a = load(prebound(), &set).unwrap().build_rig().unwrap();
+    let b = robots::scenes::PreboundScene {
+        rope_model: physics::RopeModelOptions::CORRECTED,
+        ..Default::default()
+    }
+    .build()
+    .unwrap();
+    let corrected =
+        physics::SolverParams::default().with_rope_model(physics::RopeModelOptions::CORRECTED);
+    for rig in [&a, &b] {
+        let p = rig.world.model().params;
+        assert_eq!(p.rope_corner_radius, corrected.rope_corner_radius);
+        assert_eq!(p.rope_drift_projection, corrected.rope_drift_projection);
+    }
+}
+
 #[test]
 fn paper_file_is_the_paper_scene() {
     let sc = load(built_in("paper").expect("built-in"), &[]).unwrap();

@@ -71,7 +71,8 @@ pub use error::{BuildError, Entity, StepError};
 pub use glam::DVec2;
 pub use model::{
     BodyDef, BodyDrive, BodyModel, Drive, DriveFrame, FloorFriction, MassSpec, Model, PullerDef,
-    PullerModel, RopeContact, RopeDef, RopeEnd, RopeModel, Shape, SolverParams, STANDARD_GRAVITY,
+    PullerModel, RopeContact, RopeDef, RopeEnd, RopeModel, RopeModelOptions, Shape, SolverParams,
+    STANDARD_GRAVITY,
 };
 pub use state::State;
 pub use world::World;

@@ -406,6 +406,45 @@ impl Default for SolverParams {
     }
 }
 
+/// The two rope-model options of [`SolverParams`] (`rope_corner_radius`,
+/// `rope_drift_projection`) as one value: the default rope and the corrected one, under which
+/// every wrap law of `cordon validate` holds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RopeModelOptions {
+    /// `SolverParams::rope_corner_radius`, m.
+    pub corner_radius: f64,
+    /// `SolverParams::rope_drift_projection`.
+    pub drift_projection: bool,
+}
+
+impl RopeModelOptions {
+    /// The solver's defaults: sharp corners, the drift sweep on.
+    pub const DEFAULT: Self = Self {
+        corner_radius: 0.0,
+        drift_projection: true,
+    };
+    /// The rope model under which every wrap law holds (not the default: on it the robots'
+    /// `paper` plan succeeds in 2 of 6 seeds; README, *The physics*): no drift sweep,
+    /// corners rounded to 0.078 m, two of the robot scenes' segments (at one segment,
+    /// 0.039 m, the box's sliding ratio at μ = 0.3 is 1.80: too little of the turn lies on
+    /// the arc).
+    pub const CORRECTED: Self = Self {
+        corner_radius: 0.078,
+        drift_projection: false,
+    };
+}
+
+impl SolverParams {
+    /// These parameters with the rope model `rope`.
+    pub fn with_rope_model(self, rope: RopeModelOptions) -> Self {
+        Self {
+            rope_corner_radius: rope.corner_radius,
+            rope_drift_projection: rope.drift_projection,
+            ..self
+        }
+    }
+}
+
 /// A body as the solver sees it (cold, read-only data).
 #[derive(Debug, Clone)]
 pub struct BodyModel {
@@ -535,7 +574,11 @@ mod tests {
         };
         assert_eq!(r.rope_corner_radius(0.0), 0.0);
         assert_eq!(r.rope_corner_radius(0.03), 0.03);
-        assert_eq!(r.rope_corner_radius(0.2), 0.05, "a quarter of the shorter side");
+        assert_eq!(
+            r.rope_corner_radius(0.2),
+            0.05,
+            "a quarter of the shorter side"
+        );
         assert_eq!(Shape::Disk { radius: 0.3 }.rope_corner_radius(0.1), 0.0);
     }
 }

@@ -28,8 +28,8 @@
 //! round a box's corners at μ = 0 and 0.3 (the rope cuts the corners; README, *Findings*).
 
 use crate::{
-    scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape, SolverParams,
-    World, WorldBuilder, STANDARD_GRAVITY,
+    scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, RopeModelOptions, Shape,
+    SolverParams, World, WorldBuilder, STANDARD_GRAVITY,
 };
 use serde::Serialize;
 use std::f64::consts::PI;
@@ -476,14 +476,19 @@ pub enum WrapBody {
 /// velocity puller, the trailing end held back with 20 N; 3.9 cm segments and 32 substeps
 /// (the robot scenes'), no floor friction. Returns the leading and trailing tensions, N,
 /// averaged over 8 s of steady sliding.
-fn sliding_wrap_tensions(body: WrapBody, mu: f64, rope: RopeOptions) -> Result<(f64, f64), String> {
+fn sliding_wrap_tensions(
+    body: WrapBody,
+    mu: f64,
+    rope: RopeModelOptions,
+) -> Result<(f64, f64), String> {
     let (half, rope_r, seg, hold) = (0.2, 0.003, 0.039, 20.0);
-    let mut b = WorldBuilder::new().params(SolverParams {
-        substeps: 32,
-        rope_corner_radius: rope.corner_radius,
-        rope_drift_projection: rope.drift_projection,
-        ..SolverParams::default()
-    });
+    let mut b = WorldBuilder::new().params(
+        SolverParams {
+            substeps: 32,
+            ..SolverParams::default()
+        }
+        .with_rope_model(rope),
+    );
     let shape = match body {
         WrapBody::Disk => Shape::Disk { radius: half },
         WrapBody::Box => Shape::Rectangle {
@@ -560,47 +565,22 @@ fn sliding_wrap_tensions(body: WrapBody, mu: f64, rope: RopeOptions) -> Result<(
 /// The capstan law while sliding, T_lead/T_trail = e^(μπ), for a rope slid round a fixed
 /// disk or box (180°). Over a box the whole turn happens at two corners.
 pub fn sliding_wrap(body: WrapBody, mu: f64) -> LawRow {
-    sliding_wrap_with(body, mu, RopeOptions::DEFAULT)
+    sliding_wrap_with(body, mu, RopeModelOptions::DEFAULT)
 }
 
-/// The rope-model options of [`SolverParams`] that the wrap experiments vary.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct RopeOptions {
-    /// `SolverParams::rope_corner_radius`, m.
-    pub corner_radius: f64,
-    /// `SolverParams::rope_drift_projection`.
-    pub drift_projection: bool,
-}
-
-impl RopeOptions {
-    /// The solver's defaults: sharp corners, the drift sweep on.
-    pub const DEFAULT: Self = Self {
-        corner_radius: 0.0,
-        drift_projection: true,
-    };
-    /// The rope model under which every wrap law holds (not the default: the robots'
-    /// protocols, tuned on the default, fail on it; README, *Findings*): no drift sweep,
-    /// corners rounded to 0.078 m, two of the robot scenes' segments (at one segment,
-    /// 0.039 m, the box's sliding ratio at μ = 0.3 is 1.80: too little of the turn lies on
-    /// the arc).
-    pub const CORRECTED: Self = Self {
-        corner_radius: 0.078,
-        drift_projection: false,
-    };
-
-    fn describe(self) -> String {
-        let mut parts = Vec::new();
-        if self.corner_radius > 0.0 {
-            parts.push(format!("corners rounded to {} m", self.corner_radius));
-        }
-        if !self.drift_projection {
-            parts.push("no drift sweep".to_string());
-        }
-        if parts.is_empty() {
-            String::new()
-        } else {
-            format!(" [option: {}]", parts.join(", "))
-        }
+/// The option a law row runs under, as a tag for its text (empty for the defaults).
+fn describe_rope(rope: RopeModelOptions) -> String {
+    let mut parts = Vec::new();
+    if rope.corner_radius > 0.0 {
+        parts.push(format!("corners rounded to {} m", rope.corner_radius));
+    }
+    if !rope.drift_projection {
+        parts.push("no drift sweep".to_string());
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(" [option: {}]", parts.join(", "))
     }
 }
 
@@ -610,15 +590,15 @@ pub fn sliding_wrap_rounded(body: WrapBody, mu: f64, corner_radius: f64) -> LawR
     sliding_wrap_with(
         body,
         mu,
-        RopeOptions {
+        RopeModelOptions {
             corner_radius,
-            ..RopeOptions::DEFAULT
+            ..RopeModelOptions::DEFAULT
         },
     )
 }
 
 /// [`sliding_wrap`] under the given rope-model options.
-pub fn sliding_wrap_with(body: WrapBody, mu: f64, rope: RopeOptions) -> LawRow {
+pub fn sliding_wrap_with(body: WrapBody, mu: f64, rope: RopeModelOptions) -> LawRow {
     let what = match body {
         WrapBody::Disk => "a disk",
         WrapBody::Box => "a box's two corners",
@@ -635,7 +615,7 @@ pub fn sliding_wrap_with(body: WrapBody, mu: f64, rope: RopeOptions) -> LawRow {
     row(
         format!(
             "sliding wrap round {what}, μ = {mu}, φ = 180°: T_lead/T_trail = e^(μφ){} (ratio)",
-            rope.describe()
+            describe_rope(rope)
         ),
         (mu * PI).exp(),
         0.05,
@@ -987,7 +967,7 @@ pub fn all() -> Vec<LawRow> {
     rows.extend(
         SLIDING_WRAPS
             .iter()
-            .map(|&(b, mu)| sliding_wrap_with(b, mu, RopeOptions::CORRECTED)),
+            .map(|&(b, mu)| sliding_wrap_with(b, mu, RopeModelOptions::CORRECTED)),
     );
     rows.push(rope_stretch());
     rows.push(rope_tension());

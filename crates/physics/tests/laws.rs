@@ -164,7 +164,7 @@ fn b_sliding_capstan_round_a_box() {
     check(validation::sliding_wrap(validation::WrapBody::Box, 0.3));
 }
 
-/// (b) Under the corrected rope model (`validation::RopeOptions::CORRECTED`: no drift
+/// (b) Under the corrected rope model (`physics::RopeModelOptions::CORRECTED`: no drift
 /// sweep, corners rounded to two segments) the sliding capstan ratio round a disk is
 /// e^(μφ): the drift sweep's projection moves particles along the rope outside the
 /// friction model, which is what the default loses.
@@ -173,7 +173,7 @@ fn b_corrected_rope_sliding_capstan_round_a_disk() {
     check(validation::sliding_wrap_with(
         validation::WrapBody::Disk,
         0.3,
-        validation::RopeOptions::CORRECTED,
+        physics::RopeModelOptions::CORRECTED,
     ));
 }
 
@@ -184,7 +184,7 @@ fn b_corrected_rope_frictionless_wrap_round_a_box() {
     check(validation::sliding_wrap_with(
         validation::WrapBody::Box,
         0.0,
-        validation::RopeOptions::CORRECTED,
+        physics::RopeModelOptions::CORRECTED,
     ));
 }
 
@@ -195,7 +195,7 @@ fn b_corrected_rope_sliding_capstan_round_a_box() {
     check(validation::sliding_wrap_with(
         validation::WrapBody::Box,
         0.3,
-        validation::RopeOptions::CORRECTED,
+        physics::RopeModelOptions::CORRECTED,
     ));
 }
 

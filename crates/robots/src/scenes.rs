@@ -2,7 +2,7 @@
 
 use crate::model::RobotSpec;
 use crate::rig::{Rig, Robot};
-use physics::{BodyDef, DVec2, RopeDef, RopeEnd, SolverParams, WorldBuilder};
+use physics::{BodyDef, DVec2, RopeDef, RopeEnd, RopeModelOptions, SolverParams, WorldBuilder};
 
 /// A box of the group: size [length, width] m, pose [x m, y m, heading deg], mass kg.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -43,6 +43,9 @@ pub struct PreboundScene {
     pub control_rate_hz: f64,
     /// Physics substeps per 1/60 s step.
     pub substeps: usize,
+    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The physics*, for the
+    /// corrected one).
+    pub rope_model: RopeModelOptions,
 }
 
 impl Default for PreboundScene {
@@ -80,6 +83,7 @@ impl Default for PreboundScene {
             seed: 1,
             control_rate_hz: 20.0,
             substeps: 32,
+            rope_model: RopeModelOptions::DEFAULT,
         }
     }
 }
@@ -112,10 +116,13 @@ impl PreboundScene {
     /// loop circle, once clockwise round it, and on to Clyde's front rim, so the strands
     /// cross at the top.
     pub fn build(&self) -> Result<Rig, physics::BuildError> {
-        let mut b = WorldBuilder::new().params(SolverParams {
-            substeps: self.substeps,
-            ..SolverParams::default()
-        });
+        let mut b = WorldBuilder::new().params(
+            SolverParams {
+                substeps: self.substeps,
+                ..SolverParams::default()
+            }
+            .with_rope_model(self.rope_model),
+        );
         let boxes = add_boxes(&mut b, &self.boxes, self.box_floor_friction);
         let spec = RobotSpec::b14();
         let d = self.robot_distance_m;
@@ -209,6 +216,9 @@ pub struct PaperScene {
     pub control_rate_hz: f64,
     /// Physics substeps per 1/60 s step.
     pub substeps: usize,
+    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The physics*, for the
+    /// corrected one).
+    pub rope_model: RopeModelOptions,
 }
 
 /// Names of the paper scene's robots, in order.
@@ -265,6 +275,7 @@ impl Default for PaperScene {
             seed: 1,
             control_rate_hz: 20.0,
             substeps: 32,
+            rope_model: RopeModelOptions::DEFAULT,
         }
     }
 }
@@ -274,10 +285,13 @@ impl PaperScene {
     /// rope runs from Bonnie's tie point through the `rope_via` points to Clyde's, its length
     /// `rope_length_m`.
     pub fn build(&self) -> Result<Rig, physics::BuildError> {
-        let mut b = WorldBuilder::new().params(SolverParams {
-            substeps: self.substeps,
-            ..SolverParams::default()
-        });
+        let mut b = WorldBuilder::new().params(
+            SolverParams {
+                substeps: self.substeps,
+                ..SolverParams::default()
+            }
+            .with_rope_model(self.rope_model),
+        );
         let boxes = add_boxes(&mut b, &self.boxes, self.box_floor_friction);
         let specs = [RobotSpec::b14(), RobotSpec::b14(), RobotSpec::pioneer()];
         let bodies: Vec<usize> = self
