@@ -373,8 +373,8 @@ pub struct SolverParams {
     /// taken at a particle on a face, so a frictionless rope holds a tension difference
     /// there (a 2.96 ratio over a box's two corners, `cordon validate`). Rounded to one
     /// segment length it slides as round a disk (1.02), but the sliding capstan ratio at
-    /// μ = 0.3 falls to 1.80 against 2.57, and the robots' protocols, tuned on sharp
-    /// corners, then fail (README, *Findings*).
+    /// μ = 0.3 falls to 1.80 against 2.57; at two segments, with the drift sweep off
+    /// ([`RopeModelOptions::CORRECTED`]), every wrap law holds (README, *The physics*).
     #[serde(default)]
     pub rope_corner_radius: f64,
     /// Whether each substep ends the rope's velocity solve with one nonlinear projection

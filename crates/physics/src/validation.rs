@@ -584,19 +584,6 @@ fn describe_rope(rope: RopeModelOptions) -> String {
     }
 }
 
-/// [`sliding_wrap`] with the rope seeing the box's corners rounded to `corner_radius` m
-/// (`SolverParams::rope_corner_radius`).
-pub fn sliding_wrap_rounded(body: WrapBody, mu: f64, corner_radius: f64) -> LawRow {
-    sliding_wrap_with(
-        body,
-        mu,
-        RopeModelOptions {
-            corner_radius,
-            ..RopeModelOptions::DEFAULT
-        },
-    )
-}
-
 /// [`sliding_wrap`] under the given rope-model options.
 pub fn sliding_wrap_with(body: WrapBody, mu: f64, rope: RopeModelOptions) -> LawRow {
     let what = match body {

@@ -149,10 +149,13 @@ fn b_frictionless_wrap_round_a_box_holds_no_tension_difference() {
 /// tuned on sharp corners, fail (README, *Findings*).
 #[test]
 fn b_frictionless_wrap_round_rounded_box_corners_holds_no_tension_difference() {
-    check(validation::sliding_wrap_rounded(
+    check(validation::sliding_wrap_with(
         validation::WrapBody::Box,
         0.0,
-        0.039,
+        physics::RopeModelOptions {
+            corner_radius: 0.039,
+            ..physics::RopeModelOptions::DEFAULT
+        },
     ));
 }
 
