@@ -16,7 +16,8 @@
 //!    rope goes slack on both sides and will slip round the group rather than roll it back,
 //!    and then pulls away from the group, towing the rope round the group, while the active
 //!    robot approaches it: until its bump ring touches a box in the first iteration, until its
-//!    odometry has covered the length it measured then in later ones. There it digs in; the
+//!    odometry has covered the length it measured then (or its bump ring touches a box) in
+//!    later ones. There it digs in; the
 //!    passive robot notices the stop signal and stops. The iteration is complete.
 
 use crate::signals::{MoveDetector, StopDetector};
@@ -249,7 +250,16 @@ impl Controller for RatchetActive {
                             false
                         }
                     }
-                    Some(len) => travelled >= len,
+                    // The measured length spares the bump, but a bump still stops it: a
+                    // length that was the first iteration's cap, or a group that has come
+                    // closer, would otherwise have it shove the group back.
+                    Some(len) => {
+                        let bumped = obs.bumped_towards(0.0, 1.2);
+                        if bumped && travelled < len {
+                            ev.emit(format!("bump: touching the group after {travelled:.3} m"));
+                        }
+                        bumped || travelled >= len
+                    }
                 };
                 if arrived || elapsed > p.phase_timeout_s {
                     if !arrived {
@@ -392,7 +402,13 @@ impl Controller for RatchetPassive {
                             false
                         }
                     }
-                    Some(len) => towed >= len,
+                    Some(len) => {
+                        let bumped = obs.bumped_towards(0.0, 1.2);
+                        if bumped && towed < len {
+                            ev.emit(format!("bump: touching the group after {towed:.3} m"));
+                        }
+                        bumped || towed >= len
+                    }
                 };
                 if signal || elapsed > p.phase_timeout_s {
                     if !signal {
