@@ -23,6 +23,19 @@
 use crate::signals::{MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
+/// Half-width of the bump ring's front sector that counts as touching the group, rad.
+const FRONT_BUMP_HALF_WIDTH_RAD: f64 = 1.2;
+
+/// Whether the robot's front bump sector is pressed (it has reached the group), logging it
+/// with the distance travelled, m, if so.
+fn touched_group(obs: &Observation, travelled_m: f64, ev: &mut EventSink<'_>) -> bool {
+    let touched = obs.bumped_towards(0.0, FRONT_BUMP_HALF_WIDTH_RAD);
+    if touched {
+        ev.emit(format!("bump: touching the group after {travelled_m:.3} m"));
+    }
+    touched
+}
+
 /// Numbers of the ratcheting protocol (the paper's where it gives them).
 ///
 /// A scenario's `[ratchet]` section sets any of these but the count, which the plan gives; every
@@ -233,33 +246,24 @@ impl Controller for RatchetActive {
                 let travelled = obs.odometry.distance(&self.mark);
                 let arrived = match self.approach_len {
                     None => {
-                        if obs.bumped_towards(0.0, 1.2) {
-                            ev.emit(format!("bump: touching the group after {travelled:.3} m"));
-                            self.approach_len = Some(travelled);
-                            ev.emit(format!("rope length measured: {travelled:.3} m"));
-                            true
-                        } else if travelled > p.first_travel_max_m {
+                        let touched = touched_group(obs, travelled, ev);
+                        let capped = !touched && travelled > p.first_travel_max_m;
+                        if capped {
                             ev.emit(format!(
                                 "no bump within {:.2} m: taking that as the length",
                                 p.first_travel_max_m
                             ));
+                        }
+                        if touched || capped {
                             self.approach_len = Some(travelled);
                             ev.emit(format!("rope length measured: {travelled:.3} m"));
-                            true
-                        } else {
-                            false
                         }
+                        touched || capped
                     }
                     // The measured length spares the bump, but a bump still stops it: a
                     // length that was the first iteration's cap, or a group that has come
                     // closer, would otherwise have it shove the group back.
-                    Some(len) => {
-                        let bumped = obs.bumped_towards(0.0, 1.2);
-                        if bumped && travelled < len {
-                            ev.emit(format!("bump: touching the group after {travelled:.3} m"));
-                        }
-                        bumped || travelled >= len
-                    }
+                    Some(len) => travelled >= len || touched_group(obs, travelled, ev),
                 };
                 if arrived || elapsed > p.phase_timeout_s {
                     if !arrived {
@@ -392,8 +396,7 @@ impl Controller for RatchetPassive {
                 }
                 let signal = match self.towed_len {
                     None => {
-                        if obs.bumped_towards(0.0, 1.2) {
-                            ev.emit(format!("bump: touching the group after {towed:.3} m"));
+                        if touched_group(obs, towed, ev) {
                             true
                         } else if towed > p.first_travel_max_m {
                             ev.emit(format!("no bump within {:.2} m", p.first_travel_max_m));
@@ -402,13 +405,7 @@ impl Controller for RatchetPassive {
                             false
                         }
                     }
-                    Some(len) => {
-                        let bumped = obs.bumped_towards(0.0, 1.2);
-                        if bumped && towed < len {
-                            ev.emit(format!("bump: touching the group after {towed:.3} m"));
-                        }
-                        bumped || towed >= len
-                    }
+                    Some(len) => towed >= len || touched_group(obs, towed, ev),
                 };
                 if signal || elapsed > p.phase_timeout_s {
                     if !signal {
