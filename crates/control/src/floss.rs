@@ -12,7 +12,7 @@
 //!
 //! Each stroke ends with a stop signal; each robot counts strokes and stops after `strokes`.
 
-use crate::signals::{MoveDetector, StopDetector};
+use crate::signals::{tug_lost, MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Numbers of the flossing protocol.
@@ -51,11 +51,11 @@ pub struct FlossParams {
     pub stop_debounce_s: f64,
     /// Safety limit on one stroke, s.
     pub stroke_timeout_s: f64,
-    /// The starting passive robot tugs again when it has not been towed (moved more than
-    /// `towed_min_m`) this long after its tug, s, as in ratcheting: a tug spent taking up
-    /// the slack the last skill left is retried rather than waited out.
+    /// The starting passive robot tugs again when, this long or longer after its tug, it has
+    /// not been towed `towed_min_m` per this time on average, s, as in ratcheting: a tug
+    /// spent taking up the slack the last skill left is retried rather than waited out.
     pub tug_retry_s: f64,
-    /// Travel that counts as being towed for the tug retry, m.
+    /// Travel per `tug_retry_s` that counts as being towed, m.
     pub towed_min_m: f64,
 }
 
@@ -213,7 +213,7 @@ impl Controller for Flosser {
                 let towed = obs.odometry.distance(&self.mark);
                 // Only the start tug is retried: later strokes start on the stop signal.
                 let retrying = self.strokes == 0 && t - self.started_at_s < p.stroke_timeout_s;
-                if retrying && towed <= p.towed_min_m && elapsed > p.tug_retry_s {
+                if retrying && tug_lost(towed, elapsed, p.tug_retry_s, p.towed_min_m) {
                     ev.emit("not towed: tug again");
                     transition(&mut self.state, FlossState::Tug, &mut self.since, t, ev);
                     return Command::drive(-p.tug_speed_mps, p.tug_power);

@@ -20,7 +20,7 @@
 //!    later ones. There it digs in; the
 //!    passive robot notices the stop signal and stops. The iteration is complete.
 
-use crate::signals::{MoveDetector, StopDetector};
+use crate::signals::{tug_lost, MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Half-width of the bump ring's front sector that counts as touching the group, rad.
@@ -74,18 +74,30 @@ pub struct RatchetParams {
     /// Odometry displacement that counts as a tug noticed, m.
     pub tug_threshold_m: f64,
     /// Speed at which the active robot returns towards the group after the stop signal, m/s.
+    /// Faster than the passive robot's pull (`tow_speed_mps`), so that the active strand
+    /// stays slack and the rope slips round the group (the paper: Fp = Fa < 1 lb). The active
+    /// robot heads for the group's middle, not along its strand, which shortens more slowly
+    /// than it drives: at equal speeds the strand drew taut before the robot arrived, and the
+    /// passive robot, slowed, took that for the stop signal (9 of 36 iterations of `paper` on
+    /// the corrected rope). The slack this leaves is what `dig_in_s` must outlast.
     pub approach_speed_mps: f64,
     /// Power of the approach, fraction.
     pub approach_power: f64,
-    /// How long the passive robot digs its heels in, s: long enough for the active robot to
-    /// notice (its speed takes about 1.1 s to fall below 0.65 of its command against the
-    /// dug-in robot, then the 0.25 s debounce: a margin of 0.15 s, which a weak or late
-    /// dig-in misses, as in seed 9 of `paper`).
+    /// How long the passive robot digs its heels in, s. The active robot's speed takes about
+    /// 1.1 s to fall below 0.65 of its command against a dug-in robot whose strand is taut,
+    /// then the 0.25 s debounce; but a passive robot stopped by its bump has slack between
+    /// itself and the group, which the tow must take up first. 1.5 s was missed that way
+    /// (the stop signal lost, the robots out of step) in seed 7 of `paper` on the corrected
+    /// rope, and by a weak dig-in in seed 9 on the sharp-cornered one; 3 s misses neither.
     pub signal_hold_s: f64,
     /// The passive robot's wait, tension released, before pulling away, s (the paper: about
-    /// 1.5 s; from its stop signal to its pull that makes `signal_hold_s` + this, 3 s).
+    /// 1.5 s; from its stop signal to its pull that makes `signal_hold_s` + this, 4.5 s).
     pub release_delay_s: f64,
-    /// How long the active robot digs in at the end of its approach (its stop signal), s.
+    /// How long the active robot digs in at the end of its approach (its stop signal), s:
+    /// long enough for the passive robot to pull out the slack the faster approach left and
+    /// then notice the dig-in. At 4 s the passive robot noticed it in none of 36 iterations
+    /// of `paper` and pulled on into the active robot's next wait, which took that pull for
+    /// the next tug: the handshake out of step; at 8 s it noticed it in all 36.
     pub dig_in_s: f64,
     /// Pause after an iteration before the next tug, s.
     pub pause_s: f64,
@@ -97,11 +109,11 @@ pub struct RatchetParams {
     pub first_travel_max_m: f64,
     /// Safety limit on the duration of one phase, s.
     pub phase_timeout_s: f64,
-    /// The passive robot tugs again when it has not been towed (moved more than
-    /// `towed_min_m`) this long after its tug, s: a tug lost in the rope (slack taken up, the
-    /// rope slipping round the group) is retried rather than waited out.
+    /// The passive robot tugs again when, this long or longer after its tug, it has not been
+    /// towed `towed_min_m` per this time on average, s: a tug lost in the rope (slack taken
+    /// up, the rope slipping round the group) is retried rather than waited out.
     pub tug_retry_s: f64,
-    /// Travel that counts as being towed for the tug retry, m (a tow at 0.1 m/s covers it in
+    /// Travel per `tug_retry_s` that counts as being towed, m (a tow at 0.1 m/s covers it in
     /// half a second; the rope's recoil after a tug moves the robot 1-3 cm).
     pub towed_min_m: f64,
 }
@@ -120,11 +132,11 @@ impl Default for RatchetParams {
             tug_power: 0.45,
             tug_s: 3.0,
             tug_threshold_m: 0.015,
-            approach_speed_mps: 0.1,
+            approach_speed_mps: 0.13,
             approach_power: 0.5,
-            signal_hold_s: 1.5,
+            signal_hold_s: 3.0,
             release_delay_s: 1.5,
-            dig_in_s: 4.0,
+            dig_in_s: 8.0,
             pause_s: 3.0,
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
@@ -389,7 +401,7 @@ impl Controller for RatchetPassive {
             }
             PassiveState::Towed => {
                 let towed = obs.odometry.distance(&self.mark);
-                if towed <= p.towed_min_m && elapsed > p.tug_retry_s {
+                if tug_lost(towed, elapsed, p.tug_retry_s, p.towed_min_m) {
                     ev.emit("not towed: tug again");
                     transition(&mut self.state, PassiveState::Tug, &mut self.since, t, ev);
                     return Command::drive(-p.tug_speed_mps, p.tug_power);

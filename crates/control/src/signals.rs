@@ -98,3 +98,13 @@ impl StopDetector {
         self.armed_at == f64::INFINITY
     }
 }
+
+/// Whether a robot waiting to be towed after its tug should take the tug as lost and tug
+/// again: `elapsed_s` s after the tug it has travelled `towed_m` m, less than `min_m` m per
+/// `retry_s` s on average. A tow (0.1-0.15 m/s) covers that many times over; a tug spent
+/// taking up slack leaves the robot still, or creeping a few centimetres as the rope
+/// settles, which a fixed threshold on the total (not the rate) takes for a tow once enough
+/// time has passed (seed 11 of `paper` on the corrected rope crept 5.8 cm in 40 s).
+pub fn tug_lost(towed_m: f64, elapsed_s: f64, retry_s: f64, min_m: f64) -> bool {
+    elapsed_s > retry_s && towed_m < min_m * elapsed_s / retry_s
+}
