@@ -4,8 +4,9 @@
 //! the rope the only channel between them.
 //!
 //! The claim, for seed 2: the plan bind, ratchet:3, floss:2 succeeds end to end
-//! (exit status 0), and the run repeats bit for bit. (11 of seeds 1-12 succeed; seed 9
-//! misses a stop signal: README, *Findings*.)
+//! (exit status 0), every ratchet handshake in step, and the run repeats bit for bit. (11 of
+//! seeds 1-12 succeed; in seed 12 the first iteration's pull drags the group back: README,
+//! *The paper's experiment end to end*.)
 
 mod common;
 use common::without_wall_clock;
@@ -42,6 +43,29 @@ fn bind_ratchet_floss_runs_end_to_end_and_repeats_bit_for_bit() {
     }
     assert_eq!(a["success"], true);
     assert_eq!(code, Some(0));
+    // Each ratchet iteration ends as the paper has it: Clyde digs in at the group and Bonnie,
+    // pulling the rope round it, notices that stop signal while he holds it (not a false
+    // one before, nor his next tow after).
+    let events = |k: usize| tasks[k]["events"].as_array().unwrap().clone();
+    for k in 1..=3 {
+        let ev = events(k);
+        let at = |robot: &str, what: &str| -> Vec<f64> {
+            ev.iter()
+                .filter(|e| e["robot"] == robot && e["what"].as_str().unwrap().contains(what))
+                .map(|e| e["time_s"].as_f64().unwrap())
+                .collect()
+        };
+        let sent = at("Clyde", "stop signal sent");
+        let done = at("Clyde", "done");
+        let noticed = at("Bonnie", "stop signal noticed");
+        assert_eq!((sent.len(), done.len()), (1, 1), "task {k}: {ev:?}");
+        assert!(
+            noticed.iter().any(|&t| sent[0] <= t && t <= done[0]),
+            "task {k}: Bonnie did not notice Clyde's dig-in ({:.2}-{:.2} s) while he held it: {noticed:?}",
+            sent[0],
+            done[0]
+        );
+    }
     // Flossing turns the group back and forth.
     let turn = |k: usize| tasks[k]["rotation_deg"].as_f64().unwrap();
     assert!(turn(4) * turn(5) < 0.0);
