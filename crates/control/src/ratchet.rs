@@ -74,12 +74,13 @@ pub struct RatchetParams {
     /// Odometry displacement that counts as a tug noticed, m.
     pub tug_threshold_m: f64,
     /// Speed at which the active robot returns towards the group after the stop signal, m/s.
-    /// Faster than the passive robot's pull (`tow_speed_mps`), so that the active strand
-    /// stays slack and the rope slips round the group (the paper: Fp = Fa < 1 lb). The active
-    /// robot heads for the group's middle, not along its strand, which shortens more slowly
-    /// than it drives: at equal speeds the strand drew taut before the robot arrived, and the
-    /// passive robot, slowed, took that for the stop signal (9 of 36 iterations of `paper` on
-    /// the corrected rope). The slack this leaves is what `dig_in_s` must outlast.
+    /// The pull's speed (`tow_speed_mps`). On the corrected rope (README, *The physics*) a
+    /// faster approach is better: the active robot heads for the group's middle, not along
+    /// its strand, which then shortens more slowly than it drives, so at equal speeds the
+    /// strand can draw taut before the robot arrives and the passive robot, slowed, takes
+    /// that for the stop signal (9 of 36 iterations of `paper` there, recovered by the tug
+    /// retry). At 0.13 m/s with an 8 s `dig_in_s` every handshake there is in step, but on
+    /// the default rope the plan then succeeds in 11 of 12 `paper` seeds, not 12.
     pub approach_speed_mps: f64,
     /// Power of the approach, fraction.
     pub approach_power: f64,
@@ -94,10 +95,10 @@ pub struct RatchetParams {
     /// 1.5 s; from its stop signal to its pull that makes `signal_hold_s` + this, 4.5 s).
     pub release_delay_s: f64,
     /// How long the active robot digs in at the end of its approach (its stop signal), s:
-    /// long enough for the passive robot to pull out the slack the faster approach left and
-    /// then notice the dig-in. At 4 s the passive robot noticed it in none of 36 iterations
-    /// of `paper` and pulled on into the active robot's next wait, which took that pull for
-    /// the next tug: the handshake out of step; at 8 s it noticed it in all 36.
+    /// long enough for the passive robot to pull its strand taut against it and notice. A
+    /// faster approach leaves more slack to pull out first: at 0.13 m/s, 4 s was noticed in
+    /// none of 36 iterations of `paper`, and the passive robot pulled on into the active
+    /// robot's next wait, which took that pull for the next tug; 8 s was noticed in all 36.
     pub dig_in_s: f64,
     /// Pause after an iteration before the next tug, s.
     pub pause_s: f64,
@@ -132,11 +133,11 @@ impl Default for RatchetParams {
             tug_power: 0.45,
             tug_s: 3.0,
             tug_threshold_m: 0.015,
-            approach_speed_mps: 0.13,
+            approach_speed_mps: 0.1,
             approach_power: 0.5,
             signal_hold_s: 3.0,
             release_delay_s: 1.5,
-            dig_in_s: 8.0,
+            dig_in_s: 4.0,
             pause_s: 3.0,
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
