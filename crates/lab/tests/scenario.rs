@@ -81,6 +81,9 @@ fn bad_input_names_the_field() {
         &["world.rope_drift_projection=0"],
         "world.rope_drift_projection",
     );
+    refused(&["world.rope_drift_rate=0"], "world.rope_drift_rate");
+    refused(&["world.rope_drift_rate=1.5"], "world.rope_drift_rate");
+    refused(&["world.rope_drift_rate=inf"], "world.rope_drift_rate");
     refused(&["puller.1.max_force=[-1.0, 1.0]"], "puller.1.max_force");
     refused(&["mass"], "--set");
     assert!(load("name = ", &[]).is_err());

@@ -385,6 +385,19 @@ pub struct SolverParams {
     /// laws hold either way.
     #[serde(default = "default_true")]
     pub rope_drift_projection: bool,
+    /// Fraction β, in (0, 1], of a rope segment's remaining stretch that the chain's velocity
+    /// solve closes each substep (a Baumgarte bias; with the softness β·α/h² it also sets
+    /// the rope's damping). Default 0.2: 1 over-reacts to the stretch that rope–body
+    /// contacts make when they push particles out. With the drift sweep on, the sweep takes
+    /// out what is left; with it off, at 0.2 the rope breathes (a heavy bound group creeps
+    /// at 2.0 cm/s, a robot takes a taut rope 5.0 cm inside), and at 0.4 neither happens
+    /// ([`RopeModelOptions::CORRECTED_STIFF`]).
+    #[serde(default = "default_rope_drift_rate")]
+    pub rope_drift_rate: f64,
+}
+
+fn default_rope_drift_rate() -> f64 {
+    RopeModelOptions::DEFAULT.drift_rate
 }
 
 fn default_true() -> bool {
@@ -402,6 +415,7 @@ impl Default for SolverParams {
             max_angular_speed: 200.0,
             rope_corner_radius: 0.0,
             rope_drift_projection: true,
+            rope_drift_rate: RopeModelOptions::DEFAULT.drift_rate,
         }
     }
 }
@@ -415,6 +429,8 @@ pub struct RopeModelOptions {
     pub corner_radius: f64,
     /// `SolverParams::rope_drift_projection`.
     pub drift_projection: bool,
+    /// `SolverParams::rope_drift_rate`, fraction.
+    pub drift_rate: f64,
 }
 
 impl RopeModelOptions {
@@ -422,6 +438,7 @@ impl RopeModelOptions {
     pub const DEFAULT: Self = Self {
         corner_radius: 0.0,
         drift_projection: true,
+        drift_rate: 0.2,
     };
     /// The rope model under which every wrap law holds (not the default: on it the robots'
     /// `paper` plan succeeds in 2 of 6 seeds; README, *The physics*): no drift sweep,
@@ -431,6 +448,17 @@ impl RopeModelOptions {
     pub const CORRECTED: Self = Self {
         corner_radius: 0.078,
         drift_projection: false,
+        drift_rate: 0.2,
+    };
+    /// [`Self::CORRECTED`] with the chain solve closing 0.4 of the stretch per substep
+    /// (`SolverParams::rope_drift_rate`): every law of `tests/laws.rs` then holds, the wraps
+    /// and the settling ones both (a heavy bound group stands still, a taut rope stays out
+    /// of a robot), which neither the default nor the corrected rope manages. Not yet the
+    /// robots' rope: on it the `paper` plan succeeds in 2 of 12 seeds (README, *The
+    /// physics*).
+    pub const CORRECTED_STIFF: Self = Self {
+        drift_rate: 0.4,
+        ..Self::CORRECTED
     };
 }
 
@@ -440,6 +468,7 @@ impl SolverParams {
         Self {
             rope_corner_radius: rope.corner_radius,
             rope_drift_projection: rope.drift_projection,
+            rope_drift_rate: rope.drift_rate,
             ..self
         }
     }

@@ -4,7 +4,7 @@
 //! impulses λ (N·s) of all its taut segments at once:
 //!
 //! ```text
-//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = DRIFT_RATE = 0.2, α = L/EA)
+//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = `SolverParams::rope_drift_rate`, α = L/EA)
 //! ```
 //!
 //! Along a chain J M̃⁻¹ Jᵀ is tridiagonal: row k couples to rows k ± 1 through the shared
@@ -28,12 +28,8 @@ use crate::state::State;
 use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Scratch};
 use crate::DVec2;
 
-/// Fraction β of a segment's remaining stretch the velocity solve closes per substep
-/// (Baumgarte-style); with the softness β·α/h² it also sets the rope's damping,
-/// c = (1/β − 1)·h·EA/L. 1 over-reacts to the stretch rope–body contacts create when they push
-/// particles out, and the chain and contacts then excite each other; 0.2 is stable in every
-/// scene tested (tests/laws.rs), and the drift projection removes the rest.
-const DRIFT_RATE: f64 = 0.2;
+// The fraction β of a segment's remaining stretch the velocity solve closes per substep is
+// `SolverParams::rope_drift_rate` (its docs say why 0.2).
 
 /// Per-segment buffers of the chain solve (flat over all ropes).
 #[derive(Debug, Clone)]
@@ -204,9 +200,9 @@ pub(crate) fn solve_chain_velocities(
         let s0 = scratch.segment_first[ri];
         let first = r.first;
         let node = rope_nodes(state, r);
-        // Soft-constraint softness for stiffness EA/L with the bias DRIFT_RATE (Catto 2011):
+        // Soft-constraint softness for stiffness EA/L with the bias β (Catto 2011):
         // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
-        let alpha = DRIFT_RATE * r.segment_compliance * inv_h * inv_h;
+        let alpha = model.params.rope_drift_rate * r.segment_compliance * inv_h * inv_h;
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
         // weighs m + h²·(T₋ + T₊)/L, which makes the tension's transverse pull implicit.
@@ -273,7 +269,8 @@ pub(crate) fn solve_chain_velocities(
                     + alpha;
                 // Velocity error plus the position error it must close within the substep;
                 // with the compliance on the diagonal the steady state is C = α·T (elastic).
-                ch.dp[s0 + k] = -u.dot(vb - va) - DRIFT_RATE * (len - r.segment_length) * inv_h;
+                ch.dp[s0 + k] = -u.dot(vb - va)
+                    - model.params.rope_drift_rate * (len - r.segment_length) * inv_h;
             } else {
                 ch.diag[s0 + k] = 1.0;
                 ch.dp[s0 + k] = 0.0;

@@ -2,7 +2,7 @@
 //! measured is what is validated.
 
 use crate::DVec2;
-use crate::{BodyDef, Drive, PullerDef, RopeDef, RopeEnd, World, WorldBuilder};
+use crate::{BodyDef, Drive, PullerDef, RopeDef, RopeEnd, SolverParams, World, WorldBuilder};
 
 /// Three boxes in a row (0.6×0.4, 0.5×0.5 and 0.4×0.4 m, 5 kg each, μs 0.5, μk 0.4) with a
 /// 6.98 m rope of `segments` segments laid in a U around them, its ends tied to two
@@ -15,7 +15,24 @@ pub fn three_boxes_loop(segments: usize, speed: f64, max_force: f64) -> World {
 /// [`three_boxes_loop`] with boxes of `box_mass` kg each. Above 5.4 kg each (16.2 kg
 /// together) the drives' full 2 × 39.7 N is below the group's static friction μs·m·g.
 pub fn three_boxes_loop_of(box_mass: f64, segments: usize, speed: f64, max_force: f64) -> World {
-    let mut b = WorldBuilder::new();
+    three_boxes_loop_with(
+        SolverParams::default(),
+        box_mass,
+        segments,
+        speed,
+        max_force,
+    )
+}
+
+/// [`three_boxes_loop_of`] under the solver parameters `params`.
+pub fn three_boxes_loop_with(
+    params: SolverParams,
+    box_mass: f64,
+    segments: usize,
+    speed: f64,
+    max_force: f64,
+) -> World {
+    let mut b = WorldBuilder::new().params(params);
     for (x, l, w) in [(-0.7, 0.6, 0.4), (0.0, 0.5, 0.5), (0.7, 0.4, 0.4)] {
         b.add_body(
             BodyDef::rectangle(l, w, box_mass, DVec2::new(x, 0.0), 0.0)

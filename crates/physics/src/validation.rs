@@ -577,6 +577,9 @@ fn describe_rope(rope: RopeModelOptions) -> String {
     if !rope.drift_projection {
         parts.push("no drift sweep".to_string());
     }
+    if rope.drift_rate != RopeModelOptions::DEFAULT.drift_rate {
+        parts.push(format!("drift rate {}", rope.drift_rate));
+    }
     if parts.is_empty() {
         String::new()
     } else {

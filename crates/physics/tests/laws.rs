@@ -202,6 +202,21 @@ fn b_corrected_rope_sliding_capstan_round_a_box() {
     ));
 }
 
+/// (b) The wrap laws under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`: the
+/// corrected rope with the chain solve closing 0.4 of the stretch per substep), the rope
+/// under which the settling tests hold too. Measured: 0.998 and 2.572 round the disk,
+/// 0.998 and 2.614 over the box's corners.
+#[test]
+fn b_stiff_corrected_rope_wrap_laws() {
+    for (body, mu) in validation::SLIDING_WRAPS {
+        check(validation::sliding_wrap_with(
+            body,
+            mu,
+            physics::RopeModelOptions::CORRECTED_STIFF,
+        ));
+    }
+}
+
 /// (c) A rope held at one end and pulled with 70 N at the other stretches under 1 %, and its
 /// multipliers (every segment, and the force on the anchor) read 70 N.
 #[test]
@@ -333,7 +348,22 @@ fn pullers_drag_the_bound_group() {
 /// μk·m·g from boxes sliding at a few mm/s with a little spin).
 #[test]
 fn heavy_bound_group_stands_still() {
-    let mut w = scenes::three_boxes_loop_of(8.0, 110, 0.2, 40.0);
+    heavy_bound_group_stands_still_under(SolverParams::default());
+}
+
+/// The same under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`). Under the
+/// corrected one (the drift sweep off, β = 0.2) the group creeps at 2.0 cm/s: only the
+/// chain solve's bias then takes out the stretch that the contacts make, and at 0.2 the
+/// rope breathes. Measured under the stiff one: exactly 0.
+#[test]
+fn stiff_corrected_rope_heavy_bound_group_stands_still() {
+    heavy_bound_group_stands_still_under(
+        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF),
+    );
+}
+
+fn heavy_bound_group_stands_still_under(params: SolverParams) {
+    let mut w = scenes::three_boxes_loop_with(params, 8.0, 110, 0.2, 40.0);
     let dt = w.model().params.timestep;
     w.step_n((20.0 / dt).round() as usize).unwrap();
     let start = w.state().body_position.clone();
@@ -371,10 +401,27 @@ fn heavy_bound_group_stands_still() {
 #[test]
 #[ignore = "loop-scene strain 1.20 % > 1 %: see the comment"]
 fn bound_rope_stretches_under_one_percent() {
-    let mut w = scenes::three_boxes_loop(110, 0.2, 40.0);
-    w.step_n(600).unwrap();
+    let w = bound_rope_after_10_s(SolverParams::default());
     let strain = w.rope_length(0) / w.model().ropes[0].length - 1.0;
     assert!(strain < 0.01, "strain {strain}");
+}
+
+/// Under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`) the bound rope does
+/// stay under 1 %.
+#[test]
+fn stiff_corrected_bound_rope_stretches_under_one_percent() {
+    let w = bound_rope_after_10_s(
+        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF),
+    );
+    let strain = w.rope_length(0) / w.model().ropes[0].length - 1.0;
+    eprintln!("strain after 10 s: {:.3} %", 100.0 * strain);
+    assert!(strain < 0.01, "strain {strain}");
+}
+
+fn bound_rope_after_10_s(params: SolverParams) -> World {
+    let mut w = scenes::three_boxes_loop_with(params, 5.0, 110, 0.2, 40.0);
+    w.step_n(600).unwrap();
+    w
 }
 
 /// A box pushed flat against a wall at 100 N rests on it without sinking in or rocking (two
@@ -472,6 +519,15 @@ fn invalid_input_names_the_field() {
     b.add_body(BodyDef::rectangle(0.5, 0.4, 1.0, DVec2::ZERO, 0.0));
     let e = b.build().unwrap_err().to_string();
     assert!(e.contains("params.rope_corner_radius"), "{e}");
+    for rate in [0.0, -0.1, 1.5, f64::NAN] {
+        let mut b = WorldBuilder::new().params(SolverParams {
+            rope_drift_rate: rate,
+            ..SolverParams::default()
+        });
+        b.add_body(BodyDef::rectangle(0.5, 0.4, 1.0, DVec2::ZERO, 0.0));
+        let e = b.build().unwrap_err().to_string();
+        assert!(e.contains("params.rope_drift_rate"), "{rate}: {e}");
+    }
     let mut b = WorldBuilder::new();
     b.add_body(BodyDef::rectangle(0.5, 0.4, 10.0, DVec2::ZERO, 0.0).with_floor_friction(0.3, 0.4));
     let err = b.build().unwrap_err().to_string();
@@ -539,8 +595,21 @@ fn f_body_drive_is_a_force_limited_motor() {
 /// taut (30 N), it pushes the rope ahead of it and nothing of the rope gets inside it.
 #[test]
 fn f_rope_meets_a_robot_only_when_taut() {
+    rope_meets_a_robot_only_when_taut_under(SolverParams::default());
+}
+
+/// The same under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`); under the
+/// corrected one (β = 0.2) the taut rope ends 5.0 cm inside the robot.
+#[test]
+fn f_stiff_corrected_rope_meets_a_robot_only_when_taut() {
+    rope_meets_a_robot_only_when_taut_under(
+        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF),
+    );
+}
+
+fn rope_meets_a_robot_only_when_taut_under(params: SolverParams) {
     let run = |pull: f64| {
-        let mut b = WorldBuilder::new();
+        let mut b = WorldBuilder::new().params(params);
         let mut disk = BodyDef::disk(0.17, 30.0, DVec2::ZERO);
         disk.rope_contact = RopeContact::WhenTaut;
         let robot = b.add_body(disk);

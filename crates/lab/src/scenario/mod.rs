@@ -231,6 +231,7 @@ impl Scenario {
             gravity: f.world.gravity,
             rope_corner_radius: f.world.rope_corner_radius,
             rope_drift_projection: f.world.rope_drift_projection,
+            rope_drift_rate: f.world.rope_drift_rate,
             ..SolverParams::default()
         });
         for bx in &f.boxes {

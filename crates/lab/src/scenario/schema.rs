@@ -141,6 +141,9 @@ pub struct WorldSection {
     pub rope_corner_radius: f64,
     /// Whether the rope's drift projection sweep runs each substep. Default true.
     pub rope_drift_projection: bool,
+    /// Fraction of a rope segment's remaining stretch the chain solve closes each substep,
+    /// in (0, 1]. Default 0.2 (`physics::SolverParams::rope_drift_rate`).
+    pub rope_drift_rate: f64,
 }
 
 impl Default for WorldSection {
@@ -154,6 +157,7 @@ impl Default for WorldSection {
             floor_kinetic_friction: 0.4,
             rope_corner_radius: 0.0,
             rope_drift_projection: true,
+            rope_drift_rate: physics::RopeModelOptions::DEFAULT.drift_rate,
         }
     }
 }
@@ -345,6 +349,7 @@ impl ScenarioFile {
         }
         positive_le("world.duration", w.duration, 1e5)?;
         finite_in("world.rope_corner_radius", w.rope_corner_radius, 0.0, 1.0)?;
+        positive_le("world.rope_drift_rate", w.rope_drift_rate, 1.0)?;
         finite_in(
             "world.floor_static_friction",
             w.floor_static_friction,
