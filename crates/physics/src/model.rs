@@ -440,11 +440,12 @@ impl RopeModelOptions {
         drift_projection: true,
         drift_rate: 0.2,
     };
-    /// The rope model under which every wrap law holds (not the default: on it the robots'
-    /// `paper` plan succeeds in 2 of 6 seeds; README, *The physics*): no drift sweep,
-    /// corners rounded to 0.078 m, two of the robot scenes' segments (at one segment,
-    /// 0.039 m, the box's sliding ratio at μ = 0.3 is 1.80: too little of the turn lies on
-    /// the arc).
+    /// The rope model under which every wrap law holds: no drift sweep, corners rounded to
+    /// 0.078 m, two of the robot scenes' segments (at one segment, 0.039 m, the box's sliding
+    /// ratio at μ = 0.3 is 1.80: too little of the turn lies on the arc). Not the default:
+    /// without the sweep the rope breathes (a heavy bound group creeps at 2.0 cm/s; see
+    /// [`Self::CORRECTED_STIFF`]); the robots' `paper` plan succeeds on it in 11 of 12 seeds
+    /// (README, *The physics*).
     pub const CORRECTED: Self = Self {
         corner_radius: 0.078,
         drift_projection: false,
