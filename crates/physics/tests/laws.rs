@@ -204,7 +204,7 @@ fn b_corrected_rope_sliding_capstan_round_a_box() {
 
 /// (b) The wrap laws under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`: the
 /// corrected rope with the chain solve closing 0.4 of the stretch per substep), the rope
-/// under which the settling tests hold too. Measured: 0.998 and 2.572 round the disk,
+/// under which the settling tests hold too. Measured: 0.999 and 2.572 round the disk,
 /// 0.998 and 2.614 over the box's corners.
 #[test]
 fn b_stiff_corrected_rope_wrap_laws() {
