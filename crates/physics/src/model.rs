@@ -387,8 +387,9 @@ pub struct SolverParams {
     pub rope_drift_projection: bool,
     /// Fraction β, in (0, 1], of a rope segment's remaining stretch that the chain's velocity
     /// solve closes each substep (a Baumgarte bias; with the softness β·α/h² it also sets
-    /// the rope's damping). Default 0.2: 1 over-reacts to the stretch that rope–body
-    /// contacts make when they push particles out. With the drift sweep on, the sweep takes
+    /// the rope's damping, c = (1/β − 1)·h·EA/L). Default 0.2: 1 over-reacts to the stretch
+    /// that rope–body contacts make when they push particles out, and the chain and the
+    /// contacts then excite each other. With the drift sweep on, the sweep takes
     /// out what is left; with it off, at 0.2 the rope breathes (a heavy bound group creeps
     /// at 2.0 cm/s, a robot takes a taut rope 5.0 cm inside), and at 0.4 neither happens
     /// ([`RopeModelOptions::CORRECTED_STIFF`]).
