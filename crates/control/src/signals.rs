@@ -108,3 +108,20 @@ impl StopDetector {
 pub fn tug_lost(towed_m: f64, elapsed_s: f64, retry_s: f64, min_m: f64) -> bool {
     elapsed_s > retry_s && towed_m < min_m * elapsed_s / retry_s
 }
+
+#[cfg(test)]
+mod tests {
+    use super::tug_lost;
+
+    #[test]
+    fn a_tug_is_lost_by_the_rate_of_travel_not_its_total() {
+        // Before the retry time nothing is judged.
+        assert!(!tug_lost(0.0, 4.9, 5.0, 0.05));
+        // Still, or creeping as the rope settles (seed 11: 5.8 cm in 40 s): lost.
+        assert!(tug_lost(0.0, 5.1, 5.0, 0.05));
+        assert!(tug_lost(0.058, 40.0, 5.0, 0.05));
+        // Towed at 0.1 m/s, even from a late start: not lost.
+        assert!(!tug_lost(0.1 * 4.0, 5.1, 5.0, 0.05));
+        assert!(!tug_lost(0.1 * 35.0, 40.0, 5.0, 0.05));
+    }
+}

@@ -414,16 +414,17 @@ impl Default for SolverParams {
             gravity: STANDARD_GRAVITY,
             max_speed: 50.0,
             max_angular_speed: 200.0,
-            rope_corner_radius: 0.0,
-            rope_drift_projection: true,
+            rope_corner_radius: RopeModelOptions::DEFAULT.corner_radius,
+            rope_drift_projection: RopeModelOptions::DEFAULT.drift_projection,
             rope_drift_rate: RopeModelOptions::DEFAULT.drift_rate,
         }
     }
 }
 
-/// The two rope-model options of [`SolverParams`] (`rope_corner_radius`,
-/// `rope_drift_projection`) as one value: the default rope and the corrected one, under which
-/// every wrap law of `cordon validate` holds.
+/// The rope-model options of [`SolverParams`] (`rope_corner_radius`, `rope_drift_projection`,
+/// `rope_drift_rate`) as one value: the default rope, the corrected one under which every
+/// wrap law of `cordon validate` holds, and the stiff corrected one under which the settling
+/// laws hold too.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RopeModelOptions {
     /// `SolverParams::rope_corner_radius`, m.

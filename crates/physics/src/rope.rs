@@ -28,9 +28,6 @@ use crate::state::State;
 use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Scratch};
 use crate::DVec2;
 
-// The fraction β of a segment's remaining stretch the velocity solve closes per substep is
-// `SolverParams::rope_drift_rate` (its docs say why 0.2).
-
 /// Per-segment buffers of the chain solve (flat over all ropes).
 #[derive(Debug, Clone)]
 pub(crate) struct ChainScratch {
@@ -202,7 +199,8 @@ pub(crate) fn solve_chain_velocities(
         let node = rope_nodes(state, r);
         // Soft-constraint softness for stiffness EA/L with the bias β (Catto 2011):
         // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
-        let alpha = model.params.rope_drift_rate * r.segment_compliance * inv_h * inv_h;
+        let beta = model.params.rope_drift_rate;
+        let alpha = beta * r.segment_compliance * inv_h * inv_h;
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
         // weighs m + h²·(T₋ + T₊)/L, which makes the tension's transverse pull implicit.
@@ -269,8 +267,7 @@ pub(crate) fn solve_chain_velocities(
                     + alpha;
                 // Velocity error plus the position error it must close within the substep;
                 // with the compliance on the diagonal the steady state is C = α·T (elastic).
-                ch.dp[s0 + k] = -u.dot(vb - va)
-                    - model.params.rope_drift_rate * (len - r.segment_length) * inv_h;
+                ch.dp[s0 + k] = -u.dot(vb - va) - beta * (len - r.segment_length) * inv_h;
             } else {
                 ch.diag[s0 + k] = 1.0;
                 ch.dp[s0 + k] = 0.0;

@@ -357,9 +357,12 @@ fn heavy_bound_group_stands_still() {
 /// rope breathes. Measured under the stiff one: exactly 0.
 #[test]
 fn stiff_corrected_rope_heavy_bound_group_stands_still() {
-    heavy_bound_group_stands_still_under(
-        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF),
-    );
+    heavy_bound_group_stands_still_under(stiff_corrected());
+}
+
+/// The solver's defaults with the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`).
+fn stiff_corrected() -> SolverParams {
+    SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF)
 }
 
 fn heavy_bound_group_stands_still_under(params: SolverParams) {
@@ -410,9 +413,7 @@ fn bound_rope_stretches_under_one_percent() {
 /// stay under 1 %.
 #[test]
 fn stiff_corrected_bound_rope_stretches_under_one_percent() {
-    let w = bound_rope_after_10_s(
-        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF),
-    );
+    let w = bound_rope_after_10_s(stiff_corrected());
     let strain = w.rope_length(0) / w.model().ropes[0].length - 1.0;
     eprintln!("strain after 10 s: {:.3} %", 100.0 * strain);
     assert!(strain < 0.01, "strain {strain}");
@@ -602,9 +603,7 @@ fn f_rope_meets_a_robot_only_when_taut() {
 /// corrected one (β = 0.2) the taut rope ends 5.0 cm inside the robot.
 #[test]
 fn f_stiff_corrected_rope_meets_a_robot_only_when_taut() {
-    rope_meets_a_robot_only_when_taut_under(
-        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF),
-    );
+    rope_meets_a_robot_only_when_taut_under(stiff_corrected());
 }
 
 fn rope_meets_a_robot_only_when_taut_under(params: SolverParams) {

@@ -155,8 +155,8 @@ impl Default for WorldSection {
             duration: 10.0,
             floor_static_friction: 0.5,
             floor_kinetic_friction: 0.4,
-            rope_corner_radius: 0.0,
-            rope_drift_projection: true,
+            rope_corner_radius: physics::RopeModelOptions::DEFAULT.corner_radius,
+            rope_drift_projection: physics::RopeModelOptions::DEFAULT.drift_projection,
             rope_drift_rate: physics::RopeModelOptions::DEFAULT.drift_rate,
         }
     }
