@@ -11,9 +11,14 @@
 //!   **active**, pulling the other way.
 //!
 //! Each stroke ends with a stop signal; each robot counts strokes and stops after `strokes`.
+//!
+//! Before the start tug each robot **retensions** on its own: it backs away from the group at
+//! low power until the rope holds it (a [`crate::Tensioner`]). Flossing, like ratcheting,
+//! starts from a taut rope; after a ratchet the active robot's strand lies slack from its
+//! approach, and a start tug into that slack drags the group instead of reaching the partner.
 
 use crate::signals::{tug_lost, MoveDetector, StopDetector};
-use crate::{transition, Command, Controller, EventSink, Observation};
+use crate::{transition, Command, Controller, EventSink, Observation, Tensioner};
 
 /// Numbers of the flossing protocol.
 ///
@@ -57,6 +62,16 @@ pub struct FlossParams {
     pub tug_retry_s: f64,
     /// Travel per `tug_retry_s` that counts as being towed, m.
     pub towed_min_m: f64,
+    /// Whether each robot retensions the rope (backs away until it holds) before the start.
+    pub retension: bool,
+    /// Speed of the retension, m/s.
+    pub retension_speed_mps: f64,
+    /// Power of the retension, fraction of full force: low (0.15: 22 N at full battery), so
+    /// that the tension it leaves neither moves the group nor tows the partner, who waits
+    /// compliant at `wait_power`.
+    pub retension_power: f64,
+    /// How long the robot's speed must stay low before the rope counts as holding it, s.
+    pub retension_settle_s: f64,
 }
 
 impl Default for FlossParams {
@@ -78,6 +93,10 @@ impl Default for FlossParams {
             stroke_timeout_s: 40.0,
             tug_retry_s: 5.0,
             towed_min_m: 0.05,
+            retension: true,
+            retension_speed_mps: 0.1,
+            retension_power: 0.15,
+            retension_settle_s: 3.0,
         }
     }
 }
@@ -85,6 +104,8 @@ impl Default for FlossParams {
 /// States of a flossing robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum FlossState {
+    /// Backing away at low power until the rope holds it; then the start.
+    Retension,
     /// Starting active: compliant, waiting for the partner's tug.
     WaitTug,
     /// Starting passive: the start tug.
@@ -113,18 +134,32 @@ pub struct Flosser {
     tug: MoveDetector,
     stop: StopDetector,
     mark: crate::OdoPose,
+    /// The retension's controller, and the state it leads to.
+    tensioner: Tensioner,
+    start_state: FlossState,
 }
 
 impl Flosser {
     /// A flosser that starts active (`true`) or passive.
     pub fn new(p: FlossParams, starts_active: bool) -> Self {
+        let start_state = if starts_active {
+            FlossState::WaitTug
+        } else {
+            FlossState::Tug
+        };
         Self {
             p,
-            state: if starts_active {
-                FlossState::WaitTug
+            state: if p.retension {
+                FlossState::Retension
             } else {
-                FlossState::Tug
+                start_state
             },
+            start_state,
+            tensioner: Tensioner::new(
+                p.retension_speed_mps,
+                p.retension_power,
+                p.retension_settle_s,
+            ),
             since: 0.0,
             started: false,
             started_at_s: 0.0,
@@ -175,8 +210,21 @@ impl Controller for Flosser {
                 ev.emit("tug sent");
             }
         }
+        if self.state == FlossState::Retension {
+            let cmd = self.tensioner.step(obs, ev);
+            if !self.tensioner.done() && t - self.since < p.stroke_timeout_s {
+                return cmd;
+            }
+            // The start tug's retries count from here.
+            self.started_at_s = t;
+            transition(&mut self.state, self.start_state, &mut self.since, t, ev);
+            if self.state == FlossState::Tug {
+                ev.emit("tug sent");
+            }
+        }
         let elapsed = t - self.since;
         match self.state {
+            FlossState::Retension => {}
             FlossState::WaitTug => {
                 if !self.tug.armed() {
                     self.tug.arm(obs);
@@ -235,6 +283,7 @@ impl Controller for Flosser {
             FlossState::Done => {}
         }
         match self.state {
+            FlossState::Retension => Command::translationally_compliant(p.retension_power),
             FlossState::WaitTug => Command::translationally_compliant(p.wait_power),
             FlossState::Tug => Command::drive(-p.tug_speed_mps, p.tug_power),
             FlossState::Pull => Command::drive(-p.pull_speed_mps, p.pull_power),
@@ -245,6 +294,7 @@ impl Controller for Flosser {
 
     fn state_name(&self) -> &'static str {
         match self.state {
+            FlossState::Retension => "retensioning",
             FlossState::WaitTug => "active: wait for tug",
             FlossState::Tug => "passive: tug",
             FlossState::Pull => "active: pull",

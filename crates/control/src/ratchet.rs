@@ -20,7 +20,8 @@
 //!    later ones. There it digs in; the
 //!    passive robot notices the stop signal and stops. The iteration is complete.
 
-use crate::signals::{tug_lost, MoveDetector, StopDetector};
+use crate::bind::moves::turn_to;
+use crate::signals::{nearest_echo_bearing, tug_lost, MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
 /// Half-width of the bump ring's front sector that counts as touching the group, rad.
@@ -106,8 +107,13 @@ pub struct RatchetParams {
     pub stop_grace_s: f64,
     /// Stop detector debounce, s.
     pub stop_debounce_s: f64,
-    /// Safety limit on any travel of the first iteration (when no bump comes), m.
+    /// Safety limit on the passive robot's towed travel in the first iteration (when no
+    /// bump comes), m.
     pub first_travel_max_m: f64,
+    /// Safety limit on the active robot's approach in the first iteration (when no bump
+    /// comes), m: past the distance it starts from, 2.0-2.4 m from the group after binding
+    /// on `paper` (at 1.5 m it took its travel for the length short of the group).
+    pub first_approach_max_m: f64,
     /// Safety limit on the duration of one phase, s.
     pub phase_timeout_s: f64,
     /// The passive robot tugs again when, this long or longer after its tug, it has not been
@@ -117,6 +123,12 @@ pub struct RatchetParams {
     /// Travel per `tug_retry_s` that counts as being towed, m (a tow at 0.1 m/s covers it in
     /// half a second; the rope's recoil after a tug moves the robot 1-3 cm).
     pub towed_min_m: f64,
+    /// Whether the active robot turns to face the group (its nearest sonar echo) before it
+    /// waits for the first tug and before each approach, so that it tows straight away from
+    /// the group and comes back along its strand.
+    pub aim: bool,
+    /// Turn rate of the aim, rad/s.
+    pub aim_rate_radps: f64,
 }
 
 impl Default for RatchetParams {
@@ -142,16 +154,24 @@ impl Default for RatchetParams {
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,
             first_travel_max_m: 1.5,
+            first_approach_max_m: 3.0,
             phase_timeout_s: 40.0,
             tug_retry_s: 5.0,
             towed_min_m: 0.05,
+            aim: true,
+            aim_rate_radps: 0.5,
         }
     }
 }
 
+/// Sonar band within which neighbouring echoes count as the same object, m.
+const AIM_BAND_M: f64 = 0.3;
+
 /// States of the active robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ActiveState {
+    /// Turning on the spot to face the group (its nearest sonar echo).
+    Aim,
     /// Translationally compliant, watching odometry for the partner's tug.
     WaitTug,
     /// Towing the group and the partner, watching for the stop signal.
@@ -176,6 +196,8 @@ pub struct RatchetActive {
     mark: crate::OdoPose,
     /// Approach length measured in the first iteration, m.
     approach_len: Option<f64>,
+    /// The odometry heading the first aim turns to, rad (set on entry).
+    aim_heading: Option<f64>,
 }
 
 impl RatchetActive {
@@ -183,13 +205,18 @@ impl RatchetActive {
     pub fn new(p: RatchetParams) -> Self {
         Self {
             p,
-            state: ActiveState::WaitTug,
+            state: if p.aim {
+                ActiveState::Aim
+            } else {
+                ActiveState::WaitTug
+            },
             since: 0.0,
             iteration: 0,
             tug: MoveDetector::new(p.tug_threshold_m),
             stop: StopDetector::new(p.stop_grace_s, p.stop_debounce_s),
             mark: Default::default(),
             approach_len: None,
+            aim_heading: None,
         }
     }
 
@@ -215,6 +242,27 @@ impl Controller for RatchetActive {
         let t = obs.time_s;
         let elapsed = t - self.since;
         match self.state {
+            ActiveState::Aim => {
+                let target = *self.aim_heading.get_or_insert_with(|| {
+                    let b = nearest_echo_bearing(obs, AIM_BAND_M).unwrap_or(0.0);
+                    ev.emit(format!("aim: the group at {:.0}°", b.to_degrees()));
+                    obs.odometry.heading + b
+                });
+                if let Some(cmd) = turn_to(obs, target, p.aim_rate_radps) {
+                    if elapsed < p.phase_timeout_s {
+                        return cmd;
+                    }
+                }
+                self.aim_heading = None;
+                self.mark = obs.odometry;
+                transition(
+                    &mut self.state,
+                    ActiveState::WaitTug,
+                    &mut self.since,
+                    t,
+                    ev,
+                );
+            }
             ActiveState::WaitTug => {
                 if !self.tug.armed() {
                     self.tug.arm(obs);
@@ -260,11 +308,11 @@ impl Controller for RatchetActive {
                 let arrived = match self.approach_len {
                     None => {
                         let touched = touched_group(obs, travelled, ev);
-                        let capped = !touched && travelled > p.first_travel_max_m;
+                        let capped = !touched && travelled > p.first_approach_max_m;
                         if capped {
                             ev.emit(format!(
                                 "no bump within {:.2} m: taking that as the length",
-                                p.first_travel_max_m
+                                p.first_approach_max_m
                             ));
                         }
                         if touched || capped {
@@ -301,15 +349,30 @@ impl Controller for RatchetActive {
             ActiveState::Done => {}
         }
         match self.state {
-            ActiveState::WaitTug => Command::translationally_compliant(p.wait_power),
+            ActiveState::WaitTug | ActiveState::Aim => {
+                Command::translationally_compliant(p.wait_power)
+            }
             ActiveState::Tow => Command::drive(-p.tow_speed_mps, p.tow_power),
-            ActiveState::Approach => Command::drive(p.approach_speed_mps, p.approach_power),
+            ActiveState::Approach => {
+                let mut cmd = Command::drive(p.approach_speed_mps, p.approach_power);
+                if p.aim {
+                    // Steer for the group: its strand, slack, then shortens as fast as it drives.
+                    if let Some(b) = nearest_echo_bearing(obs, AIM_BAND_M) {
+                        cmd.turn = crate::Axis::Velocity {
+                            target: (2.0 * b).clamp(-p.aim_rate_radps, p.aim_rate_radps),
+                            power: 1.0,
+                        };
+                    }
+                }
+                cmd
+            }
             ActiveState::DigIn | ActiveState::Done => Command::DORMANT,
         }
     }
 
     fn state_name(&self) -> &'static str {
         match self.state {
+            ActiveState::Aim => "active: aim at the group",
             ActiveState::WaitTug => "active: wait for tug",
             ActiveState::Tow => "active: tow",
             ActiveState::Approach => "active: approach",

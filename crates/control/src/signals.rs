@@ -109,9 +109,66 @@ pub fn tug_lost(towed_m: f64, elapsed_s: f64, retry_s: f64, min_m: f64) -> bool 
     elapsed_s > retry_s && towed_m < min_m * elapsed_s / retry_s
 }
 
+/// Bearing of the nearest thing the sonar sees, rad in the robot's frame (0 ahead,
+/// counter-clockwise positive), or `None` when nothing echoes. The transducers are
+/// 360°/n apart, so the bearing is the mean of the nearest one's and those of its
+/// neighbours that echo within `band_m` (m) of it: a group seen by two transducers is
+/// aimed between them rather than at either.
+pub fn nearest_echo_bearing(obs: &Observation, band_m: f64) -> Option<f64> {
+    let n = obs.sonar_m.len();
+    let (k0, r0) = obs
+        .sonar_m
+        .iter()
+        .copied()
+        .enumerate()
+        .filter(|(_, r)| r.is_finite())
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    let step = std::f64::consts::TAU / n as f64;
+    let (mut sum, mut count) = (0.0, 0.0);
+    // Walk outwards both ways while the neighbours stay within the band (offsets in steps).
+    for dir in [-1_i64, 1] {
+        let mut off = if dir < 0 { 0 } else { 1 };
+        while (off as usize) < n {
+            let k = (k0 as i64 + dir * off).rem_euclid(n as i64) as usize;
+            if obs.sonar_m[k] > r0 + band_m {
+                break;
+            }
+            sum += (dir * off) as f64 * step;
+            count += 1.0;
+            off += 1;
+        }
+    }
+    let bearing = k0 as f64 * step + sum / count;
+    Some((bearing + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI)
+}
+
 #[cfg(test)]
 mod tests {
-    use super::tug_lost;
+    use super::{nearest_echo_bearing, tug_lost};
+    use crate::Observation;
+
+    fn sonar(ranges: &[f64]) -> Observation {
+        Observation {
+            sonar_m: ranges.to_vec(),
+            ..Default::default()
+        }
+    }
+
+    #[test]
+    fn the_nearest_echo_is_aimed_between_the_transducers_that_see_it() {
+        let inf = f64::INFINITY;
+        let q = std::f64::consts::FRAC_PI_2;
+        assert_eq!(nearest_echo_bearing(&sonar(&[inf; 4]), 0.3), None);
+        // One transducer (90°) sees it.
+        let b = nearest_echo_bearing(&sonar(&[inf, 1.0, 3.0, inf]), 0.3).unwrap();
+        assert!((b - q).abs() < 1e-12, "{b}");
+        // Two (0° and 270°): between them, at −45°, across the wrap.
+        let b = nearest_echo_bearing(&sonar(&[1.0, inf, inf, 1.1]), 0.3).unwrap();
+        assert!((b + 0.5 * q).abs() < 1e-12, "{b}");
+        // A far neighbour outside the band is not part of it.
+        let b = nearest_echo_bearing(&sonar(&[1.0, 2.0, inf, inf]), 0.3).unwrap();
+        assert!(b.abs() < 1e-12, "{b}");
+    }
 
     #[test]
     fn a_tug_is_lost_by_the_rate_of_travel_not_its_total() {

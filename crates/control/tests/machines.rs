@@ -256,6 +256,7 @@ fn ratchet_passive_tugs_is_towed_digs_in_releases_and_pulls_gently() {
 fn flossers_alternate_roles_on_the_stop_signal() {
     let p = FlossParams {
         strokes: 3,
+        retension: false,
         ..Default::default()
     };
     let mut a = Flosser::new(p, true);
@@ -302,6 +303,7 @@ fn flossers_alternate_roles_on_the_stop_signal() {
 fn flosser_retries_an_unanswered_start_tug() {
     let p = FlossParams {
         strokes: 2,
+        retension: false,
         ..Default::default()
     };
     let mut b = Flosser::new(p, false);
@@ -330,6 +332,62 @@ fn flosser_retries_an_unanswered_start_tug() {
     // Then it gives up waiting and digs in: the stroke times out as before.
     assert_ne!(b.state(), FlossState::Tug);
     assert!(s.log.matching("timeout: towed").count() >= 1);
+}
+
+/// Each flosser first backs away at low power until the rope holds it (its speed stays
+/// below 0.65 of the command for the settle time), then starts: the active one waits for
+/// the tug, the passive one tugs.
+#[test]
+fn flossers_retension_before_the_start() {
+    let p = FlossParams::default();
+    for starts_active in [true, false] {
+        let mut f = Flosser::new(p, starts_active);
+        let mut s = Script::new();
+        // Backing freely at the commanded speed: still retensioning, at low power.
+        for _ in 0..100 {
+            let c = s.tick(&mut f, -p.retension_speed_mps, false);
+            assert_eq!(f.state(), FlossState::Retension);
+            assert!(forward_target(&c) < 0.0, "backs away from the group");
+            assert!((forward_power(&c) - p.retension_power).abs() < 1e-12);
+        }
+        // The rope holds it: it starts once the settle time has passed, not before.
+        let held_at = s.t;
+        while f.state() == FlossState::Retension {
+            s.tick(&mut f, 0.0, false);
+            assert!(s.t < held_at + p.retension_settle_s + 1.0, "never started");
+        }
+        assert!(s.t >= held_at + p.retension_settle_s);
+        let expected = if starts_active {
+            FlossState::WaitTug
+        } else {
+            FlossState::Tug
+        };
+        assert_eq!(f.state(), expected);
+        assert_eq!(s.log.matching("rope taut").count(), 1);
+    }
+}
+
+/// The active ratchet robot turns on the spot to face its nearest sonar echo (the group)
+/// before it waits for the tug, and steers for it while it approaches.
+#[test]
+fn ratchet_active_aims_at_the_group_by_sonar() {
+    let p = RatchetParams::default();
+    let mut a = RatchetActive::new(p);
+    let mut log = EventLog::new();
+    // The group echoes on the transducer at +90° (of 4): it turns left towards it.
+    let inf = f64::INFINITY;
+    let mut o = obs(0.0, 0.0, 0.0);
+    o.sonar_m = vec![inf, 1.2, inf, inf];
+    let c = a.step(&o, &mut log.sink("R", 0.0));
+    assert_eq!(a.state(), ActiveState::Aim);
+    assert!(c.turn.target() > 0.0, "turns towards the echo: {c:?}");
+    assert_eq!(log.matching("aim: the group at 90°").count(), 1);
+    // Facing it (odometry heading 90°, still): it waits for the tug.
+    o.time_s = 3.0;
+    o.odometry.heading = std::f64::consts::FRAC_PI_2;
+    o.sonar_m = vec![1.2, inf, inf, inf];
+    a.step(&o, &mut log.sink("R", 3.0));
+    assert_eq!(a.state(), ActiveState::WaitTug);
 }
 
 /// A turn the rope lets creep (never still, never there) gives up after its timeout and

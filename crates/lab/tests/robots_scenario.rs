@@ -38,26 +38,29 @@ fn prebound_file_is_the_prebound_scene() {
     assert_eq!(a.robots[1].name, "Clyde");
 }
 
-/// The in-code scene takes the corrected rope model as the file takes its two overrides.
+/// The in-code scene takes a rope model as the file takes its three overrides (the swept
+/// rope of before 2026-12-21 here, every field away from the default).
 #[test]
-fn the_corrected_rope_is_the_same_in_the_file_and_the_scene() {
+fn a_rope_model_is_the_same_in_the_file_and_the_scene() {
+    let swept = physics::RopeModelOptions::SWEPT;
     let set = [
-        "world.rope_drift_projection=false".to_string(),
-        "world.rope_corner_radius=0.078".to_string(),
+        format!("world.rope_drift_projection={}", swept.drift_projection),
+        format!("world.rope_corner_radius={}", swept.corner_radius),
+        format!("world.rope_drift_rate={}", swept.drift_rate),
     ];
     let a = load(prebound(), &set).unwrap().build_rig().unwrap();
     let b = robots::scenes::PreboundScene {
-        rope_model: physics::RopeModelOptions::CORRECTED,
+        rope_model: swept,
         ..Default::default()
     }
     .build()
     .unwrap();
-    let corrected =
-        physics::SolverParams::default().with_rope_model(physics::RopeModelOptions::CORRECTED);
+    let want = physics::SolverParams::default().with_rope_model(swept);
     for rig in [&a, &b] {
         let p = rig.world.model().params;
-        assert_eq!(p.rope_corner_radius, corrected.rope_corner_radius);
-        assert_eq!(p.rope_drift_projection, corrected.rope_drift_projection);
+        assert_eq!(p.rope_corner_radius, want.rope_corner_radius);
+        assert_eq!(p.rope_drift_projection, want.rope_drift_projection);
+        assert_eq!(p.rope_drift_rate, want.rope_drift_rate);
     }
 }
 

@@ -44,11 +44,13 @@ fn overrides_change_the_scenario() {
     assert_eq!(s.file.pullers[0].velocity, Some([0.0, 0.1]));
     let s = load(tightening(), &[]).unwrap();
     assert!(
-        s.file.world.rope_drift_projection,
-        "the default keeps the sweep"
+        !s.file.world.rope_drift_projection,
+        "the default has no drift sweep"
     );
-    let s = load(tightening(), &["world.rope_drift_projection=false".into()]).unwrap();
-    assert!(!s.file.world.rope_drift_projection);
+    assert_eq!(s.file.world.rope_drift_rate, 0.4);
+    assert_eq!(s.file.world.rope_corner_radius, 0.078);
+    let s = load(tightening(), &["world.rope_drift_projection=true".into()]).unwrap();
+    assert!(s.file.world.rope_drift_projection);
 }
 
 #[test]

@@ -368,31 +368,30 @@ pub struct SolverParams {
     /// Angular speed above which a body is declared exploded, rad/s. Default 200.
     pub max_angular_speed: f64,
     /// Radius, m, ≥ 0, to which the rope sees every rectangle's corners rounded (the boxes'
-    /// and the Pioneer's; at most a quarter of the shorter side). Default 0: sharp corners. A chain of straight segments cannot
-    /// turn round a sharp corner: the segment across it cuts the corner and the turn is
-    /// taken at a particle on a face, so a frictionless rope holds a tension difference
-    /// there (a 2.96 ratio over a box's two corners, `cordon validate`). Rounded to one
-    /// segment length it slides as round a disk (1.02), but the sliding capstan ratio at
-    /// μ = 0.3 falls to 1.80 against 2.57; at two segments, with the drift sweep off
-    /// ([`RopeModelOptions::CORRECTED`]), every wrap law holds (README, *The physics*).
-    #[serde(default)]
+    /// and the Pioneer's; at most a quarter of the shorter side). Default 0.078 (two of the
+    /// robot scenes' 3.9 cm segments). A chain of straight segments cannot turn round a
+    /// sharp corner (0): the segment across it cuts the corner and the turn is taken at a
+    /// particle on a face, so a frictionless rope holds a tension difference there (a 2.96
+    /// ratio over a box's two corners under [`RopeModelOptions::SWEPT`]). Rounded to one
+    /// segment length it slides as round a disk, but the sliding capstan ratio at μ = 0.3
+    /// falls to 1.80 against 2.57; at two, every wrap law holds (README, *The physics*).
+    #[serde(default = "default_rope_corner_radius")]
     pub rope_corner_radius: f64,
     /// Whether each substep ends the rope's velocity solve with one nonlinear projection
     /// sweep of its taut segments (the *rope drift* stage of [`World::step`](crate::World::step)).
-    /// Default true. The sweep moves particles along the rope outside the friction model,
+    /// Default false. The sweep moves particles along the rope outside the friction model,
     /// so a rope sliding round a body loses grip: the sliding capstan ratio round a disk at
-    /// μ = 0.3 is 2.30 with it and 2.57 (exact) without (`cordon validate`); the stretch
-    /// laws hold either way.
-    #[serde(default = "default_true")]
+    /// μ = 0.3 is 2.30 with it and 2.57 (exact) without; it was the default until
+    /// 2026-12-21 ([`RopeModelOptions::SWEPT`]).
+    #[serde(default)]
     pub rope_drift_projection: bool,
     /// Fraction β, in (0, 1], of a rope segment's remaining stretch that the chain's velocity
     /// solve closes each substep (a Baumgarte bias; with the softness β·α/h² it also sets
-    /// the rope's damping, c = (1/β − 1)·h·EA/L). Default 0.2: 1 over-reacts to the stretch
-    /// that rope–body contacts make when they push particles out, and the chain and the
-    /// contacts then excite each other. With the drift sweep on, the sweep takes
-    /// out what is left; with it off, at 0.2 the rope breathes (a heavy bound group creeps
-    /// at 2.0 cm/s, a robot takes a taut rope 5.0 cm inside), and at 0.4 neither happens
-    /// ([`RopeModelOptions::CORRECTED_STIFF`]).
+    /// the rope's damping, c = (1/β − 1)·h·EA/L). Default 0.4. Without the drift sweep
+    /// only this bias removes the stretch that rope–body contacts make when they push
+    /// particles out: at 0.2 the rope breathes (a heavy bound group creeps at 2.0 cm/s, a
+    /// robot takes a taut rope 5.0 cm inside; [`RopeModelOptions::CORRECTED`]), at 0.4
+    /// neither happens; 1 over-reacts, and the chain and the contacts excite each other.
     #[serde(default = "default_rope_drift_rate")]
     pub rope_drift_rate: f64,
 }
@@ -401,8 +400,8 @@ fn default_rope_drift_rate() -> f64 {
     RopeModelOptions::DEFAULT.drift_rate
 }
 
-fn default_true() -> bool {
-    true
+fn default_rope_corner_radius() -> f64 {
+    RopeModelOptions::DEFAULT.corner_radius
 }
 
 impl Default for SolverParams {
@@ -422,9 +421,8 @@ impl Default for SolverParams {
 }
 
 /// The rope-model options of [`SolverParams`] (`rope_corner_radius`, `rope_drift_projection`,
-/// `rope_drift_rate`) as one value: the default rope, the corrected one under which every
-/// wrap law of `cordon validate` holds, and the stiff corrected one under which the settling
-/// laws hold too.
+/// `rope_drift_rate`) as one value: the default rope, under which every law of
+/// `cordon validate` and `tests/laws.rs` holds, and two others kept to compare against.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RopeModelOptions {
     /// `SolverParams::rope_corner_radius`, m.
@@ -436,32 +434,31 @@ pub struct RopeModelOptions {
 }
 
 impl RopeModelOptions {
-    /// The solver's defaults: sharp corners, the drift sweep on.
+    /// The solver's defaults: corners rounded to 0.078 m (two of the robot scenes'
+    /// segments), no drift sweep, the chain closing 0.4 of the stretch per substep. Every
+    /// wrap law holds (the sliding capstan round a disk and round a box, a frictionless
+    /// rope sliding freely), and so do the settling ones: a heavy bound group stands still,
+    /// a taut rope stays out of a robot, the bound rope stretches under 1 %.
     pub const DEFAULT: Self = Self {
+        corner_radius: 0.078,
+        drift_projection: false,
+        drift_rate: 0.4,
+    };
+    /// [`Self::DEFAULT`] with the chain closing 0.2 of the stretch per substep: the wrap
+    /// laws hold, but the rope breathes (a heavy bound group creeps at 2.0 cm/s).
+    pub const CORRECTED: Self = Self {
+        drift_rate: 0.2,
+        ..Self::DEFAULT
+    };
+    /// The defaults until 2026-12-21: sharp corners, the drift sweep on, β = 0.2. The
+    /// settling laws hold, but the rope grips too little while it slides round a disk
+    /// (2.30 against e^(0.3π) = 2.57) and too much round a box's corners (2.96 with no
+    /// friction at all), so at μ = 0 the ratchet still advances the group (README,
+    /// *The physics*).
+    pub const SWEPT: Self = Self {
         corner_radius: 0.0,
         drift_projection: true,
         drift_rate: 0.2,
-    };
-    /// The rope model under which every wrap law holds: no drift sweep, corners rounded to
-    /// 0.078 m, two of the robot scenes' segments (at one segment, 0.039 m, the box's sliding
-    /// ratio at μ = 0.3 is 1.80: too little of the turn lies on the arc). Not the default:
-    /// without the sweep the rope breathes (a heavy bound group creeps at 2.0 cm/s; see
-    /// [`Self::CORRECTED_STIFF`]); the robots' `paper` plan succeeds on it in 11 of 12 seeds
-    /// (README, *The physics*).
-    pub const CORRECTED: Self = Self {
-        corner_radius: 0.078,
-        drift_projection: false,
-        drift_rate: 0.2,
-    };
-    /// [`Self::CORRECTED`] with the chain solve closing 0.4 of the stretch per substep
-    /// (`SolverParams::rope_drift_rate`): every law of `tests/laws.rs` then holds, the wraps
-    /// and the settling ones both (a heavy bound group stands still, a taut rope stays out
-    /// of a robot), which neither the default nor the corrected rope manages. Not yet the
-    /// robots' rope: on it the `paper` plan succeeds in 2 of 12 seeds (README, *The
-    /// physics*).
-    pub const CORRECTED_STIFF: Self = Self {
-        drift_rate: 0.4,
-        ..Self::CORRECTED
     };
 }
 

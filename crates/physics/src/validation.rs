@@ -23,9 +23,11 @@
 //!
 //! # Known gaps
 //!
-//! A row that fails is one of the engine's open problems, not a tolerance to widen. Three
-//! fail today, all sliding wraps ([`sliding_wrap`]): round a disk at μ = 0.3 (10 % low) and
-//! round a box's corners at μ = 0 and 0.3 (the rope cuts the corners; README, *Findings*).
+//! A row that fails is one of the engine's open problems, not a tolerance to widen. None
+//! fails under the default rope model. The sliding wraps ([`sliding_wrap`]) are also run
+//! under [`RopeModelOptions::CORRECTED`] (β = 0.2), where they hold too; under
+//! [`RopeModelOptions::SWEPT`], the defaults until 2026-12-21, three of them fail (round a
+//! disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; README, *The physics*).
 
 use crate::{
     scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, RopeModelOptions, Shape,
@@ -568,16 +570,26 @@ pub fn sliding_wrap(body: WrapBody, mu: f64) -> LawRow {
     sliding_wrap_with(body, mu, RopeModelOptions::DEFAULT)
 }
 
-/// The option a law row runs under, as a tag for its text (empty for the defaults).
+/// The options a law row runs under where they differ from the defaults, as a tag for its
+/// text (empty for the defaults).
 fn describe_rope(rope: RopeModelOptions) -> String {
+    let d = RopeModelOptions::DEFAULT;
     let mut parts = Vec::new();
-    if rope.corner_radius > 0.0 {
-        parts.push(format!("corners rounded to {} m", rope.corner_radius));
+    if rope.corner_radius != d.corner_radius {
+        parts.push(if rope.corner_radius > 0.0 {
+            format!("corners rounded to {} m", rope.corner_radius)
+        } else {
+            "sharp corners".to_string()
+        });
     }
-    if !rope.drift_projection {
-        parts.push("no drift sweep".to_string());
+    if rope.drift_projection != d.drift_projection {
+        parts.push(if rope.drift_projection {
+            "drift sweep on".to_string()
+        } else {
+            "no drift sweep".to_string()
+        });
     }
-    if rope.drift_rate != RopeModelOptions::DEFAULT.drift_rate {
+    if rope.drift_rate != d.drift_rate {
         parts.push(format!("drift rate {}", rope.drift_rate));
     }
     if parts.is_empty() {

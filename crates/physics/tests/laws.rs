@@ -117,38 +117,32 @@ fn b_frictionless_wrap_round_a_disk_holds_no_tension_difference() {
     check(validation::sliding_wrap(validation::WrapBody::Disk, 0.0));
 }
 
-/// (b) Sliding, the capstan ratio round a disk is e^(μφ). Measured 2.30 against 2.57 at
-/// μ = 0.3 (the onset-of-slip rows pass; 2.29-2.31 at 16-64 substeps): while it slides the
-/// rope's carried friction holds 10 % less.
+/// (b) Sliding, the capstan ratio round a disk is e^(μφ) (measured 2.572 against 2.566 at
+/// μ = 0.3).
 #[test]
-#[ignore = "not reproduced: sliding capstan ratio round a disk 2.30 against e^(0.3·π) = 2.57"]
 fn b_sliding_capstan_round_a_disk() {
     check(validation::sliding_wrap(validation::WrapBody::Disk, 0.3));
 }
 
-/// (b) Round a box the turn happens at its corners. A particle rope cuts a corner with the
-/// segment between the last particle on one face and the first on the next (segments do
-/// not collide with bodies), so the turn is taken at a particle on a face, whose contact
-/// normal is the face's: the face takes a share of the tension (T_out ≈ T_in·sin θ, θ the
-/// chord's angle to the face) and the rope holds a tension difference with no friction at
-/// all. Measured: T_lead/T_trail = 2.96 at μ = 0 (expected 1) and 4.29 at μ = 0.3 (expected
-/// 2.57), at the robot scenes' 3.9 cm segments and 32 substeps. It grows with the substeps
-/// (μ = 0: 1.77, 2.13, 2.73, 2.96, 3.23 at 8, 16, 24, 32, 48; stuck at 64) and shrinks with
-/// finer segments (2.47 at 2 cm, 1.84 at 1 cm), so it is not the geometry alone: each
-/// substep's projection of the corner particle along the face normal takes a share too.
-/// The fix to try first is segment–vertex contacts (README, *Findings*).
+/// (b) A frictionless rope slides over a box's two corners with no tension difference
+/// (measured 0.998), the corners rounded for the rope to two segments
+/// (`SolverParams::rope_corner_radius`).
 #[test]
-#[ignore = "not reproduced: a frictionless rope holds T_lead/T_trail = 2.96 over a box's two corners"]
 fn b_frictionless_wrap_round_a_box_holds_no_tension_difference() {
     check(validation::sliding_wrap(validation::WrapBody::Box, 0.0));
 }
 
-/// (b) Rounded to one segment length for the rope (`SolverParams::rope_corner_radius`), the
-/// corners let a frictionless rope slide as round a disk (measured 1.02). Not the default:
-/// at μ = 0.3 the sliding ratio then reads 1.80 against 2.57, and the robots' protocols,
-/// tuned on sharp corners, fail (README, *Findings*).
+/// (b) The sliding capstan ratio over a box's two corners is e^(μφ) (measured 2.614).
 #[test]
-fn b_frictionless_wrap_round_rounded_box_corners_holds_no_tension_difference() {
+fn b_sliding_capstan_round_a_box() {
+    check(validation::sliding_wrap(validation::WrapBody::Box, 0.3));
+}
+
+/// (b) Rounded to one segment length, the corners still let a frictionless rope slide as
+/// round a disk (measured 1.02); at μ = 0.3 the sliding ratio then reads 1.80 against 2.57
+/// (too little of the turn lies on the arc), hence two segments by default.
+#[test]
+fn b_frictionless_wrap_round_corners_rounded_to_one_segment() {
     check(validation::sliding_wrap_with(
         validation::WrapBody::Box,
         0.0,
@@ -159,62 +153,33 @@ fn b_frictionless_wrap_round_rounded_box_corners_holds_no_tension_difference() {
     ));
 }
 
-/// (b) The sliding capstan ratio over a box's two corners (see
-/// `b_frictionless_wrap_round_a_box_holds_no_tension_difference`).
+/// (b) The wrap laws do not depend on the chain's drift rate: they hold under
+/// `RopeModelOptions::CORRECTED` (β = 0.2) too.
 #[test]
-#[ignore = "not reproduced: T_lead/T_trail = 4.29 over a box's two corners against e^(0.3·π) = 2.57"]
-fn b_sliding_capstan_round_a_box() {
-    check(validation::sliding_wrap(validation::WrapBody::Box, 0.3));
-}
-
-/// (b) Under the corrected rope model (`physics::RopeModelOptions::CORRECTED`: no drift
-/// sweep, corners rounded to two segments) the sliding capstan ratio round a disk is
-/// e^(μφ): the drift sweep's projection moves particles along the rope outside the
-/// friction model, which is what the default loses.
-#[test]
-fn b_corrected_rope_sliding_capstan_round_a_disk() {
-    check(validation::sliding_wrap_with(
-        validation::WrapBody::Disk,
-        0.3,
-        physics::RopeModelOptions::CORRECTED,
-    ));
-}
-
-/// (b) Under the corrected rope model a frictionless rope slides over a box's corners with
-/// no tension difference.
-#[test]
-fn b_corrected_rope_frictionless_wrap_round_a_box() {
-    check(validation::sliding_wrap_with(
-        validation::WrapBody::Box,
-        0.0,
-        physics::RopeModelOptions::CORRECTED,
-    ));
-}
-
-/// (b) Under the corrected rope model the sliding capstan ratio over a box's two corners is
-/// e^(μφ).
-#[test]
-fn b_corrected_rope_sliding_capstan_round_a_box() {
-    check(validation::sliding_wrap_with(
-        validation::WrapBody::Box,
-        0.3,
-        physics::RopeModelOptions::CORRECTED,
-    ));
-}
-
-/// (b) The wrap laws under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`: the
-/// corrected rope with the chain solve closing 0.4 of the stretch per substep), the rope
-/// under which the settling tests hold too. Measured: 0.999 and 2.572 round the disk,
-/// 0.998 and 2.614 over the box's corners.
-#[test]
-fn b_stiff_corrected_rope_wrap_laws() {
+fn b_wrap_laws_hold_at_the_lower_drift_rate() {
     for (body, mu) in validation::SLIDING_WRAPS {
         check(validation::sliding_wrap_with(
             body,
             mu,
-            physics::RopeModelOptions::CORRECTED_STIFF,
+            physics::RopeModelOptions::CORRECTED,
         ));
     }
+}
+
+/// (b) The rope model before 2026-12-21 (`RopeModelOptions::SWEPT`: sharp corners, the
+/// drift sweep on) broke the wrap laws, and this test keeps the record that it does: a
+/// chain of straight segments cannot turn round a sharp corner (the segment across it
+/// cuts the corner and the turn is taken at a particle on a face, whose contact normal is
+/// the face's), so a frictionless rope held 2.96 over a box's two corners; and the sweep
+/// moves particles along the rope outside the friction model, so round a disk the sliding
+/// ratio at μ = 0.3 was 2.30 against 2.57.
+#[test]
+fn b_the_swept_rope_breaks_the_wrap_laws() {
+    let swept = physics::RopeModelOptions::SWEPT;
+    let disk = validation::sliding_wrap_with(validation::WrapBody::Disk, 0.3, swept);
+    let corners = validation::sliding_wrap_with(validation::WrapBody::Box, 0.0, swept);
+    assert!(!disk.pass && disk.measured < 2.4, "{disk:?}");
+    assert!(!corners.pass && corners.measured > 2.0, "{corners:?}");
 }
 
 /// (c) A rope held at one end and pulled with 70 N at the other stretches under 1 %, and its
@@ -351,37 +316,44 @@ fn heavy_bound_group_stands_still() {
     heavy_bound_group_stands_still_under(SolverParams::default());
 }
 
-/// The same under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`). Under the
-/// corrected one (the drift sweep off, β = 0.2) the group creeps at 2.0 cm/s: only the
-/// chain solve's bias then takes out the stretch that the contacts make, and at 0.2 the
-/// rope breathes. Measured under the stiff one: exactly 0.
+/// The drift rate is what holds it: under `RopeModelOptions::CORRECTED` (β = 0.2, otherwise
+/// the default rope) only the chain solve's bias takes out the stretch that the contacts
+/// make, too slowly, and the rope breathes: the group creeps (measured 2.0 cm/s). The test
+/// keeps the record that β = 0.4 is needed, not decoration.
 #[test]
-fn stiff_corrected_rope_heavy_bound_group_stands_still() {
-    heavy_bound_group_stands_still_under(stiff_corrected());
-}
-
-/// The solver's defaults with the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`).
-fn stiff_corrected() -> SolverParams {
-    SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED_STIFF)
+fn at_the_lower_drift_rate_the_heavy_bound_group_creeps() {
+    let params = SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED);
+    let (fastest, _) = heavy_bound_group_motion(params);
+    assert!(fastest > 5e-3, "fastest box {fastest} m/s");
 }
 
 fn heavy_bound_group_stands_still_under(params: SolverParams) {
+    let (fastest, drift) = heavy_bound_group_motion(params);
+    eprintln!("from 20 s to 40 s: fastest box {fastest:e} m/s, largest drift {drift:e} m");
+    assert!(fastest < 1e-3, "a box moves at {fastest} m/s");
+    assert!(drift < 1e-3, "a box crept {drift} m");
+}
+
+/// The 8 kg bound group from 20 s to 40 s: its fastest box speed, m/s, and largest drift, m.
+fn heavy_bound_group_motion(params: SolverParams) -> (f64, f64) {
     let mut w = scenes::three_boxes_loop_with(params, 8.0, 110, 0.2, 40.0);
     let dt = w.model().params.timestep;
     w.step_n((20.0 / dt).round() as usize).unwrap();
     let start = w.state().body_position.clone();
     let mut fastest: f64 = 0.0;
+    let mut weakest_pull = f64::INFINITY;
     for _ in 0..(20.0 / dt).round() as usize {
         w.step().unwrap();
         let s = w.state();
         for v in &s.body_velocity {
             fastest = fastest.max(v.length());
         }
-        // The drives pull with their full 40 N (along y) all the while.
         for f in &s.puller_drive_force {
-            assert!(f.y > 39.0, "a drive pulls {f} N only");
+            weakest_pull = weakest_pull.min(f.y);
         }
     }
+    // The drives pull with their full 40 N (along y) all the while.
+    assert!(weakest_pull > 39.0, "a drive pulls {weakest_pull} N only");
     let s = w.state();
     let drift = s
         .body_position
@@ -389,31 +361,15 @@ fn heavy_bound_group_stands_still_under(params: SolverParams) {
         .zip(&start)
         .map(|(a, b)| a.distance(*b))
         .fold(0.0, f64::max);
-    eprintln!("from 20 s to 40 s: fastest box {fastest:e} m/s, largest drift {drift:e} m");
-    assert!(fastest < 1e-3, "a box moves at {fastest} m/s");
-    assert!(drift < 1e-3, "a box crept {drift} m");
+    (fastest, drift)
 }
 
-/// The rope bound around the three boxes stays under 1 % stretch. NOT YET REPRODUCED:
-/// measured 1.56 % after 10 s at ≈ 46 N peak tension (110 segments, 0.2 m/s, 40 N pullers),
-/// of which T/EA is 0.23 %. The rest comes with the rope–box contacts (a straight rope
-/// stretches exactly T/EA) and is not located yet: one more drift sweep and contact pass per
-/// substep brought it to 1.10 % but changed how the group moves. Still 1.57 % after the
-/// strain fix of 2026-12-13; 1.20 % after the floor fix the same day. A suspect: the rope
-/// cutting the boxes' corners (the sliding wrap round a box, `cordon validate`).
+/// The rope bound around the three boxes stays under 1 % stretch (measured 0.683 % after
+/// 10 s at ≈ 46 N peak tension, 110 segments, 0.2 m/s, 40 N pullers; T/EA is 0.23 %, the
+/// rest comes with the rope–box contacts). Under `RopeModelOptions::SWEPT` it was 1.20 %.
 #[test]
-#[ignore = "loop-scene strain 1.20 % > 1 %: see the comment"]
 fn bound_rope_stretches_under_one_percent() {
     let w = bound_rope_after_10_s(SolverParams::default());
-    let strain = w.rope_length(0) / w.model().ropes[0].length - 1.0;
-    assert!(strain < 0.01, "strain {strain}");
-}
-
-/// Under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`) the bound rope does
-/// stay under 1 %.
-#[test]
-fn stiff_corrected_bound_rope_stretches_under_one_percent() {
-    let w = bound_rope_after_10_s(stiff_corrected());
     let strain = w.rope_length(0) / w.model().ropes[0].length - 1.0;
     eprintln!("strain after 10 s: {:.3} %", 100.0 * strain);
     assert!(strain < 0.01, "strain {strain}");
@@ -599,13 +555,8 @@ fn f_rope_meets_a_robot_only_when_taut() {
     rope_meets_a_robot_only_when_taut_under(SolverParams::default());
 }
 
-/// The same under the stiff corrected rope (`RopeModelOptions::CORRECTED_STIFF`); under the
-/// corrected one (β = 0.2) the taut rope ends 5.0 cm inside the robot.
-#[test]
-fn f_stiff_corrected_rope_meets_a_robot_only_when_taut() {
-    rope_meets_a_robot_only_when_taut_under(stiff_corrected());
-}
-
+/// Under `RopeModelOptions::CORRECTED` (β = 0.2) the taut rope ended 5.0 cm inside the
+/// robot; the default's β = 0.4 keeps it out (the test above).
 fn rope_meets_a_robot_only_when_taut_under(params: SolverParams) {
     let run = |pull: f64| {
         let mut b = WorldBuilder::new().params(params);

@@ -56,6 +56,9 @@ pub struct RobotSpec {
     pub sonars: usize,
     /// Sonar range, m.
     pub sonar_range_m: f64,
+    /// Full width of each transducer's beam, rad: a transducer reports the nearest echo
+    /// anywhere in its cone, not only on its axis (a Polaroid ranger's beam is about 30°).
+    pub sonar_beam_rad: f64,
     /// Whether it has a gripper with claw touch sensors (and a tool that catches the rope).
     pub gripper: bool,
 }
@@ -88,6 +91,7 @@ impl RobotSpec {
             bump_range_m: 0.01,
             sonars: 16,
             sonar_range_m: 5.0,
+            sonar_beam_rad: 30f64.to_radians(),
             gripper: false,
         }
     }
@@ -113,6 +117,7 @@ impl RobotSpec {
             bump_range_m: 0.01,
             sonars: 8,
             sonar_range_m: 5.0,
+            sonar_beam_rad: 30f64.to_radians(),
             gripper: true,
         }
     }

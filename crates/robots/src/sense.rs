@@ -164,10 +164,20 @@ impl Sensors {
         // Sonar.
         obs.sonar_m.clear();
         for k in 0..spec.sonars {
-            let dir = DVec2::from_angle(a + k as f64 * std::f64::consts::TAU / spec.sonars as f64);
+            let axis = a + k as f64 * std::f64::consts::TAU / spec.sonars as f64;
             let mut best = f64::INFINITY;
-            for &o in boxes.iter().chain(others) {
-                best = best.min(ray_to_body(world, o, c, dir));
+            // The cone as a fan of rays, at most 2.5° apart, edges included.
+            let fan = (spec.sonar_beam_rad / 2.5f64.to_radians()).ceil().max(0.0) as usize;
+            for j in 0..=fan {
+                let off = if fan == 0 {
+                    0.0
+                } else {
+                    spec.sonar_beam_rad * (j as f64 / fan as f64 - 0.5)
+                };
+                let dir = DVec2::from_angle(axis + off);
+                for &o in boxes.iter().chain(others) {
+                    best = best.min(ray_to_body(world, o, c, dir));
+                }
             }
             let start = match spec.kind {
                 RobotKind::B14 => spec.radius_m,

@@ -94,9 +94,11 @@ fn binding_is_deterministic_for_a_seed() {
 /// strand, released, drops to the floor and Clyde drives over it. (With Bonnie at
 /// (−2.8, −0.15) Clyde ended his circle on top of her strand, so there was nothing to
 /// cross: seeds 1-8 all bound.) Under the corrected rope model (`PaperScene::rope_model =
-/// RopeModelOptions::CORRECTED`, 2026-12-14) seeds 1-6 all bind, with the slack and without.
+/// RopeModelOptions::CORRECTED`, 2026-12-14) seeds 1-6 all bind, with the slack and without;
+/// under today's default rope (2026-12-21) seeds 1-8 all bind without it. The figures above
+/// are the swept rope's (`RopeModelOptions::SWEPT`).
 #[test]
-#[ignore = "not reproduced: without her slack 7 of seeds 1-8 still bind"]
+#[ignore = "not reproduced: without her slack seeds 1-8 still bind"]
 fn without_bonnies_slack_the_crossing_fails() {
     let mut p = BindParams::default();
     p.bonnie.skip_slack = true;

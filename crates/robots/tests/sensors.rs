@@ -68,6 +68,43 @@ fn b14_bumps_and_sonar_see_a_box_ahead() {
     assert!(gap < 0.05, "bumped with {gap} m to go at the end");
 }
 
+/// A sonar transducer sees anything in its 30° cone, not only on its axis: a 0.3 m box at
+/// 11° off the B14's heading, between transducers 0 and 1 (22.5° apart), echoes on both, and
+/// the bearing of the nearest echo points between them.
+#[test]
+fn b14_sonar_cones_see_a_box_between_two_transducers() {
+    let spec = RobotSpec::b14();
+    let mut b = WorldBuilder::new();
+    let at = DVec2::from_angle(11f64.to_radians()) * 2.0;
+    let bx = b.add_body(BodyDef::rectangle(0.3, 0.3, 5.0, at, 0.0));
+    let r = b.add_body(spec.body_def(DVec2::ZERO, 0.0));
+    let mut rig = Rig::new(
+        b.build().unwrap(),
+        vec![robot("Clyde", spec, r, 0)],
+        vec![bx],
+        None,
+        20.0,
+    );
+    let mut c = Constant::new(Command::DORMANT);
+    {
+        let mut slots: Vec<Option<&mut dyn Controller>> = vec![Some(&mut c)];
+        rig.run(&mut slots, 0.2, &mut |_| {}).unwrap();
+    }
+    let o = c.seen.last().unwrap();
+    let seen: Vec<usize> = (0..o.sonar_m.len())
+        .filter(|&k| o.sonar_m[k].is_finite())
+        .collect();
+    assert_eq!(seen, vec![0, 1], "{:?}", o.sonar_m);
+    // The nearest corner is under 1.9 m from the centre, less the rim.
+    assert!(o.sonar_m[0] < 1.9 - spec.radius_m, "{:?}", o.sonar_m);
+    let bearing = control::signals::nearest_echo_bearing(o, 0.3).unwrap();
+    assert!(
+        (bearing.to_degrees() - 11.25).abs() < 1e-9,
+        "bearing {}°",
+        bearing.to_degrees()
+    );
+}
+
 #[test]
 fn pioneer_claw_touch_feels_the_rope_its_tool_catches() {
     // A rope across Ben's path (ends held by two fixed pullers 1 m either side), Ben driving

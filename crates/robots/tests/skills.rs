@@ -27,8 +27,8 @@ fn ratchet_advances_the_group_towards_the_active_robot() {
             r.success, r.duration_s, r.displacement_m[0], r.displacement_m[1], r.rotation_deg
         );
     }
-    // Measured (seed 1): +0.100 m then +0.040 m along x (the second below the 5 cm success
-    // line), turning −16° and −50°: the group turns as it translates, as the paper says.
+    // Measured (seed 1, 2026-12-21): +0.404 m then +0.137 m along x, turning −125° and
+    // −59°: the group turns as it translates, as the paper says.
     assert_eq!(res.len(), 2);
     for r in &res {
         assert!(r.displacement_m[0] > 0.0, "did not advance: {r:?}");
@@ -183,34 +183,51 @@ fn a_controller_sees_only_its_observations() {
     assert!(other.log.matching("tug noticed").count() == 1);
 }
 
-/// With a frictionless rope the paper expects no advance (the rope slides round the group).
-/// Not so here. Measured with the physics at f9e3a9e (the capstan law reproduced, two-point
-/// box contacts): at μ = 0 the first iteration advanced the group +0.189 m (−0.338 m sideways,
-/// −27°), more than at μ = 0.3 (+0.143 m): the loop, pulled tight round three boxes, drags
-/// them by their corners without any friction. After the rope-contact fix (2026-12-13):
-/// +0.135 m (−0.378 m sideways, −37°) against +0.106 m at μ = 0.3, seed 1. Since the
-/// passive robot releases the tension after its stop signal (the rope slips round the group
-/// in the reverse pull instead of rolling it back): +0.525 m (−0.325 m sideways, −165°)
-/// against +0.172 m (−0.334 m, −53°) at μ = 0.3. Without friction the two strands should
-/// pull with the same tension; in the tow they read 31-36 N on Bonnie's side and 46-53 N on
-/// Clyde's (seed 1, 24-27 s): the rope holds a tension difference at the boxes' corners with
-/// no friction at all (physics `tests/laws.rs`, the sliding wrap round a box: 2.96 at μ = 0),
-/// and that difference drags the group.
-/// Before f9e3a9e the world blew up at μ = 0
-/// (a box at 64 m/s 8 s into the first tow). Ignored: the paper's claim is not reproduced.
+/// With a frictionless rope the paper expects no advance: the rope slides round the group
+/// instead of gripping it. Three iterations at μ = 0 and at the scene's μ = 0.3, side by side
+/// (the tasks' own success: the group advancing 5 cm towards the active robot, every box in
+/// the loop). Measured (seed 1, 2026-12-21): at μ = 0.3 the iterations advance the group
+/// 0.404, 0.137 and 0.126 m (0.667 m in all, turning it 59-125° each); at μ = 0 none
+/// succeeds: +0.031, −0.063 and −0.054 m (−0.086 m in all; 0.10-0.12 m sideways, as the
+/// frictionless loop draws the group towards the crossing where the strands leave). Under
+/// the rope model before 2026-12-21 (`RopeModelOptions::SWEPT`) this did not hold: the
+/// rope's false grip at the boxes' sharp corners (a 2.96 tension ratio with no friction at
+/// all) dragged the group +0.525 m in the first iteration at μ = 0.
 #[test]
-#[ignore = "not reproduced: at μ = 0 the group still advances (+0.525 m); see the doc comment"]
 fn without_rope_friction_ratcheting_no_longer_advances() {
-    let scene = PreboundScene {
-        rope_friction: 0.0,
-        ..Default::default()
+    let run = |rope_friction: f64| {
+        let scene = PreboundScene {
+            rope_friction,
+            ..Default::default()
+        };
+        let mut rig = staged(&scene);
+        let p = RatchetParams {
+            iterations: 3,
+            ..Default::default()
+        };
+        tasks::ratchet(&mut rig, 1, 0, p, 360.0, &mut |_| {}).expect("steps")
     };
-    let mut rig = staged(&scene);
-    let res = tasks::ratchet(&mut rig, 1, 0, RatchetParams::default(), 120.0, &mut |_| {})
-        .expect("steps");
+    let frictionless = run(0.0);
+    let gripping = run(0.3);
+    for (mu, res) in [(0.0, &frictionless), (0.3, &gripping)] {
+        for r in res {
+            eprintln!(
+                "μ = {mu}: success {} moved [{:.3}, {:.3}] m, turned {:.1}°",
+                r.success, r.displacement_m[0], r.displacement_m[1], r.rotation_deg
+            );
+        }
+    }
+    assert_eq!(frictionless.len(), 3, "an iteration timed out");
+    for r in &frictionless {
+        assert!(!r.success, "advanced without friction: {r:?}");
+    }
+    assert_eq!(gripping.len(), 3);
+    assert!(gripping.iter().all(|r| r.success), "{gripping:?}");
+    let along = |res: &[tasks::TaskResult]| res.iter().map(|r| r.displacement_m[0]).sum::<f64>();
     assert!(
-        res[0].displacement_m[0] < RATCHET_MIN_ADVANCE_M,
-        "{:?}",
-        res[0]
+        along(&frictionless) < 0.1 * along(&gripping),
+        "{} m without friction against {} m with",
+        along(&frictionless),
+        along(&gripping)
     );
 }

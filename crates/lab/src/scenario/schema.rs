@@ -47,13 +47,17 @@ pub struct ScenarioFile {
 }
 
 /// Checks a protocol section field by field, by the unit its name ends in: `_power` a
-/// fraction of full force in [0, 1], `_mps` a speed in (0, 5] m/s, `_s` a duration in
-/// [0, 10⁴] s, `_m` a length in [0, 100] m.
+/// fraction of full force in [0, 1], `_mps` a speed in (0, 5] m/s, `_radps` a turn rate in
+/// (0, 10] rad/s, `_s` a duration in [0, 10⁴] s, `_m` a length in [0, 100] m; a switch is a
+/// boolean (serde has already checked its type).
 fn check_protocol<T: Serialize>(section: &str, params: &T) -> Result<(), ScenarioError> {
     let table = toml::Table::try_from(params)
         .map_err(|e| err(section, format!("cannot be read back: {e}")))?;
     for (name, value) in &table {
         let field = format!("{section}.{name}");
+        if value.is_bool() {
+            continue;
+        }
         let Some(v) = value.as_float() else {
             return Err(err(field, "must be a number"));
         };
@@ -61,6 +65,8 @@ fn check_protocol<T: Serialize>(section: &str, params: &T) -> Result<(), Scenari
             finite_in(&field, v, 0.0, 1.0)?;
         } else if name.ends_with("_mps") {
             positive_le(&field, v, 5.0)?;
+        } else if name.ends_with("_radps") {
+            positive_le(&field, v, 10.0)?;
         } else if name.ends_with("_s") {
             finite_in(&field, v, 0.0, 1e4)?;
         } else if name.ends_with("_m") {
@@ -137,12 +143,12 @@ pub struct WorldSection {
     /// Default kinetic floor friction μk of the boxes, in [0, μs]. Default 0.4.
     pub floor_kinetic_friction: f64,
     /// Radius to which the rope sees every rectangle's corners rounded (the boxes', the
-    /// Pioneer's), m, in [0, 1]. Default 0.
+    /// Pioneer's), m, in [0, 1]. Default 0.078 (`physics::SolverParams::rope_corner_radius`).
     pub rope_corner_radius: f64,
-    /// Whether the rope's drift projection sweep runs each substep. Default true.
+    /// Whether the rope's drift projection sweep runs each substep. Default false.
     pub rope_drift_projection: bool,
     /// Fraction of a rope segment's remaining stretch the chain solve closes each substep,
-    /// in (0, 1]. Default 0.2 (`physics::SolverParams::rope_drift_rate`).
+    /// in (0, 1]. Default 0.4 (`physics::SolverParams::rope_drift_rate`).
     pub rope_drift_rate: f64,
 }
 

@@ -1,25 +1,13 @@
-//! The ratchet's tow under the corrected rope model (no drift sweep, corners rounded to two
-//! segments: every wrap law of `cordon validate` holds), on `prebound`: the paper's
-//! dependence of ratcheting on rope–box friction, measured in the phase that is meant to
-//! move the group.
+//! The ratchet's tow on `prebound`: the paper's dependence of ratcheting on rope–box
+//! friction, measured in the phase that is meant to move the group.
 
 use lab::scenario::{built_in, load};
 use physics::DVec2;
 
-/// The corrected rope (`physics::RopeModelOptions::CORRECTED`) as scenario overrides.
-const CORRECTED: [&str; 2] = [
-    "world.rope_drift_projection=false",
-    "world.rope_corner_radius=0.078",
-];
-
 /// What the first tow did: the group's move, m, and Clyde's travel, m, from the moment he
 /// starts towing to the moment Bonnie digs in (her stop signal).
 fn first_tow(extra: &[&str]) -> (f64, f64) {
-    let set: Vec<String> = CORRECTED
-        .iter()
-        .chain(extra)
-        .map(|s| s.to_string())
-        .collect();
+    let set: Vec<String> = extra.iter().map(|s| s.to_string()).collect();
     let sc = load(built_in("prebound").unwrap(), &set).unwrap();
     let (bonnie, clyde) = sc.rope_robots().unwrap();
     let mut rig = sc.build_rig().unwrap();
@@ -43,10 +31,11 @@ fn first_tow(extra: &[&str]) -> (f64, f64) {
 }
 
 /// With no rope–box friction the tow runs the rope round the group and leaves it where it
-/// was, as the paper has it. Measured (seeds 1-4): the group moves 2.8 mm while Clyde tows
-/// 1.60-1.61 m, and the two strands read the same tension within 5 N. On the default rope
-/// the same tow moves the group about 0.6 m, turning it 170° (the corners' false grip,
-/// `cordon validate`).
+/// was, as the paper has it. Measured (seed 1, 2026-12-21): the group moves 2.6 mm while
+/// Clyde tows 1.71 m (2.8 mm and 1.60-1.61 m over seeds 1-4 at β = 0.2, the two strands at
+/// the same tension within 5 N). On the rope model
+/// before 2026-12-21 (`physics::RopeModelOptions::SWEPT`) the same tow moved the group
+/// about 0.6 m, turning it 170° (the sharp corners' false grip, README, *The rope model*).
 #[test]
 fn without_rope_friction_the_tow_does_not_move_the_group() {
     let (group, clyde) = first_tow(&["rope.friction=0"]);
@@ -55,8 +44,8 @@ fn without_rope_friction_the_tow_does_not_move_the_group() {
     assert!(group < 0.01, "the group moved {group:.4} m");
 }
 
-/// With μ = 0.3 the same tow drags the group along. Measured (seeds 1-4): 0.44-0.45 m while
-/// Clyde tows 1.66-1.70 m.
+/// With μ = 0.3 the same tow drags the group along. Measured (seed 1, 2026-12-21): 0.456 m
+/// while Clyde tows 1.77 m (0.44-0.45 m and 1.66-1.70 m over seeds 1-4 at β = 0.2).
 #[test]
 fn with_rope_friction_the_tow_moves_the_group() {
     let (group, clyde) = first_tow(&[]);
