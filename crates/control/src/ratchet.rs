@@ -15,12 +15,12 @@
 //!    holding and waits 1.5 s compliant at low power (the paper: Fp = Fa < 1 lb), so the
 //!    rope goes slack on both sides and will slip round the group rather than roll it back,
 //!    and then pulls away from the group, towing the rope round the group, while the active
-//!    robot approaches it: until its bump ring touches a box in the first iteration, until its
+//!    robot approaches it, steering for its nearest sonar echo (the group; `aim`): until its
+//!    bump ring touches a box in the first iteration, until its
 //!    odometry has covered the length it measured then (or its bump ring touches a box) in
 //!    later ones. There it digs in; the
 //!    passive robot notices the stop signal and stops. The iteration is complete.
 
-use crate::bind::moves::turn_to;
 use crate::signals::{nearest_echo_bearing, tug_lost, MoveDetector, StopDetector};
 use crate::{transition, Command, Controller, EventSink, Observation};
 
@@ -52,7 +52,8 @@ pub struct RatchetParams {
     /// Power of the tow, fraction of full force. Default 0.7 (105 N at full battery): the
     /// passive robot's dig-in (full power, 150 N) must out-hold it with a margin, or the
     /// stop signal is missed; at 0.8 (120 N) it was missed in one of 12 `paper` runs and,
-    /// on the corrected rope (README, *The physics*), whenever the group turned in its loop.
+    /// on a rope that grips only as hard as μ says (README, *The rope model*), whenever the
+    /// group turned in its loop.
     pub tow_power: f64,
     /// Power of translational compliance while being towed, fraction of full force.
     pub compliance_power: f64,
@@ -75,13 +76,13 @@ pub struct RatchetParams {
     /// Odometry displacement that counts as a tug noticed, m.
     pub tug_threshold_m: f64,
     /// Speed at which the active robot returns towards the group after the stop signal, m/s.
-    /// The pull's speed (`tow_speed_mps`). On the corrected rope (README, *The physics*) a
-    /// faster approach is better: the active robot heads for the group's middle, not along
-    /// its strand, which then shortens more slowly than it drives, so at equal speeds the
-    /// strand can draw taut before the robot arrives and the passive robot, slowed, takes
-    /// that for the stop signal (9 of 36 iterations of `paper` there, recovered by the tug
-    /// retry). At 0.13 m/s with an 8 s `dig_in_s` every handshake there is in step, but on
-    /// the default rope the plan then succeeds in 11 of 12 `paper` seeds, not 12.
+    /// The pull's speed (`tow_speed_mps`), so that its strand, the robot steering for the
+    /// group (`aim`), shortens as fast as the passive robot feeds rope round the group.
+    /// Before the robot steered, its strand shortened more slowly than it drove, drew taut
+    /// before it arrived, and the passive robot, slowed, took that for the stop signal (9 of
+    /// 36 iterations of `paper` on the corrected rope of 2026-12-14). A faster approach
+    /// (0.13 m/s) kept the strand slack but left the passive robot more slack to pull out
+    /// than a 4 s `dig_in_s` lasts (README, *Findings*).
     pub approach_speed_mps: f64,
     /// Power of the approach, fraction.
     pub approach_power: f64,
@@ -90,7 +91,7 @@ pub struct RatchetParams {
     /// then the 0.25 s debounce; but a passive robot stopped by its bump has slack between
     /// itself and the group, which the tow must take up first. 1.5 s was missed that way
     /// (the stop signal lost, the robots out of step) in seed 7 of `paper` on the corrected
-    /// rope, and by a weak dig-in in seed 9 on the sharp-cornered one; 3 s misses neither.
+    /// rope of 2026-12-14, and by a weak dig-in in seed 9 on the swept one; 3 s misses neither.
     pub signal_hold_s: f64,
     /// The passive robot's wait, tension released, before pulling away, s (the paper: about
     /// 1.5 s; from its stop signal to its pull that makes `signal_hold_s` + this, 4.5 s).
@@ -123,11 +124,13 @@ pub struct RatchetParams {
     /// Travel per `tug_retry_s` that counts as being towed, m (a tow at 0.1 m/s covers it in
     /// half a second; the rope's recoil after a tug moves the robot 1-3 cm).
     pub towed_min_m: f64,
-    /// Whether the active robot turns to face the group (its nearest sonar echo) before it
-    /// waits for the first tug and before each approach, so that it tows straight away from
-    /// the group and comes back along its strand.
+    /// Whether the active robot steers for the group (its nearest sonar echo) while it
+    /// approaches, so that it comes back along its strand and the strand, slack, shortens as
+    /// fast as it drives. Without it the robot drives along its heading, which after binding
+    /// points 37-42° off the group on `paper`; its strand drew taut before it arrived and the
+    /// passive robot took that for the stop signal (README, *Findings*).
     pub aim: bool,
-    /// Turn rate of the aim, rad/s.
+    /// Largest turn rate of the steering, rad/s (it turns at twice the echo's bearing).
     pub aim_rate_radps: f64,
 }
 
@@ -170,8 +173,6 @@ const AIM_BAND_M: f64 = 0.3;
 /// States of the active robot.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum ActiveState {
-    /// Turning on the spot to face the group (its nearest sonar echo).
-    Aim,
     /// Translationally compliant, watching odometry for the partner's tug.
     WaitTug,
     /// Towing the group and the partner, watching for the stop signal.
@@ -196,8 +197,6 @@ pub struct RatchetActive {
     mark: crate::OdoPose,
     /// Approach length measured in the first iteration, m.
     approach_len: Option<f64>,
-    /// The odometry heading the first aim turns to, rad (set on entry).
-    aim_heading: Option<f64>,
 }
 
 impl RatchetActive {
@@ -205,18 +204,13 @@ impl RatchetActive {
     pub fn new(p: RatchetParams) -> Self {
         Self {
             p,
-            state: if p.aim {
-                ActiveState::Aim
-            } else {
-                ActiveState::WaitTug
-            },
+            state: ActiveState::WaitTug,
             since: 0.0,
             iteration: 0,
             tug: MoveDetector::new(p.tug_threshold_m),
             stop: StopDetector::new(p.stop_grace_s, p.stop_debounce_s),
             mark: Default::default(),
             approach_len: None,
-            aim_heading: None,
         }
     }
 
@@ -242,27 +236,6 @@ impl Controller for RatchetActive {
         let t = obs.time_s;
         let elapsed = t - self.since;
         match self.state {
-            ActiveState::Aim => {
-                let target = *self.aim_heading.get_or_insert_with(|| {
-                    let b = nearest_echo_bearing(obs, AIM_BAND_M).unwrap_or(0.0);
-                    ev.emit(format!("aim: the group at {:.0}°", b.to_degrees()));
-                    obs.odometry.heading + b
-                });
-                if let Some(cmd) = turn_to(obs, target, p.aim_rate_radps) {
-                    if elapsed < p.phase_timeout_s {
-                        return cmd;
-                    }
-                }
-                self.aim_heading = None;
-                self.mark = obs.odometry;
-                transition(
-                    &mut self.state,
-                    ActiveState::WaitTug,
-                    &mut self.since,
-                    t,
-                    ev,
-                );
-            }
             ActiveState::WaitTug => {
                 if !self.tug.armed() {
                     self.tug.arm(obs);
@@ -349,9 +322,7 @@ impl Controller for RatchetActive {
             ActiveState::Done => {}
         }
         match self.state {
-            ActiveState::WaitTug | ActiveState::Aim => {
-                Command::translationally_compliant(p.wait_power)
-            }
+            ActiveState::WaitTug => Command::translationally_compliant(p.wait_power),
             ActiveState::Tow => Command::drive(-p.tow_speed_mps, p.tow_power),
             ActiveState::Approach => {
                 let mut cmd = Command::drive(p.approach_speed_mps, p.approach_power);
@@ -372,7 +343,6 @@ impl Controller for RatchetActive {
 
     fn state_name(&self) -> &'static str {
         match self.state {
-            ActiveState::Aim => "active: aim at the group",
             ActiveState::WaitTug => "active: wait for tug",
             ActiveState::Tow => "active: tow",
             ActiveState::Approach => "active: approach",

@@ -367,27 +367,56 @@ fn flossers_retension_before_the_start() {
     }
 }
 
-/// The active ratchet robot turns on the spot to face its nearest sonar echo (the group)
-/// before it waits for the tug, and steers for it while it approaches.
+/// The active ratchet robot steers for its nearest sonar echo (the group) while it
+/// approaches, turning at twice the echo's bearing up to `aim_rate_radps`; with `aim` off
+/// it holds its heading, and it never steers while it tows.
 #[test]
-fn ratchet_active_aims_at_the_group_by_sonar() {
-    let p = RatchetParams::default();
-    let mut a = RatchetActive::new(p);
-    let mut log = EventLog::new();
-    // The group echoes on the transducer at +90° (of 4): it turns left towards it.
+fn ratchet_active_steers_for_the_group_by_sonar_as_it_approaches() {
     let inf = f64::INFINITY;
-    let mut o = obs(0.0, 0.0, 0.0);
-    o.sonar_m = vec![inf, 1.2, inf, inf];
-    let c = a.step(&o, &mut log.sink("R", 0.0));
-    assert_eq!(a.state(), ActiveState::Aim);
-    assert!(c.turn.target() > 0.0, "turns towards the echo: {c:?}");
-    assert_eq!(log.matching("aim: the group at 90°").count(), 1);
-    // Facing it (odometry heading 90°, still): it waits for the tug.
-    o.time_s = 3.0;
-    o.odometry.heading = std::f64::consts::FRAC_PI_2;
-    o.sonar_m = vec![1.2, inf, inf, inf];
-    a.step(&o, &mut log.sink("R", 3.0));
-    assert_eq!(a.state(), ActiveState::WaitTug);
+    for aim in [true, false] {
+        let p = RatchetParams {
+            aim,
+            stop_grace_s: 0.2,
+            ..Default::default()
+        };
+        let mut a = RatchetActive::new(p);
+        let mut log = EventLog::new();
+        let mut t = 0.0;
+        // The group echoes at +22.5° (transducer 1 of 16) all the while.
+        let mut sonar = vec![inf; 16];
+        sonar[1] = 1.5;
+        let mut step = |a: &mut RatchetActive, x: f64, v: f64| {
+            let mut o = obs(t, x, v);
+            o.sonar_m = sonar.clone();
+            let c = a.step(&o, &mut log.sink("R", t));
+            t += DT;
+            c
+        };
+        // Tugged, it tows without steering; the stop signal sends it back.
+        let mut x = 0.0;
+        while a.state() != ActiveState::Tow {
+            x += 0.1 * DT;
+            step(&mut a, x, 0.1);
+        }
+        let c = step(&mut a, x, -p.tow_speed_mps);
+        assert_eq!(c.turn.target(), 0.0, "steered while towing");
+        while a.state() == ActiveState::Tow {
+            step(&mut a, x, 0.0);
+        }
+        assert_eq!(a.state(), ActiveState::Approach);
+        let c = step(&mut a, x, p.approach_speed_mps);
+        assert_eq!(c.forward.target(), p.approach_speed_mps);
+        let want = if aim {
+            (2.0 * 22.5f64.to_radians()).min(p.aim_rate_radps)
+        } else {
+            0.0
+        };
+        assert!(
+            (c.turn.target() - want).abs() < 1e-12,
+            "aim {aim}: turn {} rad/s, want {want}",
+            c.turn.target()
+        );
+    }
 }
 
 /// A turn the rope lets creep (never still, never there) gives up after its timeout and

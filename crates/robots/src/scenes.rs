@@ -43,8 +43,8 @@ pub struct PreboundScene {
     pub control_rate_hz: f64,
     /// Physics substeps per 1/60 s step.
     pub substeps: usize,
-    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The physics*, for the
-    /// corrected one).
+    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The rope model*, for
+    /// the others).
     pub rope_model: RopeModelOptions,
 }
 
@@ -216,8 +216,8 @@ pub struct PaperScene {
     pub control_rate_hz: f64,
     /// Physics substeps per 1/60 s step.
     pub substeps: usize,
-    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The physics*, for the
-    /// corrected one).
+    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The rope model*, for
+    /// the others).
     pub rope_model: RopeModelOptions,
 }
 
