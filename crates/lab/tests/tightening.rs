@@ -3,23 +3,14 @@
 
 /// NOT REPRODUCED, for the paper's reason. The issue asks for the simulated end state to
 /// agree with the potential's descent (same touching pairs, perimeters within 2 %) in at
-/// least 8 of 10 starts. Measured on 2026-12-13 (seed 1), with the capstan law reproduced
-/// (`cordon validate`): 0 of 10. The descent always ends with all three boxes touching
-/// (3.35-3.59 m). The simulated loops end with the pullers stalled at their 40 N limit and
-/// the loop's far side held by friction at the boxes' corners (12 N against 40 N from the
-/// built-in start): 2 of 10 end with all three touching, both below the descent's minimum
-/// (3.47 vs 3.55 m, 3.46 vs 3.57 m); 7 with one or two pairs touching; 1 with none.
-/// Rerun 2026-12-13 23:58 after the floor fix: the same (0 of 10; 2 all touching). The
-/// corners' grip is an artifact (the sliding wrap round a box in `cordon validate`: a
-/// frictionless rope holds a 2.96 ratio over two corners); with the rope seeing the corners
-/// rounded to one segment (`CORDON_TIGHTENING_SET=world.rope_corner_radius=0.039`): 2 of 10
-/// agree, 6 of 10 end with all three touching, and the simulated perimeters are on average
-/// 3.0 % from the descent's (5.9 % with sharp corners), three of them below it (a lower
-/// minimum than the descent's). Under the corrected rope model, where every wrap law holds
-/// (`CORDON_TIGHTENING_SET="world.rope_corner_radius=0.078;world.rope_drift_projection=false"`,
-/// 2026-12-14): 3 of 10 agree, 8 of 10 all touching, 7 of 10 with the descent's contacts,
-/// perimeters 2.3 % from the descent's on average; three of the seven that disagree end
-/// with the descent's contacts below its minimum, by 2.9-4.6 %.
+/// least 8 of 10 starts. Measured on 2026-12-21 (seed 1, the default rope, under which every
+/// law of `cordon validate` holds): 3 of 10. 8 of 10 end with all three boxes touching, as
+/// the descent always does; the perimeters are 0.2-5.3 % from the descent's (mean 2.8 %);
+/// of the seven that disagree, four end with the descent's contacts *below* its minimum, by
+/// 2.8-4.7 % (the local descent stops in a higher valley than the loop finds), two with one
+/// pair fewer touching (held by friction at a box), one 5.3 % above. On the swept rope of
+/// before 2026-12-21 (`CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_drift_rate=0.2"`),
+/// whose sharp corners held the loop: 0 of 10, 2 of 10 all touching.
 /// `cargo test --release -p lab --test tightening -- --ignored
 /// --nocapture` prints each trial.
 #[test]
