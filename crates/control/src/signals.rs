@@ -126,10 +126,11 @@ pub fn nearest_echo_bearing(obs: &Observation, band_m: f64) -> Option<f64> {
         .min_by(|a, b| a.1.total_cmp(&b.1))?;
     let step = std::f64::consts::TAU / n as f64;
     let (mut sum, mut count) = (0.0, 0.0);
-    // Walk outwards both ways while the neighbours stay within the band (offsets in steps).
+    // Walk outwards both ways while the neighbours stay within the band (offsets in steps),
+    // each transducer counted once even when the whole ring is within it.
     for dir in [-1_i64, 1] {
         let mut off = if dir < 0 { 0 } else { 1 };
-        while (off as usize) < n {
+        while (off as usize) < n && (count as usize) < n {
             let k = (k0 as i64 + dir * off).rem_euclid(n as i64) as usize;
             if obs.sonar_m[k] > r0 + band_m {
                 break;
@@ -169,6 +170,10 @@ mod tests {
         // A far neighbour outside the band is not part of it.
         let b = nearest_echo_bearing(&sonar(&[1.0, 2.0, inf, inf]), 0.3).unwrap();
         assert!(b.abs() < 1e-12, "{b}");
+        // Everything at one range (inside a ring of boxes): a finite bearing, each
+        // transducer once.
+        let b = nearest_echo_bearing(&sonar(&[1.0; 4]), 0.3).unwrap();
+        assert!(b.is_finite() && b.abs() <= std::f64::consts::PI, "{b}");
     }
 
     #[test]

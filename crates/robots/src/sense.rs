@@ -10,7 +10,9 @@
 //!   the outline in that sector's direction.
 //! - **Claw touch** (gripper only): left or right closes when a rope node touches the front
 //!   of the tool within 1 cm, on that side.
-//! - **Sonar**: rays from the centre against boxes and other robots, up to the range.
+//! - **Sonar**: each transducer reports the nearest box or other robot within its cone
+//!   (`RobotSpec::sonar_beam_rad`, a fan of rays from the centre 2.5° apart at most), up to
+//!   the range, less the B14's radius.
 //!
 //! Noise is drawn from a ChaCha8 stream seeded from the scenario seed and the robot's index,
 //! so a run is deterministic for a seed.
