@@ -67,8 +67,11 @@ pub struct FlossParams {
     /// Speed of the retension, m/s.
     pub retension_speed_mps: f64,
     /// Power of the retension, fraction of full force: low (0.15: 22 N at full battery), so
-    /// that the tension it leaves neither moves the group nor tows the partner, who waits
-    /// compliant at `wait_power`.
+    /// that the tension it leaves neither moves the group nor tows the partner, who retensions
+    /// at the same power and then waits compliant at `wait_power`. Nothing synchronises the
+    /// two: a start tug sent while the partner still retensions drags it, which its tensioner
+    /// takes for the rope holding it, and it notices the rest of the 3 s tug (on `paper`, the
+    /// robots went taut 0-1.1 s apart and no start tug needed a retry in 24 of 24 seeds).
     pub retension_power: f64,
     /// How long the robot's speed must stay low before the rope counts as holding it, s.
     pub retension_settle_s: f64,
@@ -127,7 +130,8 @@ pub struct Flosser {
     state: FlossState,
     since: f64,
     started: bool,
-    /// When the controller first ran, s (the start tug's retries stop a stroke timeout on).
+    /// When the start came, s: the controller's first step, or the end of its retension (the
+    /// start tug's retries stop a stroke timeout on).
     started_at_s: f64,
     strokes: usize,
     noticed: usize,
@@ -212,8 +216,11 @@ impl Controller for Flosser {
         }
         if self.state == FlossState::Retension {
             let cmd = self.tensioner.step(obs, ev);
-            if !self.tensioner.done() && t - self.since < p.stroke_timeout_s {
-                return cmd;
+            if !self.tensioner.done() {
+                if t - self.since < p.stroke_timeout_s {
+                    return cmd;
+                }
+                ev.emit("timeout: retension");
             }
             // The start tug's retries count from here.
             self.started_at_s = t;

@@ -330,7 +330,8 @@ impl Controller for RatchetActive {
                     // Steer for the group: its strand, slack, then shortens as fast as it drives.
                     if let Some(b) = nearest_echo_bearing(obs, AIM_BAND_M) {
                         cmd.turn = crate::Axis::Velocity {
-                            target: (2.0 * b).clamp(-p.aim_rate_radps, p.aim_rate_radps),
+                            target: (2.0 * b)
+                                .clamp(-p.aim_rate_radps.abs(), p.aim_rate_radps.abs()),
                             power: 1.0,
                         };
                     }

@@ -374,7 +374,7 @@ pub struct SolverParams {
     /// particle on a face, so a frictionless rope holds a tension difference there (a 2.96
     /// ratio over a box's two corners under [`RopeModelOptions::SWEPT`]). Rounded to one
     /// segment length it slides as round a disk, but the sliding capstan ratio at μ = 0.3
-    /// falls to 1.80 against 2.57; at two, every wrap law holds (README, *The physics*).
+    /// falls to 1.80 against 2.57; at two, every wrap law holds (README, *The rope model*).
     #[serde(default = "default_rope_corner_radius")]
     pub rope_corner_radius: f64,
     /// Whether each substep ends the rope's velocity solve with one nonlinear projection
@@ -454,7 +454,7 @@ impl RopeModelOptions {
     /// settling laws hold, but the rope grips too little while it slides round a disk
     /// (2.30 against e^(0.3π) = 2.57) and too much round a box's corners (2.96 with no
     /// friction at all), so at μ = 0 the ratchet still advances the group (README,
-    /// *The physics*).
+    /// *The rope model*).
     pub const SWEPT: Self = Self {
         corner_radius: 0.0,
         drift_projection: true,

@@ -27,7 +27,7 @@
 //! fails under the default rope model. The sliding wraps ([`sliding_wrap`]) are also run
 //! under [`RopeModelOptions::CORRECTED`] (β = 0.2), where they hold too; under
 //! [`RopeModelOptions::SWEPT`], the defaults until 2026-12-21, three of them fail (round a
-//! disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; README, *The physics*).
+//! disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; README, *The rope model*).
 
 use crate::{
     scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, RopeModelOptions, Shape,

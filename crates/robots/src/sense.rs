@@ -169,12 +169,14 @@ impl Sensors {
             let axis = a + k as f64 * std::f64::consts::TAU / spec.sonars as f64;
             let mut best = f64::INFINITY;
             // The cone as a fan of rays, at most 2.5° apart, edges included.
-            let fan = (spec.sonar_beam_rad / 2.5f64.to_radians()).ceil().max(0.0) as usize;
+            // (A beam outside [0, 2π] is clamped to it; a NaN one sees along the axis only.)
+            let beam = spec.sonar_beam_rad.clamp(0.0, std::f64::consts::TAU);
+            let fan = (beam / 2.5f64.to_radians()).ceil() as usize;
             for j in 0..=fan {
                 let off = if fan == 0 {
                     0.0
                 } else {
-                    spec.sonar_beam_rad * (j as f64 / fan as f64 - 0.5)
+                    beam * (j as f64 / fan as f64 - 0.5)
                 };
                 let dir = DVec2::from_angle(axis + off);
                 for &o in boxes.iter().chain(others) {
