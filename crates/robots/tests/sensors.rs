@@ -10,19 +10,12 @@ fn robot(name: &str, spec: RobotSpec, body: usize, k: usize) -> Robot {
     Robot::new(name, spec, body, 1.0, 9, k)
 }
 
-#[test]
-fn b14_bumps_and_sonar_see_a_box_ahead() {
-    // A B14 at the origin facing +x drives at a 0.5 × 0.5 m, 20 kg box whose face is 1 m
-    // ahead of its centre.
+/// A B14 at the origin facing +x, dormant, and one box `box_def`: the rig after 0.2 s and
+/// the controller holding what the robot saw.
+fn b14_before_a_box(box_def: BodyDef) -> (Rig, Constant) {
     let spec = RobotSpec::b14();
     let mut b = WorldBuilder::new();
-    let bx = b.add_body(BodyDef::rectangle(
-        0.5,
-        0.5,
-        20.0,
-        DVec2::new(1.25, 0.0),
-        0.0,
-    ));
+    let bx = b.add_body(box_def);
     let r = b.add_body(spec.body_def(DVec2::ZERO, 0.0));
     let mut rig = Rig::new(
         b.build().unwrap(),
@@ -36,6 +29,22 @@ fn b14_bumps_and_sonar_see_a_box_ahead() {
         let mut slots: Vec<Option<&mut dyn Controller>> = vec![Some(&mut c)];
         rig.run(&mut slots, 0.2, &mut |_| {}).unwrap();
     }
+    (rig, c)
+}
+
+#[test]
+fn b14_bumps_and_sonar_see_a_box_ahead() {
+    // A B14 at the origin facing +x drives at a 0.5 × 0.5 m, 20 kg box whose face is 1 m
+    // ahead of its centre.
+    let spec = RobotSpec::b14();
+    let (mut rig, mut c) = b14_before_a_box(BodyDef::rectangle(
+        0.5,
+        0.5,
+        20.0,
+        DVec2::new(1.25, 0.0),
+        0.0,
+    ));
+    let r = rig.robots[0].body;
     let o = c.seen.last().unwrap();
     assert!(!o.bumped());
     // Sonar 0 looks ahead: the box face is 1 m from the centre, 0.83 m from the rim.
@@ -74,22 +83,8 @@ fn b14_bumps_and_sonar_see_a_box_ahead() {
 #[test]
 fn b14_sonar_cones_see_a_box_between_two_transducers() {
     let spec = RobotSpec::b14();
-    let mut b = WorldBuilder::new();
     let at = DVec2::from_angle(11f64.to_radians()) * 2.0;
-    let bx = b.add_body(BodyDef::rectangle(0.3, 0.3, 5.0, at, 0.0));
-    let r = b.add_body(spec.body_def(DVec2::ZERO, 0.0));
-    let mut rig = Rig::new(
-        b.build().unwrap(),
-        vec![robot("Clyde", spec, r, 0)],
-        vec![bx],
-        None,
-        20.0,
-    );
-    let mut c = Constant::new(Command::DORMANT);
-    {
-        let mut slots: Vec<Option<&mut dyn Controller>> = vec![Some(&mut c)];
-        rig.run(&mut slots, 0.2, &mut |_| {}).unwrap();
-    }
+    let (_, c) = b14_before_a_box(BodyDef::rectangle(0.3, 0.3, 5.0, at, 0.0));
     let o = c.seen.last().unwrap();
     let seen: Vec<usize> = (0..o.sonar_m.len())
         .filter(|&k| o.sonar_m[k].is_finite())
