@@ -42,6 +42,8 @@ pub struct Sensors {
     samples: u32,
     last_forward: f64,
     last_turn: f64,
+    /// What the sonar's rays can meet, rebuilt each observation (kept to reuse its buffer).
+    ray_targets: Vec<RayTarget>,
 }
 
 fn normal(rng: &mut ChaCha8Rng) -> f64 {
@@ -69,6 +71,7 @@ impl Sensors {
             samples: 0,
             last_forward: 0.0,
             last_turn: 0.0,
+            ray_targets: Vec::new(),
         }
     }
 
@@ -165,13 +168,16 @@ impl Sensors {
         }
         // Sonar.
         obs.sonar_m.clear();
+        self.ray_targets.clear();
+        self.ray_targets
+            .extend(boxes.iter().chain(others).map(|&o| ray_target(world, o)));
+        // Each cone as a fan of rays, at most 2.5° apart, edges included. (A beam outside
+        // [0, 2π] is clamped to it; a NaN one sees along the axis only.)
+        let beam = spec.sonar_beam_rad.clamp(0.0, std::f64::consts::TAU);
+        let fan = (beam / 2.5f64.to_radians()).ceil() as usize;
         for k in 0..spec.sonars {
             let axis = a + k as f64 * std::f64::consts::TAU / spec.sonars as f64;
             let mut best = f64::INFINITY;
-            // The cone as a fan of rays, at most 2.5° apart, edges included.
-            // (A beam outside [0, 2π] is clamped to it; a NaN one sees along the axis only.)
-            let beam = spec.sonar_beam_rad.clamp(0.0, std::f64::consts::TAU);
-            let fan = (beam / 2.5f64.to_radians()).ceil() as usize;
             for j in 0..=fan {
                 let off = if fan == 0 {
                     0.0
@@ -179,8 +185,8 @@ impl Sensors {
                     beam * (j as f64 / fan as f64 - 0.5)
                 };
                 let dir = DVec2::from_angle(axis + off);
-                for &o in boxes.iter().chain(others) {
-                    best = best.min(ray_to_body(world, o, c, dir));
+                for t in &self.ray_targets {
+                    best = best.min(t.distance(c, dir));
                 }
             }
             let start = match spec.kind {
@@ -242,43 +248,65 @@ fn distance_to_body(world: &World, body: usize, p: DVec2) -> (f64, DVec2) {
     }
 }
 
-/// Distance (m) along the unit ray `p + t·dir` to body `body`, or infinity.
-fn ray_to_body(world: &World, body: usize, p: DVec2, dir: DVec2) -> f64 {
-    let s = world.state();
+/// A body as the sonar's rays see it, its pose taken once per observation.
+#[derive(Debug, Clone, Copy)]
+enum RayTarget {
+    /// A disk: centre (m) and radius (m).
+    Disk { centre: DVec2, radius: f64 },
+    /// A rectangle's world corners, counter-clockwise, m.
+    Rectangle([DVec2; 4]),
+    /// A shape the sonar does not see.
+    Unseen,
+}
+
+fn ray_target(world: &World, body: usize) -> RayTarget {
     match world.model().bodies[body].shape {
-        Shape::Disk { radius } => {
-            let m = p - s.body_position[body];
-            let b = m.dot(dir);
-            let c = m.length_squared() - radius * radius;
-            let disc = b * b - c;
-            if disc < 0.0 {
-                return f64::INFINITY;
-            }
-            let t = -b - disc.sqrt();
-            if t >= 0.0 {
-                t
-            } else {
-                f64::INFINITY
-            }
-        }
-        Shape::Rectangle { .. } => {
-            let q = corners(world, body).expect("rectangle");
-            let mut best = f64::INFINITY;
-            for i in 0..4 {
-                let (a, b) = (q[i], q[(i + 1) % 4]);
-                let e = b - a;
-                let den = geom::cross(dir, e);
-                if den.abs() < 1e-12 {
-                    continue;
+        Shape::Disk { radius } => RayTarget::Disk {
+            centre: world.state().body_position[body],
+            radius,
+        },
+        Shape::Rectangle { .. } => RayTarget::Rectangle(corners(world, body).expect("rectangle")),
+        Shape::Polygon(_) => RayTarget::Unseen,
+    }
+}
+
+impl RayTarget {
+    /// Distance (m) along the unit ray `p + t·dir` to the target, or infinity.
+    fn distance(&self, p: DVec2, dir: DVec2) -> f64 {
+        match *self {
+            RayTarget::Disk { centre, radius } => {
+                let m = p - centre;
+                let b = m.dot(dir);
+                let c = m.length_squared() - radius * radius;
+                let disc = b * b - c;
+                if disc < 0.0 {
+                    return f64::INFINITY;
                 }
-                let t = geom::cross(a - p, e) / den;
-                let u = geom::cross(a - p, dir) / den;
-                if t >= 0.0 && (0.0..=1.0).contains(&u) {
-                    best = best.min(t);
+                let t = -b - disc.sqrt();
+                if t >= 0.0 {
+                    t
+                } else {
+                    f64::INFINITY
                 }
             }
-            best
+            RayTarget::Rectangle(q) => {
+                let mut best = f64::INFINITY;
+                for i in 0..4 {
+                    let (a, b) = (q[i], q[(i + 1) % 4]);
+                    let e = b - a;
+                    let den = geom::cross(dir, e);
+                    if den.abs() < 1e-12 {
+                        continue;
+                    }
+                    let t = geom::cross(a - p, e) / den;
+                    let u = geom::cross(a - p, dir) / den;
+                    if t >= 0.0 && (0.0..=1.0).contains(&u) {
+                        best = best.min(t);
+                    }
+                }
+                best
+            }
+            RayTarget::Unseen => f64::INFINITY,
         }
-        Shape::Polygon(_) => f64::INFINITY,
     }
 }
