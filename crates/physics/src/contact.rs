@@ -14,9 +14,11 @@
 //! see-saw about one point; pairs with a disk touch at parry's single closest point. Each
 //! point is projected in turn.
 
-use crate::model::{Model, RopeContact, RopeEnd};
+use crate::model::{Model, RopeContact, RopeEnd, RopeModel};
 use crate::state::State;
-use crate::world::{body_kick, body_mobility, body_point_velocity, body_shift, perp, Scratch};
+use crate::world::{
+    body_kick, body_mobility, body_point_velocity, body_shift, perp, Rotations, Scratch,
+};
 use crate::DVec2;
 use parry2d_f64::math::Pose;
 
@@ -79,14 +81,14 @@ pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mu
             ) else {
                 continue;
             };
-            let n = DVec2::from_angle(ai).rotate(m.normal1);
+            let n = scratch.rotations.of(i, ai).rotate(m.normal1);
             let mu = (bi.contact_friction * bj.contact_friction).sqrt();
             // Each point in turn, its separation measured again along the shared normal
             // after the points before it moved the bodies (Gauss–Seidel).
             // Friction acts once per pair, at the points' centre with their summed normal
             // impulse.
-            let rot_i = DVec2::from_angle(state.body_angle[i]);
-            let rot_j = DVec2::from_angle(state.body_angle[j]);
+            let rot_i = scratch.rotations.of(i, state.body_angle[i]);
+            let rot_j = scratch.rotations.of(j, state.body_angle[j]);
             let mut arms = [(DVec2::ZERO, DVec2::ZERO); 2];
             let mut gaps = [0.0; 2];
             for (k, &(p1, p2, _)) in m.points[..m.count].iter().enumerate() {
@@ -146,7 +148,7 @@ pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mu
             if sum.3 == 0.0 {
                 continue;
             }
-            if scratch.body_contacts.len() < scratch.body_contacts.capacity() {
+            if scratch.body_contacts.len() < scratch.contact_limits[1] {
                 scratch.body_contacts.push(BodyContact {
                     a: i,
                     b: j,
@@ -171,128 +173,224 @@ const UNDER_DEPTH: f64 = 0.02;
 /// A particle closer than this fraction of the rope radius to a body rests on it.
 const REST_MARGIN: f64 = 0.25;
 
+/// Particles per chunk of the rope-contact pass's broadphase.
+const CHUNK: usize = 8;
+
+/// How much nearer than its reach a body must be to a chunk's bounding circle to be tested
+/// against the chunk's particles, m: the chunk stops culling once its projections have
+/// moved particles and bodies this far.
+const CULL_SLACK: f64 = 0.05;
+
 /// Rope particle–body contacts (the particle is a disk of the rope's radius), after the
 /// positions are predicted: projects particles out of the bodies they overlap, and marks
 /// every particle touching or within `REST_MARGIN`·radius of a body as resting on it (for
 /// this substep's friction update and the next substep's chain solve; one query serves
 /// both, where a separate pass before the chain solve cost a fifth of the step).
+///
+/// The particles go in chunks of [`CHUNK`], and a body out of reach of a chunk's bounding
+/// circle by more than [`CULL_SLACK`] is not tested against its particles: the per-pair
+/// distance test, whose outcome the CPU could not predict, was most of this pass. The cull
+/// is exact: a culled pair is one the per-pair test would have rejected, as long as the
+/// chunk's projections have moved particles and bodies by less than the slack in all, and
+/// from then on the chunk tests every pair.
 pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch: &mut Scratch) {
     for (ri, r) in model.ropes.iter().enumerate() {
         for i in r.first..r.first + r.nodes() {
             scratch.chain.rest_normal[i] = DVec2::ZERO;
         }
-        let margin = REST_MARGIN * r.radius;
         let n = r.segments;
-        // Particles next to a node tied to a body do not collide with that body (more of
-        // them for a tie inside it: `RopeModel::tie_clearance`).
-        let [clear_start, clear_end] = r.tie_clearance;
-        let tied_start = match r.start {
-            RopeEnd::Body { body, .. } => Some(body),
-            _ => None,
+        let rope = RopePass {
+            r,
+            margin: REST_MARGIN * r.radius,
+            s0: scratch.segment_first[ri],
+            tied: [r.start, r.end].map(|end| match end {
+                RopeEnd::Body { body, .. } => Some(body),
+                _ => None,
+            }),
         };
-        let tied_end = match r.end {
-            RopeEnd::Body { body, .. } => Some(body),
-            _ => None,
-        };
-        for k in 0..=n {
-            let i = r.first + k;
-            if model.particle_inv_mass[i] == 0.0 {
-                continue;
+        for chunk_start in (0..=n).step_by(CHUNK) {
+            let chunk = chunk_start..(chunk_start + CHUNK).min(n + 1);
+            let pos = &state.particle_position[r.first + chunk.start..r.first + chunk.end];
+            let (lo, hi) = pos.iter().fold(
+                (DVec2::splat(f64::INFINITY), DVec2::splat(f64::NEG_INFINITY)),
+                |(lo, hi), &p| (lo.min(p), hi.max(p)),
+            );
+            let centre = (lo + hi) * 0.5;
+            let spread = (hi - lo).length() * 0.5;
+            scratch.near_list.clear();
+            for &b in &scratch.rope_bodies {
+                let reach =
+                    model.bodies[b].bounding_radius + r.radius + rope.margin + spread + CULL_SLACK;
+                let near = !scratch.cull_rope_contacts
+                    || centre.distance_squared(state.body_position[b]) <= reach * reach;
+                scratch.near_bodies[b] = near;
+                if near {
+                    scratch.near_list.push(b);
+                }
             }
-            // The particle moves with the stabilised mass the chain moved it with (see
-            // `rope`): with its true mass it would hand the body only m/m̃ of the chain's
-            // push (a box towed by a rope looped round it got 80 % of 2T, measured).
-            let wp = scratch.chain.particle_w(i);
-            // Tension on either side of the particle in the last substep, N.
-            let s0 = scratch.segment_first[ri];
-            let taut = (k > 0
-                && scratch.chain.tension_prev[s0 + k - 1] >= RopeContact::TAUT_TENSION)
-                || (k < n && scratch.chain.tension_prev[s0 + k] >= RopeContact::TAUT_TENSION);
-            for (b, bm) in model.bodies.iter().enumerate() {
-                let touches = match bm.rope_contact {
-                    RopeContact::Never => false,
-                    RopeContact::Always => true,
-                    // A slack particle is still tested, to know whether it lies under.
-                    RopeContact::WhenTaut => true,
-                };
-                if !touches
-                    || (k <= clear_start && tied_start == Some(b))
-                    || (k + clear_end >= n && tied_end == Some(b))
-                {
+            // How far the chunk's projections have moved particles and bodies so far, m.
+            let mut moved = 0.0;
+            for k in chunk {
+                let i = r.first + k;
+                if model.particle_inv_mass[i] == 0.0 {
                     continue;
                 }
-                let xb = state.body_position[b];
-                let p = state.particle_position[i];
-                let reach = bm.bounding_radius + r.radius + margin;
-                if p.distance_squared(xb) > reach * reach {
-                    if scratch.chain.under_body[i] == b {
-                        scratch.chain.under_body[i] = usize::MAX;
-                    }
-                    continue;
+                // A culled body the particle lay under forgets it, as the per-pair test
+                // does when the particle is out of its reach (no other body's test reads
+                // whether it was that one).
+                let under = scratch.chain.under_body[i];
+                let forgot = under != usize::MAX
+                    && moved < CULL_SLACK
+                    && !scratch.near_bodies[under]
+                    && !rope.tie_skips(k, under);
+                if forgot {
+                    scratch.chain.under_body[i] = usize::MAX;
                 }
-                let rot = DVec2::from_angle(state.body_angle[b]);
-                let local = DVec2::new(rot.x, -rot.y).rotate(p - xb);
-                let Some(c) = scratch.narrowphase.rope_contact(
-                    &scratch.rope_colliders[b],
-                    local,
-                    r.radius + margin,
-                ) else {
-                    if scratch.chain.under_body[i] == b {
-                        scratch.chain.under_body[i] = usize::MAX;
-                    }
-                    continue;
-                };
-                let dist = c.dist + margin;
-                if dist >= margin {
-                    if scratch.chain.under_body[i] == b {
-                        scratch.chain.under_body[i] = usize::MAX;
-                    }
-                    continue;
-                }
-                if bm.rope_contact == RopeContact::WhenTaut {
-                    // A rope that was under a robot when it went taut stays under it until it
-                    // is clear of the outline (projecting it out across the body would fling
-                    // it).
-                    if !taut && dist < 0.0 {
-                        scratch.chain.under_body[i] = b;
-                    }
-                    if !taut || scratch.chain.under_body[i] == b || dist < -UNDER_DEPTH {
-                        if dist > 0.0 && scratch.chain.under_body[i] == b {
-                            scratch.chain.under_body[i] = usize::MAX;
+                // The near bodies, in order, while the cull holds; once it no longer does,
+                // every body after the one that moved things past the slack.
+                let mut exact_from = (moved >= CULL_SLACK).then_some(0);
+                if exact_from.is_none() {
+                    for j in 0..scratch.near_list.len() {
+                        let b = scratch.near_list[j];
+                        rope.particle_body(model, state, scratch, k, b, &mut moved);
+                        if moved >= CULL_SLACK {
+                            exact_from = Some(b + 1);
+                            break;
                         }
-                        continue;
                     }
                 }
-                let nrm = rot.rotate(c.normal1);
-                let off = rot.rotate(c.point1);
-                let ch = &mut scratch.chain;
-                if ch.rest_normal[i] == DVec2::ZERO {
-                    ch.rest_normal[i] = nrm;
-                    ch.rest_body[i] = b;
-                    ch.rest_local[i] = c.point1;
+                let Some(from) = exact_from else { continue };
+                if forgot && under >= from && scratch.chain.under_body[i] == usize::MAX {
+                    scratch.chain.under_body[i] = under;
                 }
-                if dist >= 0.0 {
-                    continue;
-                }
-                let w = wp + body_mobility(bm, off, nrm);
-                let lambda = -dist / w;
-                state.particle_position[i] += nrm * (lambda * wp);
-                if !bm.is_fixed() {
-                    body_shift(model, state, b, -nrm * lambda, off);
-                }
-                if scratch.particle_contacts.len() < scratch.particle_contacts.capacity() {
-                    scratch.particle_contacts.push(ParticleContact {
-                        particle: i,
-                        body: b,
-                        local: c.point1,
-                        normal: nrm,
-                        lambda,
-                        mu: r.body_friction,
-                    });
-                } else {
-                    scratch.dropped_contacts += 1;
+                for j in 0..scratch.rope_bodies.len() {
+                    let b = scratch.rope_bodies[j];
+                    if b >= from {
+                        rope.particle_body(model, state, scratch, k, b, &mut moved);
+                    }
                 }
             }
+        }
+    }
+}
+
+/// One rope's constants in [`solve_particle_contacts`].
+struct RopePass<'a> {
+    r: &'a RopeModel,
+    /// Distance within which a particle rests on a body, m.
+    margin: f64,
+    /// The rope's first segment in the flat segment arrays.
+    s0: usize,
+    /// The bodies the rope's start and end are tied to.
+    tied: [Option<usize>; 2],
+}
+
+impl RopePass<'_> {
+    /// Whether node `k` does not collide with body `b`: particles next to a node tied to a
+    /// body do not (more of them for a tie inside it: `RopeModel::tie_clearance`).
+    #[inline(always)]
+    fn tie_skips(&self, k: usize, b: usize) -> bool {
+        let [clear_start, clear_end] = self.r.tie_clearance;
+        (k <= clear_start && self.tied[0] == Some(b))
+            || (k + clear_end >= self.r.segments && self.tied[1] == Some(b))
+    }
+
+    /// The contact of node `k` with body `b`: projection out of it, resting on it, lying
+    /// under it. Adds to `moved` how far the projection moved the particle and the body, m.
+    #[inline(always)]
+    fn particle_body(
+        &self,
+        model: &Model,
+        state: &mut State,
+        scratch: &mut Scratch,
+        k: usize,
+        b: usize,
+        moved: &mut f64,
+    ) {
+        if self.tie_skips(k, b) {
+            return;
+        }
+        let (r, n, s0, margin) = (self.r, self.r.segments, self.s0, self.margin);
+        let i = r.first + k;
+        let bm = &model.bodies[b];
+        let xb = state.body_position[b];
+        let p = state.particle_position[i];
+        let reach = bm.bounding_radius + r.radius + margin;
+        if p.distance_squared(xb) > reach * reach {
+            if scratch.chain.under_body[i] == b {
+                scratch.chain.under_body[i] = usize::MAX;
+            }
+            return;
+        }
+        let rot = scratch.rotations.of(b, state.body_angle[b]);
+        let local = DVec2::new(rot.x, -rot.y).rotate(p - xb);
+        let Some(c) =
+            scratch
+                .narrowphase
+                .rope_contact(&scratch.rope_colliders[b], local, r.radius + margin)
+        else {
+            if scratch.chain.under_body[i] == b {
+                scratch.chain.under_body[i] = usize::MAX;
+            }
+            return;
+        };
+        let dist = c.dist + margin;
+        if dist >= margin {
+            if scratch.chain.under_body[i] == b {
+                scratch.chain.under_body[i] = usize::MAX;
+            }
+            return;
+        }
+        if bm.rope_contact == RopeContact::WhenTaut {
+            // Tension on either side of the particle in the last substep, N.
+            let tension = &scratch.chain.tension_prev;
+            let taut = (k > 0 && tension[s0 + k - 1] >= RopeContact::TAUT_TENSION)
+                || (k < n && tension[s0 + k] >= RopeContact::TAUT_TENSION);
+            // A rope that was under a robot when it went taut stays under it until it is
+            // clear of the outline (projecting it out across the body would fling it).
+            if !taut && dist < 0.0 {
+                scratch.chain.under_body[i] = b;
+            }
+            if !taut || scratch.chain.under_body[i] == b || dist < -UNDER_DEPTH {
+                if dist > 0.0 && scratch.chain.under_body[i] == b {
+                    scratch.chain.under_body[i] = usize::MAX;
+                }
+                return;
+            }
+        }
+        let nrm = rot.rotate(c.normal1);
+        let off = rot.rotate(c.point1);
+        let ch = &mut scratch.chain;
+        if ch.rest_normal[i] == DVec2::ZERO {
+            ch.rest_normal[i] = nrm;
+            ch.rest_body[i] = b;
+            ch.rest_local[i] = c.point1;
+        }
+        if dist >= 0.0 {
+            return;
+        }
+        // The particle moves with the stabilised mass the chain moved it with (see `rope`):
+        // with its true mass it would hand the body only m/m̃ of the chain's push (a box
+        // towed by a rope looped round it got 80 % of 2T, measured).
+        let wp = ch.particle_w(i);
+        let w = wp + body_mobility(bm, off, nrm);
+        let lambda = -dist / w;
+        state.particle_position[i] += nrm * (lambda * wp);
+        *moved += lambda * (wp + bm.inv_mass);
+        if !bm.is_fixed() {
+            body_shift(model, state, b, -nrm * lambda, off);
+        }
+        if scratch.particle_contacts.len() < scratch.contact_limits[0] {
+            scratch.particle_contacts.push(ParticleContact {
+                particle: i,
+                body: b,
+                local: c.point1,
+                normal: nrm,
+                lambda,
+                mu: r.body_friction,
+            });
+        } else {
+            scratch.dropped_contacts += 1;
         }
     }
 }
@@ -306,7 +404,13 @@ pub(crate) fn solve_contact_friction(
     scratch: &mut Scratch,
     h: f64,
 ) {
-    solve_body_friction(model, state, &mut scratch.body_contacts, h);
+    solve_body_friction(
+        model,
+        state,
+        &mut scratch.body_contacts,
+        &scratch.rotations,
+        h,
+    );
     solve_particle_friction(model, state, scratch, h);
 }
 
@@ -316,13 +420,14 @@ pub(crate) fn solve_body_friction(
     model: &Model,
     state: &mut State,
     contacts: &mut [BodyContact],
+    rotations: &Rotations,
     h: f64,
 ) {
     let inv_h = 1.0 / h;
     for c in contacts {
         let (a, b) = (c.a, c.b);
-        let oa = DVec2::from_angle(state.body_angle[a]).rotate(c.local_a);
-        let ob = DVec2::from_angle(state.body_angle[b]).rotate(c.local_b);
+        let oa = rotations.of(a, state.body_angle[a]).rotate(c.local_a);
+        let ob = rotations.of(b, state.body_angle[b]).rotate(c.local_b);
         let t = perp(c.normal);
         let vrel = body_point_velocity(state, b, ob) - body_point_velocity(state, a, oa);
         let vt = vrel.dot(t);
@@ -349,7 +454,7 @@ fn solve_particle_friction(model: &Model, state: &mut State, scratch: &Scratch, 
             continue;
         }
         let bm = &model.bodies[b];
-        let off = DVec2::from_angle(state.body_angle[b]).rotate(c.local);
+        let off = scratch.rotations.of(b, state.body_angle[b]).rotate(c.local);
         let t = perp(c.normal);
         let vrel = state.particle_velocity[i] - body_point_velocity(state, b, off);
         let vt = vrel.dot(t);
@@ -363,5 +468,88 @@ fn solve_particle_friction(model: &Model, state: &mut State, scratch: &Scratch, 
         if !bm.is_fixed() {
             body_kick(model, state, b, -t * j, off, h);
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::model::RopeContact;
+    use crate::{BodyDef, DVec2, Drive, PullerDef, RopeDef, RopeEnd, World, WorldBuilder};
+
+    /// Two boxes, four pebbles and a robot-like disk (rope contact only when taut) in a U of
+    /// rope that two pullers draw in +y: the rope goes taut under the disk and round the
+    /// boxes, and sweeps the pebbles along.
+    fn loop_with_robot() -> World {
+        let mut b = WorldBuilder::new();
+        for x in [-0.35, 0.35] {
+            b.add_body(BodyDef::rectangle(
+                0.5,
+                0.4,
+                5.0,
+                DVec2::new(x, 0.0),
+                0.3 * x,
+            ));
+        }
+        // Pebbles on the strands, smaller than a chunk: for them the chunk's own size
+        // decides whether it is in reach.
+        for (x, y) in [(-0.76, 1.0), (0.74, 1.0), (0.0, -0.43), (0.5, -0.37)] {
+            b.add_body(BodyDef::disk(0.03, 0.5, DVec2::new(x, y)));
+        }
+        let mut robot = BodyDef::disk(0.17, 20.0, DVec2::new(-0.9, 0.1));
+        robot.rope_contact = RopeContact::WhenTaut;
+        b.add_body(robot);
+        let drive = Drive::Velocity {
+            target: DVec2::new(0.0, 0.2),
+            max_force: DVec2::splat(40.0),
+        };
+        let pa = b.add_puller(PullerDef::new(DVec2::new(-0.5, 1.8), drive));
+        let pb = b.add_puller(PullerDef::new(DVec2::new(0.5, 1.8), drive));
+        let path = [
+            (-0.5, 1.8),
+            (-0.9, 0.4),
+            (-0.9, -0.4),
+            (0.9, -0.4),
+            (0.9, 0.4),
+            (0.5, 1.8),
+        ]
+        .map(|(x, y)| DVec2::new(x, y));
+        b.add_rope(
+            RopeDef::new(path.to_vec(), 110).with_ends(RopeEnd::Puller(pa), RopeEnd::Puller(pb)),
+        );
+        b.build().unwrap()
+    }
+
+    /// Both worlds step 300 times, then must agree bit for bit.
+    fn assert_same_after_steps(mut a: World, mut b: World) {
+        for _ in 0..300 {
+            a.step().unwrap();
+            b.step().unwrap();
+        }
+        let (a, b) = (a.state(), b.state());
+        assert!(
+            a.body_position[0].distance(DVec2::new(-0.35, 0.0)) > 1e-3,
+            "the boxes moved"
+        );
+        assert!(
+            a.segment_tension.iter().any(|&t| t > 10.0),
+            "the rope is taut"
+        );
+        assert_eq!(a.particle_position, b.particle_position);
+        assert_eq!(a.body_position, b.body_position);
+        assert_eq!(a.body_angle, b.body_angle);
+        assert_eq!(a.segment_tension, b.segment_tension);
+    }
+
+    #[test]
+    fn a_cloned_world_steps_as_its_original() {
+        let w = loop_with_robot();
+        assert_same_after_steps(w.clone(), w);
+    }
+
+    #[test]
+    fn the_chunk_cull_changes_no_bit_of_the_rope_contacts() {
+        let mut exact = loop_with_robot();
+        exact.scratch.cull_rope_contacts = false;
+        assert_same_after_steps(loop_with_robot(), exact);
     }
 }

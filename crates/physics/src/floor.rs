@@ -59,7 +59,7 @@ pub(crate) fn solve_floor_friction(
             p.iter_mut().for_each(|p| *p = DVec2::ZERO);
             continue;
         }
-        let rot = DVec2::from_angle(state.body_angle[b]);
+        let rot = scratch.rotations.of(b, state.body_angle[b]);
         let n = bm.support_points.len();
         let (arms, steps) = (&mut scratch.floor_arm[..n], &mut scratch.floor_step[..n]);
         for ((a, s), &q) in arms

@@ -25,7 +25,7 @@
 
 use crate::model::{Model, RopeEnd, RopeModel};
 use crate::state::State;
-use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Scratch};
+use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Rotations, Scratch};
 use crate::DVec2;
 
 /// Per-segment buffers of the chain solve (flat over all ropes).
@@ -95,10 +95,10 @@ impl ChainScratch {
 /// Node `k` (0..=segments) of rope `r`: its ends as tied (at their anchors' current poses),
 /// the interior as particles.
 #[inline(always)]
-fn rope_nodes(state: &State, r: &RopeModel) -> impl Fn(usize) -> Node + Copy {
+fn rope_nodes(state: &State, rot: &Rotations, r: &RopeModel) -> impl Fn(usize) -> Node + Copy {
     let (n, first) = (r.segments, r.first);
-    let start = end_node(state, r.start, first);
-    let end = end_node(state, r.end, first + n);
+    let start = end_node(state, rot, r.start, first);
+    let end = end_node(state, rot, r.end, first + n);
     move |k| {
         if k == 0 {
             start
@@ -119,12 +119,12 @@ enum Node {
 }
 
 #[inline(always)]
-fn end_node(state: &State, end: RopeEnd, particle: usize) -> Node {
+fn end_node(state: &State, rot: &Rotations, end: RopeEnd, particle: usize) -> Node {
     match end {
         RopeEnd::Free => Node::Particle(particle),
         RopeEnd::Body { body, local } => Node::Body {
             body,
-            offset: DVec2::from_angle(state.body_angle[body]).rotate(local),
+            offset: rot.of(body, state.body_angle[body]).rotate(local),
         },
         RopeEnd::Puller(p) => Node::Puller(p),
     }
@@ -139,10 +139,11 @@ fn node_position(state: &State, node: Node) -> DVec2 {
     }
 }
 
+/// A node's inverse effective mass along `n`; `w` are the rope's particles' (from `first`).
 #[inline(always)]
-fn node_mobility(model: &Model, ch: &ChainScratch, node: Node, n: DVec2) -> f64 {
+fn node_mobility(model: &Model, w: &[f64], first: usize, node: Node, n: DVec2) -> f64 {
     match node {
-        Node::Particle(i) => ch.node_w[i],
+        Node::Particle(i) => w[i - first],
         Node::Body { body, offset } => body_mobility(&model.bodies[body], offset, n),
         Node::Puller(p) => model.pullers[p].inv_mass,
     }
@@ -158,11 +159,18 @@ fn node_velocity(state: &State, node: Node) -> DVec2 {
 }
 
 /// Applies a velocity impulse `p` (N·s) to a body or puller node; accumulates a particle's
-/// impulse for [`apply_particle_impulses`].
+/// impulse for [`apply_particle_impulses`] (`impulse` are the rope's, from particle `first`).
 #[inline(always)]
-fn node_kick(model: &Model, ch: &mut ChainScratch, state: &mut State, node: Node, p: DVec2) {
+fn node_kick(
+    model: &Model,
+    impulse: &mut [DVec2],
+    first: usize,
+    state: &mut State,
+    node: Node,
+    p: DVec2,
+) {
     match node {
-        Node::Particle(i) => ch.impulse[i] += p,
+        Node::Particle(i) => impulse[i - first] += p,
         Node::Body { body, offset } => {
             let b = &model.bodies[body];
             state.body_velocity[body] += p * b.inv_mass;
@@ -196,7 +204,7 @@ pub(crate) fn solve_chain_velocities(
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
         let first = r.first;
-        let node = rope_nodes(state, r);
+        let node = rope_nodes(state, &scratch.rotations, r);
         // Soft-constraint softness for stiffness EA/L with the bias β (Catto 2011):
         // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
         let beta = model.params.rope_drift_rate;
@@ -232,7 +240,10 @@ pub(crate) fn solve_chain_velocities(
             let body = ch.rest_body[i];
             let bm = &model.bodies[body];
             if !bm.is_fixed() {
-                let off = DVec2::from_angle(state.body_angle[body]).rotate(ch.rest_local[i]);
+                let off = scratch
+                    .rotations
+                    .of(body, state.body_angle[body])
+                    .rotate(ch.rest_local[i]);
                 let p = -f * h;
                 state.body_velocity[body] += p * bm.inv_mass;
                 state.body_angular_velocity[body] += bm.inv_inertia * geom::cross(off, p);
@@ -241,36 +252,57 @@ pub(crate) fn solve_chain_velocities(
         for k in 0..=n {
             ch.impulse[first + k] = DVec2::ZERO;
         }
-        // Directions, diagonal and right-hand side.
-        let mut pa = node_position(state, node(0));
-        let mut va = node_velocity(state, node(0));
+        // Directions, diagonal and right-hand side. The interior nodes are particles, read
+        // from their arrays as slices; only the two ends go through `Node`.
+        let (start, end) = (node(0), node(n));
+        let nodes = first..first + n + 1;
+        let (pos, vel) = (
+            &state.particle_position[nodes.clone()],
+            &state.particle_velocity[nodes.clone()],
+        );
+        let w = &ch.node_w[nodes];
+        let rows = s0..s0 + n;
+        let dir = &mut ch.dir[rows.clone()];
+        let active = &mut ch.active[rows.clone()];
+        let diag = &mut ch.diag[rows.clone()];
+        let dp = &mut ch.dp[rows.clone()];
+        let cp = &mut ch.cp[rows.clone()];
+        let mut pa = node_position(state, start);
+        let mut va = node_velocity(state, start);
+        let mut prev_u = DVec2::X;
         for k in 0..n {
-            let pb = node_position(state, node(k + 1));
-            let vb = node_velocity(state, node(k + 1));
+            let (pb, vb) = if k + 1 < n {
+                (pos[k + 1], vel[k + 1])
+            } else {
+                (node_position(state, end), node_velocity(state, end))
+            };
             let d = pb - pa;
             let len = d.length();
-            let u = if len > 1e-12 {
-                d / len
-            } else if k > 0 {
-                ch.dir[s0 + k - 1]
-            } else {
-                DVec2::X
-            };
-            ch.dir[s0 + k] = u;
+            let u = if len > 1e-12 { d / len } else { prev_u };
+            dir[k] = u;
+            prev_u = u;
             // A rope pulls, it does not push: a segment is in the solve only when taut
             // (within rounding of its length or longer).
             let on = len - r.segment_length > -1e-9 * r.segment_length;
-            ch.active[s0 + k] = on;
+            active[k] = on;
             if on {
-                ch.diag[s0 + k] = node_mobility(model, ch, node(k), u)
-                    + node_mobility(model, ch, node(k + 1), u)
-                    + alpha;
+                let wa = if k == 0 {
+                    node_mobility(model, w, first, start, u)
+                } else {
+                    w[k]
+                };
+                let wb = if k + 1 == n {
+                    node_mobility(model, w, first, end, u)
+                } else {
+                    w[k + 1]
+                };
+                diag[k] = wa + wb + alpha;
                 // Velocity error plus the position error it must close within the substep;
                 // with the compliance on the diagonal the steady state is C = α·T (elastic).
-                ch.dp[s0 + k] = -u.dot(vb - va) - beta * (len - r.segment_length) * inv_h;
+                dp[k] = -u.dot(vb - va) - beta * (len - r.segment_length) * inv_h;
             } else {
-                ch.diag[s0 + k] = 1.0;
-                ch.dp[s0 + k] = 0.0;
+                diag[k] = 1.0;
+                dp[k] = 0.0;
             }
             pa = pb;
             va = vb;
@@ -281,33 +313,49 @@ pub(crate) fn solve_chain_velocities(
         let mut prev_d = 0.0;
         let mut prev_off = 0.0;
         for k in 0..n {
-            let m = ch.diag[s0 + k] - prev_off * prev_c;
-            let off = if k + 1 < n && ch.active[s0 + k] && ch.active[s0 + k + 1] {
-                let i = first + k + 1;
-                -ch.node_w[i] * ch.dir[s0 + k].dot(ch.dir[s0 + k + 1])
+            let m = diag[k] - prev_off * prev_c;
+            let off = if k + 1 < n && active[k] && active[k + 1] {
+                -w[k + 1] * dir[k].dot(dir[k + 1])
             } else {
                 0.0
             };
             let c = off / m;
-            let d = (ch.dp[s0 + k] - prev_off * prev_d) / m;
-            ch.cp[s0 + k] = c;
-            ch.dp[s0 + k] = d;
+            let d = (dp[k] - prev_off * prev_d) / m;
+            cp[k] = c;
+            dp[k] = d;
             prev_c = c;
             prev_d = d;
             prev_off = off;
         }
-        // Back substitution: dp becomes λ.
-        for k in (0..n.saturating_sub(1)).rev() {
-            ch.dp[s0 + k] -= ch.cp[s0 + k] * ch.dp[s0 + k + 1];
+        // Back substitution: dp becomes λ (the row below carried in a register, not
+        // reloaded from the store just made).
+        if n > 0 {
+            let mut below = dp[n - 1];
+            for k in (0..n - 1).rev() {
+                let l = dp[k] - cp[k] * below;
+                dp[k] = l;
+                below = l;
+            }
         }
         // Apply: row k kicks node k by −dₖλₖ and node k+1 by +dₖλₖ.
+        let impulse = &mut ch.impulse[first..first + n + 1];
+        let lambda = &mut ch.lambda[rows.clone()];
+        let tension_sum = &mut scratch.tension_sum[rows];
         for k in 0..n {
-            let l = ch.dp[s0 + k];
-            ch.lambda[s0 + k] = l;
-            let p = ch.dir[s0 + k] * l;
-            node_kick(model, ch, state, node(k), -p);
-            node_kick(model, ch, state, node(k + 1), p);
-            scratch.tension_sum[s0 + k] -= l * inv_h;
+            let l = dp[k];
+            lambda[k] = l;
+            let p = dir[k] * l;
+            if k == 0 {
+                node_kick(model, impulse, first, state, start, -p);
+            } else {
+                impulse[k] += -p;
+            }
+            if k + 1 == n {
+                node_kick(model, impulse, first, state, end, p);
+            } else {
+                impulse[k + 1] += p;
+            }
+            tension_sum[k] -= l * inv_h;
         }
         // A taut segment has λ < 0: the start anchor is pulled along +d₀, the end anchor
         // along −dₙ₋₁.
@@ -341,7 +389,7 @@ pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mu
     for (ri, r) in model.ropes.iter().enumerate() {
         let n = r.segments;
         let s0 = scratch.segment_first[ri];
-        let node = rope_nodes(state, r);
+        let node = rope_nodes(state, &scratch.rotations, r);
         let ch = &scratch.chain;
         for k in 0..n {
             let (a, b) = (node(k), node(k + 1));
@@ -355,7 +403,8 @@ pub(crate) fn project_chain_drift(model: &Model, state: &mut State, scratch: &mu
                 continue;
             }
             let u = d / len;
-            let w = node_mobility(model, ch, a, u) + node_mobility(model, ch, b, u);
+            let w = node_mobility(model, &ch.node_w, 0, a, u)
+                + node_mobility(model, &ch.node_w, 0, b, u);
             if w <= 0.0 {
                 continue;
             }
@@ -440,7 +489,10 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
                 * -inv_h;
             let load = (-pull.dot(nrm)).max(0.0);
             let t = perp(nrm);
-            let off = DVec2::from_angle(state.body_angle[b]).rotate(ch.rest_local[i]);
+            let off = scratch
+                .rotations
+                .of(b, state.body_angle[b])
+                .rotate(ch.rest_local[i]);
             let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
             // The share of mass this particle stops, against the body's if it moves.
             let m = if bm.is_fixed() {

@@ -7,6 +7,7 @@ use crate::error::{Entity, StepError};
 use crate::model::{BodyDrive, BodyModel, Drive, DriveFrame, Model, RopeEnd};
 use crate::state::State;
 use crate::{contact, floor, rope, DVec2};
+use std::cell::Cell;
 
 /// A planar world: model, state and solver scratch. Built by [`crate::WorldBuilder`].
 #[derive(Debug, Clone)]
@@ -44,6 +45,10 @@ pub(crate) struct Scratch {
     /// Contacts found in this substep's position solve, for the friction solve.
     pub particle_contacts: Vec<ParticleContact>,
     pub body_contacts: Vec<BodyContact>,
+    /// How many particle and body contacts a substep keeps (the buffers' capacity when
+    /// built: a clone's `Vec`s have only their length's, and comparing against that
+    /// dropped contacts, so a cloned world stepped differently from its original).
+    pub contact_limits: [usize; 2],
     /// Per support point of the body the floor is solving: its arm in the world frame, m,
     /// its Gauss–Seidel step, kg, and the impulse it started the substep with, N·s.
     pub floor_arm: Vec<DVec2>,
@@ -51,6 +56,44 @@ pub(crate) struct Scratch {
     pub floor_warm: Vec<DVec2>,
     /// Contacts dropped because the buffers were full (a diagnostic, never expected).
     pub dropped_contacts: u64,
+    /// Each body's rotation at its current angle.
+    pub rotations: Rotations,
+    /// The bodies the rope can touch, in order.
+    pub rope_bodies: Vec<usize>,
+    /// Per body: whether it is within reach of the rope chunk being tested; those that
+    /// are, in order.
+    pub near_bodies: Vec<bool>,
+    pub near_list: Vec<usize>,
+    /// Whether the rope-contact pass culls by chunk (always, but for the test that it
+    /// changes nothing).
+    pub cull_rope_contacts: bool,
+}
+
+/// Each body's rotation (cos θ, sin θ), recomputed only when its angle changed since the
+/// last query: a substep asks for a body's rotation once per rope particle resting on it
+/// and per contact, and `sin_cos` alone was a tenth of the step. The angle is compared bit
+/// for bit, so the rotation is exactly `DVec2::from_angle(angle)`.
+#[derive(Debug, Clone)]
+pub(crate) struct Rotations(Vec<Cell<(u64, DVec2)>>);
+
+impl Rotations {
+    fn new(bodies: usize) -> Self {
+        // A NaN's bits: no finite angle matches it, so the first query computes.
+        Self(vec![Cell::new((f64::NAN.to_bits(), DVec2::X)); bodies])
+    }
+
+    /// The rotation of body `i` at `angle` (its current angle), rad.
+    #[inline(always)]
+    pub fn of(&self, i: usize, angle: f64) -> DVec2 {
+        let cell = &self.0[i];
+        let (bits, rot) = cell.get();
+        if bits == angle.to_bits() {
+            return rot;
+        }
+        let rot = DVec2::from_angle(angle);
+        cell.set((angle.to_bits(), rot));
+        rot
+    }
 }
 
 /// `v` turned a quarter counter-clockwise.
@@ -104,7 +147,7 @@ impl World {
             segment_first.push(acc);
             acc += r.segments;
         }
-        let rope_bodies = model
+        let rope_body_count = model
             .bodies
             .iter()
             .filter(|b| b.rope_contact.ever())
@@ -115,6 +158,11 @@ impl World {
             .map(|b| b.support_points.len())
             .max()
             .unwrap_or(0);
+        // A particle touches at most a couple of bodies at once; room for four each.
+        let contact_limits = [
+            np * rope_body_count.min(4) + 1,
+            nb * nb.saturating_sub(1) / 2 + 1,
+        ];
         let scratch = Scratch {
             colliders: model
                 .bodies
@@ -139,13 +187,20 @@ impl World {
             drive_force_sum: vec![DVec2::ZERO; model.pullers.len()],
             body_drive_force_sum: vec![DVec2::ZERO; nb],
             body_drive_torque_sum: vec![0.0; nb],
-            // A particle touches at most a couple of bodies at once; room for four each.
-            particle_contacts: Vec::with_capacity(np * rope_bodies.min(4) + 1),
-            body_contacts: Vec::with_capacity(nb * nb.saturating_sub(1) / 2 + 1),
+            particle_contacts: Vec::with_capacity(contact_limits[0]),
+            body_contacts: Vec::with_capacity(contact_limits[1]),
+            contact_limits,
             floor_arm: vec![DVec2::ZERO; max_support],
             floor_step: vec![0.0; max_support],
             floor_warm: vec![DVec2::ZERO; max_support],
             dropped_contacts: 0,
+            rotations: Rotations::new(nb),
+            rope_bodies: (0..nb)
+                .filter(|&b| model.bodies[b].rope_contact.ever())
+                .collect(),
+            near_bodies: vec![false; nb],
+            near_list: Vec::with_capacity(nb),
+            cull_rope_contacts: true,
         };
         let mut w = Self {
             model,
@@ -305,6 +360,7 @@ impl World {
                 &self.model,
                 &mut self.state,
                 &mut self.scratch.body_contacts,
+                &self.scratch.rotations,
                 h,
             );
             self.solve_body_drives(h);
@@ -455,7 +511,7 @@ impl World {
             // The drive's frame; the world's is the identity rotation (exact: X rotates
             // nothing).
             let rot = match d.frame {
-                DriveFrame::Body => DVec2::from_angle(s.body_angle[i]),
+                DriveFrame::Body => sc.rotations.of(i, s.body_angle[i]),
                 DriveFrame::World => DVec2::X,
             };
             let v_body = DVec2::new(rot.x, -rot.y).rotate(s.body_velocity[i]);
@@ -475,13 +531,13 @@ impl World {
 
     /// Puts every tied rope node on its anchor, with the anchor's velocity.
     pub(crate) fn sync_tied_nodes(&mut self) {
-        let (m, s) = (&self.model, &mut self.state);
+        let (m, s, rot) = (&self.model, &mut self.state, &self.scratch.rotations);
         for r in &m.ropes {
             for (end, k) in [(r.start, r.first), (r.end, r.first + r.segments)] {
                 match end {
                     RopeEnd::Free => {}
                     RopeEnd::Body { body, local } => {
-                        let off = DVec2::from_angle(s.body_angle[body]).rotate(local);
+                        let off = rot.of(body, s.body_angle[body]).rotate(local);
                         s.particle_position[k] = s.body_position[body] + off;
                         s.particle_velocity[k] = body_point_velocity(s, body, off);
                     }
