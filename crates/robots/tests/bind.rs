@@ -83,20 +83,103 @@ fn binding_is_deterministic_for_a_seed() {
     assert_eq!(ra.world.rope_nodes(0), rb.world.rope_nodes(0));
 }
 
-/// The paper: if Bonnie skips giving slack, Clyde's crossing fails. Not reproduced: without
-/// her slack 7 of seeds 1-8 still bind (seed 6 does not; measured 2026-12-13 with the paper
-/// scene's Bonnie at (−2.8, −0.45), where Clyde's circle ends 0.35-0.61 m short of her (seed 6: 0.14 m)
-/// strand, and with the skip holding her still for as long as each slack move would take,
-/// so that every later timing is the protocol's own). What happens (seed 1): her strand,
-/// held by Ben's pinch and her brakes, stays at 16 N, and Clyde's crossing runs into it
-/// (15-21 N against his body for 3.5 s); that pull drags Ben's claw back, Ben takes it for
-/// Bonnie's retension signal and leaves (171.7 s, against 175.1 s with the slack), the
-/// strand, released, drops to the floor and Clyde drives over it. (With Bonnie at
-/// (−2.8, −0.15) Clyde ended his circle on top of her strand, so there was nothing to
-/// cross: seeds 1-8 all bound.) Under the corrected rope model (`PaperScene::rope_model =
-/// RopeModelOptions::CORRECTED`, 2026-12-14) seeds 1-6 all bind, with the slack and without;
-/// under today's default rope (2026-12-21) seeds 1-8 all bind without it. The figures above
-/// are the swept rope's (`RopeModelOptions::SWEPT`).
+/// What Clyde's crossing meets, measured along a binding: the largest rope tension while he
+/// crosses and the rope has not yet closed round the group, N; when it first crossed itself
+/// round every box, s; when Ben left and when Bonnie woke to retension, s.
+struct Crossing {
+    max_tension_n: f64,
+    enclosed_s: Option<f64>,
+    ben_left_s: f64,
+    bonnie_woke_s: f64,
+}
+
+fn crossing(seed: u64, skip_slack: bool) -> Crossing {
+    let mut rig = PaperScene {
+        seed,
+        ..Default::default()
+    }
+    .build()
+    .unwrap();
+    let mut p = BindParams::default();
+    p.bonnie.skip_slack = skip_slack;
+    let (mut max_tension_n, mut enclosed_s, mut last_check) = (0.0f64, None, 0.0);
+    let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |rig| {
+        let t = rig.world.time();
+        if enclosed_s.is_some() || rig.robots[1].state != "rotationally compliant: crossing" {
+            return;
+        }
+        max_tension_n = max_tension_n.max(rig.max_tension());
+        // The loop test walks the whole rope: twice a second is enough.
+        if t - last_check >= 0.5 {
+            last_check = t;
+            if rig.loop_encloses_boxes() == Some(true) {
+                enclosed_s = Some(t);
+            }
+        }
+    })
+    .unwrap();
+    Crossing {
+        max_tension_n,
+        enclosed_s,
+        ben_left_s: first(&r, "Ben", "pushed back"),
+        bonnie_woke_s: first(&r, "Bonnie", "WaitCross → Retension"),
+    }
+}
+
+/// The paper's reason for Bonnie's slack, reproduced: her strand must lie on the floor
+/// (Fp = 0) for Clyde to cross it. With the slack the rope carries about 2 N at most while
+/// he crosses (1.9-2.4 N, seeds 1-8); without it her strand stays lifted and taut, and he
+/// runs into it at 20-22 N. That push drags Ben's claw back 11 mm, which Ben takes for Bonnie's
+/// retension: he leaves at 173.7-174.8 s, 10 s before she wakes (184.0-185.0 s), where
+/// with the slack he leaves within 2 s of her waking (183.1-188.9 s).
+#[test]
+fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
+    for seed in [1, 2] {
+        // The two bindings side by side, one per core.
+        let (with, without) = std::thread::scope(|s| {
+            let with = s.spawn(|| crossing(seed, false));
+            (with.join().unwrap(), crossing(seed, true))
+        });
+        eprintln!(
+            "seed {seed}: crossing at most {:.1} N with the slack, {:.1} N without; Ben left \
+             {:.1} s / {:.1} s, Bonnie woke {:.1} s / {:.1} s; enclosed {:?} / {:?}",
+            with.max_tension_n,
+            without.max_tension_n,
+            with.ben_left_s,
+            without.ben_left_s,
+            with.bonnie_woke_s,
+            without.bonnie_woke_s,
+            with.enclosed_s,
+            without.enclosed_s,
+        );
+        assert!(
+            with.max_tension_n < 5.0,
+            "seed {seed}: {:.1} N",
+            with.max_tension_n
+        );
+        assert!(
+            without.max_tension_n > 10.0,
+            "seed {seed}: {:.1} N",
+            without.max_tension_n
+        );
+        assert!(with.ben_left_s > with.bonnie_woke_s - 3.0);
+        assert!(without.ben_left_s < without.bonnie_woke_s - 5.0);
+        // With the slack the rope closes round the group while Clyde crosses, before
+        // Bonnie wakes.
+        assert!(with.enclosed_s.is_some_and(|t| t < with.bonnie_woke_s));
+    }
+}
+
+/// The paper: if Bonnie skips giving slack, Clyde's crossing fails. The cause is reproduced
+/// (above: he runs into her taut strand), the failure is not: without her slack seeds 1-8
+/// all still bind (today's rope, 2026-12-22). He is held at the strand (20-22 N) until
+/// Bonnie wakes; her retension and her turn back from the box then leave the strand slack
+/// (0.1 N at 190 s, seed 1) with Clyde still in his crossing (no arc times out before
+/// 120 s), and he drives over it: the rope closes round the group at 188.9-189.9 s
+/// (seed 7: 177.9 s), against 174.9-175.9 s with the slack (seeds 4 and 5: 186.4 and
+/// 187.9 s). Under the swept rope (`RopeModelOptions::SWEPT`, 2026-12-13) 7 of seeds 1-8
+/// still bound, the same way: Ben, dragged by Clyde's push, left early, and the released
+/// strand dropped to the floor.
 #[test]
 #[ignore = "not reproduced: without her slack seeds 1-8 still bind"]
 fn without_bonnies_slack_the_crossing_fails() {
