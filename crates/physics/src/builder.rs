@@ -373,6 +373,11 @@ impl WorldBuilder {
             }
             None => (f64::INFINITY, f64::INFINITY, 0.0, 0.0, vec![], vec![]),
         };
+        let support_steps = support_points
+            .iter()
+            .map(|q| 1.0 / (inv_mass + inv_inertia * q.length_squared()))
+            .collect();
+        let support_total = support_loads.iter().sum();
         Ok(BodyModel {
             bounding_radius: mass::bounding_radius(&shape),
             shape,
@@ -385,6 +390,8 @@ impl WorldBuilder {
             rope_contact: d.rope_contact,
             support_points,
             support_loads,
+            support_steps,
+            support_total,
         })
     }
 }

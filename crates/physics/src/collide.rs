@@ -6,7 +6,7 @@
 
 use crate::model::Shape;
 use crate::DVec2;
-use parry2d_f64::math::Pose;
+use parry2d_f64::math::{Pose, Rotation};
 use parry2d_f64::query::epa::EPA;
 use parry2d_f64::query::gjk::{self, CsoPoint, GJKResult, VoronoiSimplex};
 use parry2d_f64::query::{details, Contact};
@@ -379,6 +379,11 @@ impl Narrowphase {
         local: DVec2,
         radius: f64,
     ) -> Option<LocalContact> {
+        if let Collider::Cuboid(c) = body {
+            if let Some(contact) = ball_on_cuboid(c.half_extents, local, radius) {
+                return contact;
+            }
+        }
         let ball = Ball::new(radius);
         let pos12 = Pose::from_translation(local);
         let c = match body {
@@ -409,10 +414,95 @@ impl Narrowphase {
     }
 }
 
+/// parry's contact of a disk of `radius` at `p` with a centred cuboid of half-extents
+/// `half` (`contact_convex_polyhedron_ball` on the cuboid's AABB, which the rope meets for
+/// every box it rests on), inlined: the same arithmetic in the same order, so the same bits,
+/// without the virtual calls and the feature search. `None` when the disk's centre lies on
+/// the outline, where parry picks the normal by feature (the caller asks parry then).
+#[inline]
+fn ball_on_cuboid(half: DVec2, p: DVec2, radius: f64) -> Option<Option<LocalContact>> {
+    let (mins, maxs) = (-half, half);
+    // `Aabb::do_project_local_point`, not solid.
+    let shift = (mins - p).max(DVec2::ZERO) - (p - maxs).max(DVec2::ZERO);
+    let (inside, proj) = if shift != DVec2::ZERO {
+        (false, p + shift)
+    } else {
+        let centred = p - mins.midpoint(maxs);
+        // parry's ±1 per axis, −1 for a zero (adding |±1| − 1 = 0 to it, as parry does,
+        // changes no bit).
+        let sign = DVec2::ONE.copysign(centred);
+        let diff = (maxs - mins) * 0.5 - sign * centred;
+        let shift = if diff.x <= diff.y {
+            DVec2::new(diff.x * sign.x, 0.0)
+        } else {
+            DVec2::new(0.0, diff.y * sign.y)
+        };
+        (true, p + shift)
+    };
+    let (dir1, len) = (proj - p).normalize_and_length();
+    if len < parry2d_f64::math::DEFAULT_EPSILON {
+        return None;
+    }
+    let (dist, normal1) = if inside {
+        (-len - radius, dir1)
+    } else {
+        (len - radius, -dir1)
+    };
+    if dist > 0.0 {
+        return Some(None);
+    }
+    let normal2 = Rotation::IDENTITY.inverse() * -normal1;
+    Some(Some(LocalContact {
+        point1: proj,
+        point2: normal2 * radius,
+        normal1,
+        dist,
+    }))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    proptest! {
+        /// The inlined disk–cuboid contact gives parry's answer bit for bit, inside,
+        /// outside, along the faces and round the corners.
+        #[test]
+        fn the_inlined_cuboid_contact_is_parrys(
+            hx in 0.01f64..1.0,
+            hy in 0.01f64..1.0,
+            fx in -1.6f64..1.6,
+            fy in -1.6f64..1.6,
+            radius in 0.001f64..0.3,
+            on_face in 0usize..3,
+        ) {
+            // Some points exactly on a face's line, where the projection's ties are.
+            let (px, py) = match on_face {
+                1 => (hx * fx.signum(), fy * hy),
+                2 => (fx * hx, hy * fy.signum()),
+                _ => (fx * hx, fy * hy),
+            };
+            let cuboid = Cuboid::new(DVec2::new(hx, hy));
+            let p = DVec2::new(px, py);
+            let parry = details::contact_convex_polyhedron_ball(
+                &Pose::from_translation(p),
+                &cuboid,
+                &Ball::new(radius),
+                0.0,
+            )
+            .map(LocalContact::from);
+            if let Some(inlined) = ball_on_cuboid(cuboid.half_extents, p, radius) {
+                let bits = |c: &Option<LocalContact>| {
+                    c.as_ref().map(|c| {
+                        [c.point1.x, c.point1.y, c.point2.x, c.point2.y, c.normal1.x, c.normal1.y, c.dist]
+                            .map(f64::to_bits)
+                    })
+                };
+                prop_assert_eq!(bits(&inlined), bits(&parry));
+            }
+        }
+    }
 
     /// With no rounding the rope meets the body's own collider, exactly.
     #[test]

@@ -20,7 +20,7 @@ use crate::world::{
     body_kick, body_mobility, body_point_velocity, body_shift, perp, Rotations, Scratch,
 };
 use crate::DVec2;
-use parry2d_f64::math::Pose;
+use parry2d_f64::math::{Pose, Rotation};
 
 /// A rope particle against a body, found in the position solve.
 #[derive(Debug, Clone, Copy)]
@@ -70,8 +70,12 @@ pub(crate) fn solve_body_contacts(model: &Model, state: &mut State, scratch: &mu
                 continue;
             }
             let (ai, aj) = (state.body_angle[i], state.body_angle[j]);
-            let pose_i = Pose::new(xi, ai);
-            let pose_j = Pose::new(xj, aj);
+            let pose = |b: usize, x: DVec2, a: f64| {
+                let rot = scratch.rotations.of(b, a);
+                Pose::from_parts(x, Rotation::from_cos_sin_unchecked(rot.x, rot.y))
+            };
+            let pose_i = pose(i, xi, ai);
+            let pose_j = pose(j, xj, aj);
             let pos12 = pose_i.inv_mul(&pose_j);
             let Some(m) = scratch.narrowphase.manifold(
                 &pos12,

@@ -61,16 +61,11 @@ pub(crate) fn solve_floor_friction(
         }
         let rot = scratch.rotations.of(b, state.body_angle[b]);
         let n = bm.support_points.len();
-        let (arms, steps) = (&mut scratch.floor_arm[..n], &mut scratch.floor_step[..n]);
-        for ((a, s), &q) in arms
-            .iter_mut()
-            .zip(steps.iter_mut())
-            .zip(&bm.support_points)
-        {
+        let arms = &mut scratch.floor_arm[..n];
+        for (a, &q) in arms.iter_mut().zip(&bm.support_points) {
             *a = rot.rotate(q);
-            *s = 1.0 / (bm.inv_mass + bm.inv_inertia * q.length_squared());
         }
-        let body = Support::new(bm, arms, steps);
+        let body = Support::new(bm, arms);
         let ff = bm.floor_friction;
         let sliding = state.body_sliding[b];
         let mu = if sliding {
@@ -156,17 +151,17 @@ struct Support<'a> {
 }
 
 impl<'a> Support<'a> {
-    fn new(bm: &'a BodyModel, arms: &'a [DVec2], steps: &'a [f64]) -> Self {
+    fn new(bm: &'a BodyModel, arms: &'a [DVec2]) -> Self {
         let loads = &bm.support_loads[..];
         Self {
             arms,
-            steps,
+            steps: &bm.support_steps,
             loads,
             mass: bm.mass,
             inertia: bm.inertia,
             inv_mass: bm.inv_mass,
             inv_inertia: bm.inv_inertia,
-            total: loads.iter().sum(),
+            total: bm.support_total,
             reach: arms.iter().zip(loads).map(|(r, n)| n * r.length()).sum(),
             spin: arms
                 .iter()

@@ -499,6 +499,11 @@ pub struct BodyModel {
     pub support_points: Vec<DVec2>,
     /// Normal load carried by each support point, N (sums to m·g).
     pub support_loads: Vec<f64>,
+    /// Each support point's Gauss–Seidel step in the floor's solve, 1/(1/m + |r|²/I), kg
+    /// (it depends on the point's distance from the centre only, so on nothing that moves).
+    pub(crate) support_steps: Vec<f64>,
+    /// Σ Nᵢ, N, summed in the points' order.
+    pub(crate) support_total: f64,
 }
 
 impl BodyModel {

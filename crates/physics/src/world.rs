@@ -50,9 +50,8 @@ pub(crate) struct Scratch {
     /// dropped contacts, so a cloned world stepped differently from its original).
     pub contact_limits: [usize; 2],
     /// Per support point of the body the floor is solving: its arm in the world frame, m,
-    /// its Gauss–Seidel step, kg, and the impulse it started the substep with, N·s.
+    /// and the impulse it started the substep with, N·s.
     pub floor_arm: Vec<DVec2>,
-    pub floor_step: Vec<f64>,
     pub floor_warm: Vec<DVec2>,
     /// Contacts dropped because the buffers were full (a diagnostic, never expected).
     pub dropped_contacts: u64,
@@ -191,7 +190,6 @@ impl World {
             body_contacts: Vec::with_capacity(contact_limits[1]),
             contact_limits,
             floor_arm: vec![DVec2::ZERO; max_support],
-            floor_step: vec![0.0; max_support],
             floor_warm: vec![DVec2::ZERO; max_support],
             dropped_contacts: 0,
             rotations: Rotations::new(nb),
