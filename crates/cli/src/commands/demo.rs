@@ -15,6 +15,7 @@ use crate::commands::run::{self, Outputs, RunSummary};
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
 use std::path::{Path, PathBuf};
+use std::time::Instant;
 
 /// The built-in scenario `demo` runs one act on when only `--plan` is given, and `trials`
 /// runs by default.
@@ -65,7 +66,7 @@ pub struct DemoSummary {
     pub success: bool,
     /// Simulated time over all acts, s.
     pub sim_seconds: f64,
-    /// Wall time over all acts, s.
+    /// Wall time of the acts, which run at once (one thread each), s.
     pub wall_seconds: f64,
     /// Simulated seconds per wall second.
     pub real_time_factor: f64,
@@ -109,7 +110,9 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     let snapshots = staging.path.join("snapshots");
     std::fs::create_dir(&snapshots)
         .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", snapshots.display())))?;
-    let mut summaries = Vec::new();
+    // Every act's folders first, then the acts at once, one thread each: they are separate
+    // worlds (a demo on two cores takes as long as its longer act, not the two together).
+    let mut runs = Vec::new();
     for (k, p) in prepared.into_iter().enumerate() {
         let sc = p.scenario.clone();
         let name = format!("{}-{}", k + 1, sc.file.name);
@@ -125,26 +128,46 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
         std::fs::create_dir(&dir)
             .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
         let replay = staging.path.join(format!("replay-{name}.html"));
-        let report = run::execute(
-            p,
-            Outputs {
-                svg_dir: Some(&dir),
-                html: Some(&replay),
-            },
-        )?;
-        let summary = RunSummary::new(&sc, report);
+        runs.push((sc, Some(p), dir, replay));
+    }
+    let started = Instant::now();
+    let reports: Vec<_> = std::thread::scope(|s| {
+        let acts: Vec<_> = runs
+            .iter_mut()
+            .map(|(_, p, dir, replay)| {
+                let p = p.take().expect("each act runs once");
+                let (dir, replay) = (&*dir, &*replay);
+                s.spawn(move || {
+                    run::execute(
+                        p,
+                        Outputs {
+                            svg_dir: Some(dir),
+                            html: Some(replay),
+                        },
+                    )
+                })
+            })
+            .collect();
+        acts.into_iter()
+            .map(|a| a.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+            .collect()
+    });
+    let elapsed_s = started.elapsed().as_secs_f64();
+    let mut summaries = Vec::new();
+    for ((sc, ..), report) in runs.iter().zip(reports) {
+        let summary = RunSummary::new(sc, report?);
         if !args.json {
             summary.print_table();
         }
         let failed = summary.report.error.is_some();
         summaries.push(summary);
+        // A world that failed ends the demo there, as it would have in sequence.
         if failed {
             break;
         }
     }
-    let (sim, wall) = summaries.iter().fold((0.0, 0.0), |(s, w), a| {
-        (s + a.report.sim_seconds, w + a.report.wall_seconds)
-    });
+    let sim: f64 = summaries.iter().map(|a| a.report.sim_seconds).sum();
+    let wall = elapsed_s;
     let demo = DemoSummary {
         success: summaries.len() == acts.len() && summaries.iter().all(|a| a.report.success),
         sim_seconds: sim,
