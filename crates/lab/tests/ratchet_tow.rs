@@ -54,18 +54,15 @@ fn with_rope_friction_the_tow_moves_the_group() {
     assert!(group > 0.2, "the group moved only {group:.4} m");
 }
 
-/// The tow should not depend on the substep length. It does: the rope–box sticking friction
-/// (`physics::rope`'s `update_rope_friction`) rings instead of holding. Its gain is the
-/// rope's sliding mass shared among the resting particles, about 0.4 kg a particle here,
-/// where a particle on a box face moves along it with a few grams: in this tow 99 % of the
-/// friction updates sit at ±μ·N and about half reverse it each substep, so how much of the
-/// tow reaches the group depends on the substep. Measured (seed 1, 2026-12-22): the group
-/// moves 0.284, 0.456 and 0.264 m at 16, 32 and 64 substeps (the scenes run at 32). A gain
-/// from the particle's own effective mass converges the tow (0.58-0.65 m) but let the 8 kg
-/// bound group of `heavy_bound_group_stands_still` twitch at 1.3-2 cm/s at every factor
-/// tried but one, so it is not adopted: the friction wants a coupled solve.
+/// The tow does not depend on the substep length. It did while the rope–box sticking
+/// friction (`physics::rope`'s `update_rope_friction`) rang: with the rope's sliding mass
+/// shared among the resting particles as its gain (about 0.4 kg a particle here, where a
+/// particle on a box face moves along it with a few grams) 99 % of the friction updates sat
+/// at ±μ·N and about half reversed it each substep: the group moved 0.284, 0.456 and
+/// 0.264 m at 16, 32 and 64 substeps (seed 1, 2026-12-22). With the pair's own effective
+/// mass as the gain, and the sliding measured after the floor's friction: 0.614, 0.651 and
+/// 0.657 m.
 #[test]
-#[ignore = "not converged: the rope–box friction rings (0.28 / 0.46 / 0.26 m at 16 / 32 / 64 substeps)"]
 fn the_tow_converges_in_the_substeps() {
     let moved: Vec<f64> = [16, 32, 64]
         .iter()

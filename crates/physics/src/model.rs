@@ -389,8 +389,9 @@ pub struct SolverParams {
     /// solve closes each substep (a Baumgarte bias; with the softness β·α/h² it also sets
     /// the rope's damping, c = (1/β − 1)·h·EA/L). Default 0.4. Without the drift sweep
     /// only this bias removes the stretch that rope–body contacts make when they push
-    /// particles out: at 0.2 the rope breathes (a heavy bound group creeps at 2.0 cm/s, a
-    /// robot takes a taut rope 5.0 cm inside; [`RopeModelOptions::CORRECTED`]), at 0.4
+    /// particles out: at 0.2 the rope breathes (a robot takes a taut rope 5.0 cm inside;
+    /// [`RopeModelOptions::CORRECTED`]; a heavy bound group crept at 2.0 cm/s until the
+    /// rope–box friction measured its sliding after the floor, 2026-12-22), at 0.4
     /// neither happens; 1 over-reacts, and the chain and the contacts excite each other.
     #[serde(default = "default_rope_drift_rate")]
     pub rope_drift_rate: f64,
@@ -445,7 +446,7 @@ impl RopeModelOptions {
         drift_rate: 0.4,
     };
     /// [`Self::DEFAULT`] with the chain closing 0.2 of the stretch per substep: the wrap
-    /// laws hold, but the rope breathes (a heavy bound group creeps at 2.0 cm/s).
+    /// laws hold, but the rope breathes (a robot takes a taut rope 5.0 cm inside).
     pub const CORRECTED: Self = Self {
         drift_rate: 0.2,
         ..Self::DEFAULT

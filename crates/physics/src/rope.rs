@@ -426,7 +426,8 @@ pub(crate) fn end_substep(scratch: &mut Scratch, h: f64) {
 }
 
 /// Friction of rope particles resting on bodies, as a force each carries from substep to
-/// substep (an integral controller on their sliding). Applied after the contacts.
+/// substep (an integral controller on their sliding). Updated at the end of the substep,
+/// after the floor's friction and the drives, from the velocities the substep ends with.
 ///
 /// Why not the contact friction every other contact gets (the impulse that stops the
 /// particle, clamped to μ·λₙ/h)? A particle weighs grams and the rope's tension comes from
@@ -434,12 +435,24 @@ pub(crate) fn end_substep(scratch: &mut Scratch, h: f64) {
 /// moving again with the whole rope. The rope then slips long before the capstan law says
 /// (measured: T_high/T_low = 1.25, 1.29, 1.89 against e^(μφ) = 1.60, 2.57, 6.59 at μ = 0.3).
 /// A force that the chain solve sees changes the tensions instead, as friction does on a
-/// real wrap: each substep it grows by what would stop the rope's sliding at the particle,
-/// with the mass the particle moves with (the rope and what its ends are tied to, shared by
-/// the resting particles), and it is clamped to μ·N, with N the chain's own push of the
-/// particle into the body. Stuck, the forces settle to a distribution that holds; sliding,
-/// they sit at μ·N against the motion; the rope slips as a whole when every one is at its
-/// bound, which is the capstan law.
+/// real wrap: each substep it grows by what would stop the particle's sliding on the body,
+/// with the pair's effective mass along the tangent, 1/(w̃ + w_body) (w̃ the particle's
+/// stabilised inverse mass, as every contact's impulse has it), and it is clamped to μ·N,
+/// with N the chain's own push of the particle into the body. Stuck, the forces settle to a
+/// distribution that holds; sliding, they sit at μ·N against the motion; the rope slips as
+/// a whole when every one is at its bound, which is the capstan law.
+///
+/// The gain is the particle's own, not the rope's: the chain's coupling only makes a
+/// particle harder to move along its tangent (W − W Jᵀ A⁻¹ J W ⪯ W), so the resting
+/// particles updated together do not overshoot (up to the bodies' coupling of the
+/// particles on one body, w_body ≪ w̃). The rope's sliding mass shared among them
+/// (0.4 kg a particle on `prebound`, against the 2-5 g a particle moves with) made the
+/// forces ring between ±μN and the ratchet's tow depend on the substep (0.28 / 0.46 /
+/// 0.26 m at 16 / 32 / 64). And the sliding is measured after the floor has held the body:
+/// before it, a box that the floor holds still moves by the substep's net push on it
+/// (≈ 3 mm/s on the 8 kg bound group), the particles seemed to slip against it for ever,
+/// the forces wound up against each other until the wrap gave way at a corner, and the
+/// box twitched at 1-2 cm/s every few seconds.
 pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
     let inv_h = 1.0 / h;
     for (ri, r) in model.ropes.iter().enumerate() {
@@ -447,34 +460,6 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
         let s0 = scratch.segment_first[ri];
         let first = r.first;
         let ch = &scratch.chain;
-        let resting = (first..=first + n)
-            .filter(|&i| ch.rest_normal[i] != DVec2::ZERO && model.particle_inv_mass[i] > 0.0)
-            .count();
-        if resting == 0 {
-            continue;
-        }
-        // The mass the rope slides with: its own, and its ends' unless they are fixed.
-        let end_mass = |end: RopeEnd| match end {
-            RopeEnd::Free => 0.0,
-            RopeEnd::Body { body, .. } => {
-                let b = &model.bodies[body];
-                if b.is_fixed() {
-                    0.0
-                } else {
-                    b.mass
-                }
-            }
-            RopeEnd::Puller(p) => {
-                let m = &model.pullers[p];
-                if m.inv_mass == 0.0 {
-                    0.0
-                } else {
-                    m.mass
-                }
-            }
-        };
-        let sliding_mass = r.length * r.linear_density + end_mass(r.start) + end_mass(r.end);
-        let share = sliding_mass / resting as f64 * 0.25;
         for k in 1..n {
             let i = first + k;
             let nrm = ch.rest_normal[i];
@@ -494,12 +479,8 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
                 .of(b, state.body_angle[b])
                 .rotate(ch.rest_local[i]);
             let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
-            // The share of mass this particle stops, against the body's if it moves.
-            let m = if bm.is_fixed() {
-                share
-            } else {
-                1.0 / (1.0 / share + bm.inv_mass)
-            };
+            // The pair's effective mass along the tangent.
+            let m = 1.0 / (ch.node_w[i] + body_mobility(bm, off, t));
             let bound = r.body_friction * load;
             let f = (state.particle_friction[i].dot(t) - vt * m * inv_h).clamp(-bound, bound);
             state.particle_friction[i] = t * f;

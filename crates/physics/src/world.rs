@@ -325,12 +325,13 @@ impl World {
     ///    found;
     /// 7. **velocities** from the positions' change over the substep;
     /// 8. **drives**: velocity pullers' force-limited motors;
-    /// 9. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h; resting
-    ///    rope particles update the friction force they carry (bounded by μ·N);
+    /// 9. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h;
     /// 10. **floor friction**: every body's support points and every rope particle, then
     ///     a second pass of the body pairs' friction (their total still within μ·λₙ/h);
     /// 11. **body drives**: robot wheels, force-limited, after the floor;
-    /// 12. **tied nodes** follow their anchors.
+    /// 12. **rope friction**: resting rope particles update the friction force they carry
+    ///     (bounded by μ·N), from their sliding on the body as the substep ends;
+    /// 13. **tied nodes** follow their anchors.
     ///
     /// Then the step's forces are averaged and the state is checked for numerical trouble.
     pub fn step(&mut self) -> Result<(), StepError> {
@@ -352,7 +353,6 @@ impl World {
             // another and sliding on the floor needs both to stop (one pass each left a box
             // pressed on a wall creeping along it at 4.5 mm/s).
             contact::solve_contact_friction(&self.model, &mut self.state, &mut self.scratch, h);
-            rope::update_rope_friction(&self.model, &mut self.state, &self.scratch, h);
             floor::solve_floor_friction(&self.model, &mut self.state, &mut self.scratch, h);
             contact::solve_body_friction(
                 &self.model,
@@ -362,6 +362,8 @@ impl World {
                 h,
             );
             self.solve_body_drives(h);
+            // From the velocities the substep ends with: a body the floor holds is still.
+            rope::update_rope_friction(&self.model, &mut self.state, &self.scratch, h);
             rope::end_substep(&mut self.scratch, h);
             self.sync_tied_nodes();
         }

@@ -316,15 +316,16 @@ fn heavy_bound_group_stands_still() {
     heavy_bound_group_stands_still_under(SolverParams::default());
 }
 
-/// The drift rate is what holds it: under `RopeModelOptions::CORRECTED` (β = 0.2, otherwise
-/// the default rope) only the chain solve's bias takes out the stretch that the contacts
-/// make, too slowly, and the rope breathes: the group creeps (measured 2.0 cm/s). The test
-/// keeps the record that β = 0.4 is needed, not decoration.
+/// Under `RopeModelOptions::CORRECTED` (β = 0.2, otherwise the default rope) the group
+/// crept at 2.0 cm/s with the rope–box friction before 2026-12-22, which measured the
+/// particles' sliding against a box the floor had not yet held (`rope::update_rope_friction`);
+/// measured from the velocities the substep ends with, it stands still at β = 0.2 too
+/// (measured 1.9e-7 m/s, 2.6e-7 m).
 #[test]
-fn at_the_lower_drift_rate_the_heavy_bound_group_creeps() {
-    let params = SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED);
-    let (fastest, _) = heavy_bound_group_motion(params);
-    assert!(fastest > 5e-3, "fastest box {fastest} m/s");
+fn at_the_lower_drift_rate_the_heavy_bound_group_stands_still_too() {
+    heavy_bound_group_stands_still_under(
+        SolverParams::default().with_rope_model(RopeModelOptions::CORRECTED),
+    );
 }
 
 fn heavy_bound_group_stands_still_under(params: SolverParams) {

@@ -73,13 +73,16 @@ fn flossing_turns_the_group_back_and_forth() {
 
 #[test]
 fn a_low_battery_passive_robots_stop_signal_is_missed() {
-    // At 55 % battery Bonnie digs in with 82.5 N against Clyde's 105 N tow: Clyde does not
-    // slow below 0.65 of his command while she digs in, so he misses her stop signal and tows
-    // on (at full battery she holds 150 N and he notices within a second: see the ratchet
-    // test). At 50 % it is missed too; at 60 % the group's own drag on top of her 90 N slows
-    // him enough to notice.
+    // At 60 % battery Bonnie digs in with 90 N against Clyde's 105 N tow: Clyde does not
+    // slow below 0.65 of his command while she digs in, so he misses her stop signal and
+    // tows on to his timeout (at full battery she holds 150 N and he notices within a
+    // second: see the ratchet test). Measured (2026-12-22): her fifth tug starts him (46.0 s),
+    // she digs in at 61.5 s, his timeout comes at 86.1 s, and she takes his tow for his
+    // stop signal at 67.9 s (premature). At 65 % and above he notices within 1.1 s; at 55 %
+    // and below even her start tug no longer pulls through the wrap to him (she tugs again
+    // every 8.1 s until the phase ends).
     let scene = PreboundScene {
-        battery: [0.55, 1.0],
+        battery: [0.6, 1.0],
         ..Default::default()
     };
     let mut rig = staged(&scene);
