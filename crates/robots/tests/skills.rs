@@ -71,18 +71,22 @@ fn flossing_turns_the_group_back_and_forth() {
     assert!(res.iter().all(|r| r.success));
 }
 
+/// The paper: with a low battery the passive robot's signal is missed. At 55 % Bonnie's
+/// tugs, the signal that starts Clyde's tow, no longer pull through the wrap to him: he
+/// never notices one, she tugs again every 8.1 s, and the iteration fails (measured
+/// 2026-12-22: at 58 % and below the tug is missed, at 60 % and above he notices it and
+/// her stop signal too). On the `prebound` scenario file (`cordon run prebound --plan
+/// stage,ratchet:1 --set robot.1.battery=0.6`) it is her stop signal that is missed: her
+/// fifth tug starts him (46.0 s), she digs in with 90 N against his 105 N tow at 61.5 s,
+/// he does not slow below 0.65 of his command and tows on to his timeout (86.1 s), and she
+/// takes his tow for his stop signal at 67.9 s (premature); at 55 % her tugs are missed
+/// there too, at 65 % and above he notices her stop signal within 1.1 s. (Until the
+/// rope–box friction held, 2026-12-22, her tug got through at 55 % and her stop signal was
+/// missed.)
 #[test]
-fn a_low_battery_passive_robots_stop_signal_is_missed() {
-    // At 60 % battery Bonnie digs in with 90 N against Clyde's 105 N tow: Clyde does not
-    // slow below 0.65 of his command while she digs in, so he misses her stop signal and
-    // tows on to his timeout (at full battery she holds 150 N and he notices within a
-    // second: see the ratchet test). Measured (2026-12-22): her fifth tug starts him (46.0 s),
-    // she digs in at 61.5 s, his timeout comes at 86.1 s, and she takes his tow for his
-    // stop signal at 67.9 s (premature). At 65 % and above he notices within 1.1 s; at 55 %
-    // and below even her start tug no longer pulls through the wrap to him (she tugs again
-    // every 8.1 s until the phase ends).
+fn a_low_battery_passive_robots_signal_is_missed() {
     let scene = PreboundScene {
-        battery: [0.6, 1.0],
+        battery: [0.55, 1.0],
         ..Default::default()
     };
     let mut rig = staged(&scene);
@@ -92,27 +96,16 @@ fn a_low_battery_passive_robots_stop_signal_is_missed() {
     };
     let res = tasks::ratchet(&mut rig, 1, 0, p, 120.0, &mut |_| {}).expect("steps");
     let log = &rig.log.events;
-    let sent = log
-        .iter()
-        .find(|e| e.robot == "Bonnie" && e.what.starts_with("stop signal sent"))
-        .expect("Bonnie never dug in")
-        .time_s;
-    // Her dig-in lasts `signal_hold_s`; Clyde's detector needs its debounce on top.
-    let window = sent + p.signal_hold_s + p.stop_debounce_s;
-    let noticed_in_time = log.iter().any(|e| {
-        e.robot == "Clyde"
-            && e.what.starts_with("stop signal noticed")
-            && e.time_s >= sent
-            && e.time_s <= window
-    });
-    assert!(!noticed_in_time, "Clyde noticed the weak stop signal");
-    // He tows on until his phase timeout instead.
-    assert!(
+    let count = |robot: &str, what: &str| {
         log.iter()
-            .any(|e| e.robot == "Clyde" && e.what == "timeout: no stop signal while towing"),
-        "Clyde's tow did not run into its timeout"
-    );
+            .filter(|e| e.robot == robot && e.what.starts_with(what))
+            .count()
+    };
+    assert_eq!(count("Bonnie", "tug sent"), 1, "Bonnie's first tug");
+    assert!(count("Bonnie", "not towed: tug again") >= 3, "{log:?}");
+    assert_eq!(count("Clyde", "tug noticed"), 0, "Clyde noticed a weak tug");
     assert_eq!(res.len(), 1);
+    assert!(!res[0].success);
 }
 
 /// Records every observation and command of the controller it wraps.
