@@ -51,9 +51,10 @@ pub struct PreboundScene {
 impl Default for PreboundScene {
     /// Three small boxes (0.45 × 0.3, 0.35 × 0.3, 0.4 × 0.3 m, 3 kg each, μs 0.5 / μk 0.4)
     /// flush in a 0.8 × 0.6 m group (1 mm gaps; the bound state the paper observes), the loop laid on a 0.6 m circle, the robots 2.2 m from the
-    /// centre, 140 segments, μ_rope 0.3, full batteries, seed 1, 20 Hz, 32 substeps
-    /// (at 16 the loop round the group blows up within a minute of flossing: a box at
-    /// 50 m/s at t = 52 s, measured).
+    /// centre, 140 segments, μ_rope 0.3, full batteries, seed 1, 20 Hz, 16 substeps (the
+    /// plans succeed as at 32 since the rope–box friction holds, 2026-12-22, at half the
+    /// cost; before, the ratchet's tow depended on the substep, and in 2026-12-13's model
+    /// the loop blew up within a minute of flossing at 16).
     fn default() -> Self {
         Self {
             boxes: vec![
@@ -82,7 +83,7 @@ impl Default for PreboundScene {
             battery: [1.0, 1.0],
             seed: 1,
             control_rate_hz: 20.0,
-            substeps: 32,
+            substeps: 16,
             rope_model: RopeModelOptions::DEFAULT,
         }
     }
@@ -274,7 +275,7 @@ impl Default for PaperScene {
             ],
             seed: 1,
             control_rate_hz: 20.0,
-            substeps: 32,
+            substeps: 16,
             rope_model: RopeModelOptions::DEFAULT,
         }
     }
