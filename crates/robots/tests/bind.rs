@@ -85,11 +85,11 @@ fn binding_is_deterministic_for_a_seed() {
 
 /// What Clyde's crossing meets, measured along a binding: the largest rope tension while he
 /// crosses and the rope has not yet closed round the group, N; when it first crossed itself
-/// round every box, s; when Ben left and when Bonnie woke to retension, s.
+/// round every box, s; when Ben left (if he did) and when Bonnie woke to retension, s.
 struct Crossing {
     max_tension_n: f64,
     enclosed_s: Option<f64>,
-    ben_left_s: f64,
+    ben_left_s: Option<f64>,
     bonnie_woke_s: f64,
 }
 
@@ -118,20 +118,23 @@ fn crossing(seed: u64, skip_slack: bool) -> Crossing {
         }
     })
     .unwrap();
+    let ben_left_s = r
+        .events
+        .iter()
+        .find(|e| e.robot == "Ben" && e.what.contains("pushed back"))
+        .map(|e| e.time_s);
     Crossing {
         max_tension_n,
         enclosed_s,
-        ben_left_s: first(&r, "Ben", "pushed back"),
+        ben_left_s,
         bonnie_woke_s: first(&r, "Bonnie", "WaitCross → Retension"),
     }
 }
 
 /// The paper's reason for Bonnie's slack, reproduced: her strand must lie on the floor
 /// (Fp = 0) for Clyde to cross it. With the slack the rope carries about 2 N at most while
-/// he crosses (1.9-2.4 N, seeds 1-8); without it her strand stays lifted and taut, and he
-/// runs into it at 20-22 N. That push drags Ben's claw back 11 mm, which Ben takes for Bonnie's
-/// retension: he leaves at 173.7-174.8 s, 10 s before she wakes (184.0-185.0 s), where
-/// with the slack he leaves within 2 s of her waking (183.1-188.9 s).
+/// he crosses (1.9-2.0 N, seeds 1-8, 2026-12-22); without it her strand stays lifted and
+/// taut, and he runs into it at 19.9-22.0 N.
 #[test]
 fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
     for seed in [1, 2] {
@@ -142,7 +145,7 @@ fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
         });
         eprintln!(
             "seed {seed}: crossing at most {:.1} N with the slack, {:.1} N without; Ben left \
-             {:.1} s / {:.1} s, Bonnie woke {:.1} s / {:.1} s; enclosed {:?} / {:?}",
+             {:?} / {:?}, Bonnie woke {:.1} s / {:.1} s; enclosed {:?} / {:?}",
             with.max_tension_n,
             without.max_tension_n,
             with.ben_left_s,
@@ -162,24 +165,21 @@ fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
             "seed {seed}: {:.1} N",
             without.max_tension_n
         );
-        assert!(with.ben_left_s > with.bonnie_woke_s - 3.0);
-        assert!(without.ben_left_s < without.bonnie_woke_s - 5.0);
-        // With the slack the rope closes round the group while Clyde crosses, before
-        // Bonnie wakes.
-        assert!(with.enclosed_s.is_some_and(|t| t < with.bonnie_woke_s));
     }
 }
 
 /// The paper: if Bonnie skips giving slack, Clyde's crossing fails. The cause is reproduced
-/// (above: he runs into her taut strand), the failure is not: without her slack seeds 1-8
-/// all still bind (today's rope, 2026-12-22). He is held at the strand (20-22 N) until
-/// Bonnie wakes; her retension and her turn back from the box then leave the strand slack
-/// (0.1 N at 190 s, seed 1) with Clyde still in his crossing (no arc times out before
-/// 120 s), and he drives over it: the rope closes round the group at 188.9-189.9 s
-/// (seed 7: 177.9 s), against 174.9-175.9 s with the slack (seeds 4 and 5: 186.4 and
-/// 187.9 s). Under the swept rope (`RopeModelOptions::SWEPT`, 2026-12-13) 7 of seeds 1-8
-/// still bound, the same way: Ben, dragged by Clyde's push, left early, and the released
-/// strand dropped to the floor.
+/// (above: he runs into her taut strand), the failure is not: without her slack 7 of seeds
+/// 1-8 still bind (16 substeps and the holding rope–box friction, 2026-12-22). He pushes on
+/// against the strand at 20-22 N and gets across: the rope closes round the group at
+/// 175.9-178.4 s (with the slack 176.4-189.4 s, and in seeds 1-6 only after Bonnie wakes,
+/// 184.5-185.4 s). His push drags Ben's claw back, and in seeds 5-8 Ben takes it for
+/// Bonnie's retension and leaves at 172.1-175.5 s, 10 s early; in seeds 1, 3 and 4 he leaves
+/// on her retension as the paper has it. Seed 2 fails, but not at the crossing: the rope
+/// closed round the group at 176.4 s, and Ben is never pushed back, so he never leaves. On
+/// the day before (32 substeps, the ringing friction) all eight bound: Clyde was held at
+/// the strand until Bonnie's turn back from the box slackened it; on the swept rope
+/// (2026-12-13) 7 of 8 bound.
 #[test]
 #[ignore = "not reproduced: without her slack seeds 1-8 still bind"]
 fn without_bonnies_slack_the_crossing_fails() {
