@@ -71,22 +71,21 @@ fn flossing_turns_the_group_back_and_forth() {
     assert!(res.iter().all(|r| r.success));
 }
 
-/// The paper: with a low battery the passive robot's signal is missed. At 55 % Bonnie's
+/// The paper: with a low battery the passive robot's signal is missed. At 50 % Bonnie's
 /// tugs, the signal that starts Clyde's tow, no longer pull through the wrap to him: he
 /// never notices one, she tugs again every 8.1 s, and the iteration fails (measured
-/// 2026-12-22: at 58 % and below the tug is missed, at 60 % and above he notices it and
-/// her stop signal too). On the `prebound` scenario file (`cordon run prebound --plan
-/// stage,ratchet:1 --set robot.1.battery=0.6`) it is her stop signal that is missed: her
-/// fifth tug starts him (46.0 s), she digs in with 90 N against his 105 N tow at 61.5 s,
-/// he does not slow below 0.65 of his command and tows on to his timeout (86.1 s), and she
-/// takes his tow for his stop signal at 67.9 s (premature); at 55 % her tugs are missed
-/// there too, at 65 % and above he notices her stop signal within 1.1 s. (Until the
-/// rope–box friction held, 2026-12-22, her tug got through at 55 % and her stop signal was
-/// missed.)
+/// 2026-12-22, 16 substeps: at 50 % and below the tug is missed, at 55 % he notices it).
+/// On the `prebound` scenario file (`cordon run prebound --plan stage,ratchet:1 --set
+/// robot.1.battery=0.55`) it is her stop signal that is missed: a later tug starts him
+/// (52.1 s), she digs in at 69.4 s, he does not slow below 0.65 of his command and tows on
+/// to his timeout (92.1 s), and she takes his tow for his stop signal at 76.9 s
+/// (premature); at 50 % her tugs are missed there too, at 60 % and above he notices her
+/// stop signal within 2.5 s. (Until the rope–box friction held, 2026-12-22, her tug got
+/// through at 55 % and her stop signal was missed at 50-60 %.)
 #[test]
 fn a_low_battery_passive_robots_signal_is_missed() {
     let scene = PreboundScene {
-        battery: [0.55, 1.0],
+        battery: [0.5, 1.0],
         ..Default::default()
     };
     let mut rig = staged(&scene);
