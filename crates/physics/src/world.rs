@@ -146,11 +146,9 @@ impl World {
             segment_first.push(acc);
             acc += r.segments;
         }
-        let rope_body_count = model
-            .bodies
-            .iter()
-            .filter(|b| b.rope_contact.ever())
-            .count();
+        let rope_bodies: Vec<usize> = (0..nb)
+            .filter(|&b| model.bodies[b].rope_contact.ever())
+            .collect();
         let max_support = model
             .bodies
             .iter()
@@ -159,7 +157,7 @@ impl World {
             .unwrap_or(0);
         // A particle touches at most a couple of bodies at once; room for four each.
         let contact_limits = [
-            np * rope_body_count.min(4) + 1,
+            np * rope_bodies.len().min(4) + 1,
             nb * nb.saturating_sub(1) / 2 + 1,
         ];
         let scratch = Scratch {
@@ -193,9 +191,7 @@ impl World {
             floor_warm: vec![DVec2::ZERO; max_support],
             dropped_contacts: 0,
             rotations: Rotations::new(nb),
-            rope_bodies: (0..nb)
-                .filter(|&b| model.bodies[b].rope_contact.ever())
-                .collect(),
+            rope_bodies,
             near_bodies: vec![false; nb],
             near_list: Vec::with_capacity(nb),
             cull_rope_contacts: true,

@@ -113,7 +113,7 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     // Every act's folders first, then the acts at once, one thread each: they are separate
     // worlds (a demo on two cores takes as long as its longer act, not the two together).
     let mut runs = Vec::new();
-    for (k, p) in prepared.into_iter().enumerate() {
+    for (k, p) in prepared.iter().enumerate() {
         let sc = p.scenario.clone();
         let name = format!("{}-{}", k + 1, sc.file.name);
         eprintln!(
@@ -128,15 +128,14 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
         std::fs::create_dir(&dir)
             .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
         let replay = staging.path.join(format!("replay-{name}.html"));
-        runs.push((sc, Some(p), dir, replay));
+        runs.push((sc, dir, replay));
     }
     let started = Instant::now();
     let reports: Vec<_> = std::thread::scope(|s| {
-        let acts: Vec<_> = runs
-            .iter_mut()
-            .map(|(_, p, dir, replay)| {
-                let p = p.take().expect("each act runs once");
-                let (dir, replay) = (&*dir, &*replay);
+        let acts: Vec<_> = prepared
+            .into_iter()
+            .zip(&runs)
+            .map(|(p, (_, dir, replay))| {
                 s.spawn(move || {
                     run::execute(
                         p,
