@@ -6,9 +6,11 @@
 //! validated is one the physics can build. Every error names the field by its dotted path
 //! (`box.2.mass`, `rope.segments`; boxes and pullers are numbered from 1).
 
+pub mod generate;
 mod overrides;
 mod schema;
 
+pub use generate::{generate, GenerateParams, GeneratedScene, SceneSummary};
 pub use overrides::apply_overrides;
 pub use schema::{
     BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection, RopeSection, ScenarioFile,
