@@ -259,19 +259,34 @@ impl Rig {
     /// Whether the rope crosses itself and the loop so formed encloses every box (every box
     /// corner inside the loop polygon or touching it, [`crate::metrics::encloses`]); `None` when the rope does not cross itself.
     pub fn loop_encloses_boxes(&self) -> Option<bool> {
+        self.boxes_outside_loop().map(|out| out.is_empty())
+    }
+
+    /// The boxes (indices into [`Rig::boxes`], from 0) the rope's loop does not enclose, as
+    /// [`Rig::loop_encloses_boxes`] judges them; `None` when the rope does not cross itself.
+    pub fn boxes_outside_loop(&self) -> Option<Vec<usize>> {
         let rope = self.rope?;
         let nodes = self.world.rope_nodes(rope);
         let lp = crate::metrics::first_loop(nodes)?;
         let rm = &self.world.model().ropes[rope];
         let model = self.world.model();
-        Some(self.boxes.iter().all(|&b| {
-            // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
-            let rho = model.bodies[b]
-                .shape
-                .rope_corner_radius(model.params.rope_corner_radius);
-            let tol = 0.5 * rm.segment_length + rm.radius + (std::f64::consts::SQRT_2 - 1.0) * rho;
-            crate::metrics::encloses(&self.world, &lp, b, tol)
-        }))
+        Some(
+            self.boxes
+                .iter()
+                .enumerate()
+                .filter(|&(_, &b)| {
+                    // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
+                    let rho = model.bodies[b]
+                        .shape
+                        .rope_corner_radius(model.params.rope_corner_radius);
+                    let tol = 0.5 * rm.segment_length
+                        + rm.radius
+                        + (std::f64::consts::SQRT_2 - 1.0) * rho;
+                    !crate::metrics::encloses(&self.world, &lp, b, tol)
+                })
+                .map(|(k, _)| k)
+                .collect(),
+        )
     }
 
     /// Largest segment tension of the rope, N (for reports and checks, never controllers).

@@ -1,10 +1,22 @@
-//! Skills run on a rig, and their success in the world's own terms.
+//! Skills run on a rig, and their success in strict terms: what the robots' own event logs
+//! say of the handshake, and what the world measured (never a controller's view).
 //!
-//! - **Ratchet iteration**: succeeds when the group's centre advanced by at least
-//!   [`RATCHET_MIN_ADVANCE_M`] along the intended direction (from the passive robot towards
-//!   the active one) and every box is still inside the rope's loop at its end.
-//! - **Floss stroke**: succeeds when the group turned by at least [`FLOSS_MIN_TURN_DEG`]
-//!   during it, with the sign opposite to the previous stroke's (the first stroke: either).
+//! - **Ratchet iteration**: its handshake in step — the active robot noticed the passive
+//!   robot's stop signal within the passive robot's dig-in (`signal_hold_s`) and not before
+//!   it was sent, the passive robot noticed the active robot's stop signal within its dig-in
+//!   (`dig_in_s`) and not before, and no phase timed out — the group's centre advanced by at
+//!   least [`RATCHET_MIN_ADVANCE_M`] along the intended direction (from the passive robot
+//!   towards the active one), and every box still inside the rope's loop at its end.
+//! - **Floss stroke**: its handshake in step (the active robot noticed the passive robot's
+//!   stop signal within its dig-in, not before it was sent, no timeout), the group turned by
+//!   at least [`FLOSS_MIN_TURN_DEG`] with the sign opposite to the previous stroke's (the
+//!   first stroke: either), every box still in the loop.
+//! - **Binding**: every box enclosed by the loop, Ben at least [`BEN_CLEARANCE_M`] clear of
+//!   the group's path to Clyde (the group's hull swept towards Clyde as far as Clyde), every
+//!   robot's part finished, and no robot timed out.
+//!
+//! A failed task's [`TaskResult::failure`] says why, in the first failed rule's words
+//! ([`ratchet_failure`], [`floss_failure`] and the binding's rules list them).
 
 use crate::rig::{Rig, RunEnd};
 use control::bind::{
@@ -18,9 +30,13 @@ use physics::{DVec2, StepError};
 use serde::Serialize;
 
 /// Least advance of the group's centre per ratchet iteration for success, m.
-pub const RATCHET_MIN_ADVANCE_M: f64 = 0.05;
+pub const RATCHET_MIN_ADVANCE_M: f64 = 0.10;
 /// Least turn of the group per floss stroke for success, degrees.
-pub const FLOSS_MIN_TURN_DEG: f64 = 2.0;
+pub const FLOSS_MIN_TURN_DEG: f64 = 10.0;
+/// Least gap between Ben's body and the group's path to Clyde after binding, m.
+pub const BEN_CLEARANCE_M: f64 = 0.05;
+/// Slack on a handshake's window for the control period in which a signal lands, s.
+const WINDOW_SLACK_S: f64 = 1e-6;
 
 /// One task of a plan (a ratchet iteration, a floss stroke, a binding) and how it went.
 #[derive(Debug, Clone, Serialize)]
@@ -29,6 +45,9 @@ pub struct TaskResult {
     pub skill: String,
     /// Whether it met its success definition.
     pub success: bool,
+    /// Why it failed, in the first failed rule's words (`"stop signal missed"`, `"premature
+    /// stop"`, `"timeout in tow"`, `"box 2 left the loop"`, ...); null when it succeeded.
+    pub failure: Option<String>,
     /// Simulated duration, s.
     pub duration_s: f64,
     /// Wall time it took, s.
@@ -39,6 +58,9 @@ pub struct TaskResult {
     pub displacement_m: [f64; 2],
     /// The group's turn (mean of the boxes' heading changes), degrees.
     pub rotation_deg: f64,
+    /// Ratchet: the group's advance along the intended direction (passive → active robot),
+    /// m; null for the other skills.
+    pub advance_m: Option<f64>,
     /// Whether every box was inside the rope's loop at the end (null: no loop).
     pub enclosed: Option<bool>,
     /// Events of the task.
@@ -64,16 +86,32 @@ fn snap(rig: &Rig) -> Snap {
     }
 }
 
+/// What a task's judge sees: the group's motion, the loop, the task's events.
+struct Outcome<'a> {
+    d: DVec2,
+    rot_deg: f64,
+    outside: Option<Vec<usize>>,
+    events: &'a [Event],
+}
+
 fn result(
     rig: &Rig,
     skill: &str,
     from: &Snap,
-    success: impl Fn(DVec2, f64, Option<bool>) -> bool,
+    advance_dir: Option<DVec2>,
+    judge: impl Fn(&Outcome) -> Option<String>,
 ) -> TaskResult {
     let to = snap(rig);
     let d = to.c - from.c;
     let rot = (to.a - from.a).to_degrees();
-    let enclosed = rig.loop_encloses_boxes();
+    let outside = rig.boxes_outside_loop();
+    let events = &rig.log.events[from.ev..];
+    let failure = judge(&Outcome {
+        d,
+        rot_deg: rot,
+        outside: outside.clone(),
+        events,
+    });
     let wall = from.wall.elapsed().as_secs_f64();
     TaskResult {
         wall_seconds: wall,
@@ -83,13 +121,135 @@ fn result(
             0.0
         },
         skill: skill.to_string(),
-        success: success(d, rot, enclosed),
+        success: failure.is_none(),
+        failure,
         duration_s: to.t - from.t,
         displacement_m: [d.x, d.y],
         rotation_deg: rot,
-        enclosed,
-        events: rig.log.events[from.ev..].to_vec(),
+        advance_m: advance_dir.map(|u| d.dot(u)),
+        enclosed: outside.map(|o| o.is_empty()),
+        events: events.to_vec(),
     }
+}
+
+/// The loop rule: `None` when every box is in the loop, else `"box K left the loop"` (the
+/// first, numbered from 1) or `"the rope has no loop"`.
+fn loop_failure(outside: &Option<Vec<usize>>, verb: &str) -> Option<String> {
+    match outside {
+        None => Some("the rope has no loop".to_string()),
+        Some(o) => o.first().map(|k| format!("box {} {verb}", k + 1)),
+    }
+}
+
+/// The phase a controller's timeout event names: `"timeout: approach"` → `approach`,
+/// `"timeout: no stop signal while towing"` → `tow`, `"... while pulling"` → `pull`.
+fn timeout_phase(what: &str) -> Option<String> {
+    let rest = what.strip_prefix("timeout: ")?;
+    Some(
+        match rest {
+            r if r.contains("while towing") => "tow",
+            r if r.contains("while pulling") => "pull",
+            r => r,
+        }
+        .to_string(),
+    )
+}
+
+/// First event of `robot` whose text starts with `prefix`, at or after `after_s`.
+fn first_event<'a>(
+    events: &'a [Event],
+    robot: &str,
+    prefix: &str,
+    after_s: f64,
+) -> Option<&'a Event> {
+    events
+        .iter()
+        .find(|e| e.robot == robot && e.what.starts_with(prefix) && e.time_s >= after_s)
+}
+
+/// One stop-signal handshake, read from the event log: `sender` sent it (its first `"stop
+/// signal sent"` at or after `after_s`) and held it `hold_s` s; `receiver` must notice it
+/// (its first `"stop signal noticed"` at or after `after_s`) neither before it was sent
+/// (`"premature stop"`) nor after the hold ended or never (`"stop signal missed"`). Returns
+/// the sending time when in step.
+pub fn stop_handshake(
+    events: &[Event],
+    sender: &str,
+    receiver: &str,
+    hold_s: f64,
+    after_s: f64,
+) -> Result<f64, String> {
+    let sent = first_event(events, sender, "stop signal sent", after_s).map(|e| e.time_s);
+    let noticed = first_event(events, receiver, "stop signal noticed", after_s).map(|e| e.time_s);
+    match (sent, noticed) {
+        (_, None) => Err("stop signal missed".to_string()),
+        (None, Some(_)) => Err("premature stop".to_string()),
+        (Some(s), Some(n)) if n + WINDOW_SLACK_S < s => Err("premature stop".to_string()),
+        (Some(s), Some(n)) if n > s + hold_s + WINDOW_SLACK_S => {
+            Err("stop signal missed".to_string())
+        }
+        (Some(s), Some(_)) => Ok(s),
+    }
+}
+
+/// The first timeout either robot logged in `events`: `"timeout in <phase>"`.
+fn timeout_failure(events: &[Event], robots: &[&str]) -> Option<String> {
+    events
+        .iter()
+        .filter(|e| robots.contains(&e.robot.as_str()))
+        .find_map(|e| timeout_phase(&e.what))
+        .map(|phase| format!("timeout in {phase}"))
+}
+
+/// The handshake rules of one ratchet iteration, from its events: the passive robot's stop
+/// signal noticed by the active one within `p.signal_hold_s`, then the active robot's
+/// (sent at the end of its approach) noticed by the passive one within `p.dig_in_s`, no
+/// phase timed out. `None` when in step; else `"stop signal missed"`, `"premature stop"`,
+/// `"timeout in <phase>"` (`tow`, `towed`, `approach`, `pull`).
+pub fn ratchet_failure(
+    events: &[Event],
+    active: &str,
+    passive: &str,
+    p: &RatchetParams,
+) -> Option<String> {
+    let start = f64::NEG_INFINITY;
+    // Towing: the passive robot's dig-in stops the active robot's tow.
+    let sent = match stop_handshake(events, passive, active, p.signal_hold_s, start) {
+        Ok(s) => s,
+        Err(e) => return Some(format!("{e} (the tow's end)")),
+    };
+    // The approach: the active robot's dig-in stops the passive robot's pull. The passive
+    // robot's notice counts from its own stop signal on (a notice before it belongs to the
+    // previous iteration).
+    let back = events
+        .iter()
+        .find(|e| e.robot == active && e.what.starts_with("stop signal sent") && e.time_s >= sent)
+        .map(|e| e.time_s);
+    match back {
+        None => return Some("timeout in approach".to_string()),
+        Some(_) => {
+            if let Err(e) = stop_handshake(events, active, passive, p.dig_in_s, sent) {
+                return Some(format!("{e} (the approach's end)"));
+            }
+        }
+    }
+    timeout_failure(events, &[active, passive])
+}
+
+/// The handshake rules of one floss stroke, from its events: the passive robot's stop
+/// signal (after its stroke's tow) noticed by the active one within `p.dig_in_s`, nothing
+/// timed out. `None` when in step; else `"stop signal missed"`, `"premature stop"`,
+/// `"timeout in <phase>"` (`retension`, `towed`, `pull`).
+pub fn floss_failure(
+    events: &[Event],
+    active: &str,
+    passive: &str,
+    p: &FlossParams,
+) -> Option<String> {
+    if let Err(e) = stop_handshake(events, passive, active, p.dig_in_s, f64::NEG_INFINITY) {
+        return Some(e);
+    }
+    timeout_failure(events, &[active, passive])
 }
 
 /// Staging: both ends' robots back away at 0.1 m/s with `power` until the rope is taut and
@@ -109,8 +269,11 @@ pub fn stage_tension(
     slots[robots[0]] = Some(&mut a);
     slots[robots[1]] = Some(&mut b);
     let end = rig.run(&mut slots, max_s, frame)?;
-    Ok(result(rig, "stage", &from, |_, _, enc| {
-        end == RunEnd::Done && enc == Some(true)
+    Ok(result(rig, "stage", &from, None, |o| {
+        if end != RunEnd::Done {
+            return Some("timeout in staging".to_string());
+        }
+        loop_failure(&o.outside, "is outside the loop")
     }))
 }
 
@@ -148,8 +311,24 @@ pub fn ratchet(
         let end = rig.run(&mut slots, t_end - rig.world.time(), frame)?;
         drop(slots);
         let timed_out = end == RunEnd::TimedOut && a.iterations_done() == done_before;
-        out.push(result(rig, "ratchet", &from, |d, _, enc| {
-            !timed_out && d.dot(dir) >= RATCHET_MIN_ADVANCE_M && enc == Some(true)
+        let (an, pn) = (&rig.robots[active].name, &rig.robots[passive].name);
+        out.push(result(rig, "ratchet", &from, Some(dir), |o| {
+            if timed_out {
+                return Some(format!(
+                    "timeout in ratchet (the plan's {max_s:.0} s; the active robot {})",
+                    rig.robots[active].state
+                ));
+            }
+            if let Some(f) = ratchet_failure(o.events, an, pn, &p) {
+                return Some(f);
+            }
+            let adv = o.d.dot(dir);
+            if adv < RATCHET_MIN_ADVANCE_M {
+                return Some(format!(
+                    "advanced {adv:.3} m, less than {RATCHET_MIN_ADVANCE_M} m"
+                ));
+            }
+            loop_failure(&o.outside, "left the loop")
         }));
         from = snap(rig);
         if timed_out {
@@ -225,7 +404,6 @@ pub fn floss(
         } else {
             (first_passive, first_active)
         };
-        let _ = pas;
         let mut slots: Vec<Option<&mut dyn Controller>> =
             (0..rig.robots.len()).map(|_| None).collect();
         let (fa, fb): (&mut Flosser, &mut Flosser) = (&mut a, &mut b);
@@ -248,8 +426,27 @@ pub fn floss(
         drop(slots);
         let timed_out = end == RunEnd::TimedOut;
         let ps = prev_sign;
-        let r = result(rig, "floss", &from, |_, rot, _| {
-            !timed_out && rot.abs() >= FLOSS_MIN_TURN_DEG && rot.signum() != ps
+        let (an, pn) = (&rig.robots[act].name, &rig.robots[pas].name);
+        let r = result(rig, "floss", &from, None, |o| {
+            if let Some(f) = floss_failure(o.events, an, pn, &p) {
+                return Some(f);
+            }
+            if timed_out {
+                return Some(format!("timeout in floss (the plan's {max_s:.0} s)"));
+            }
+            if o.rot_deg.abs() < FLOSS_MIN_TURN_DEG {
+                return Some(format!(
+                    "turned {:.1}°, less than {FLOSS_MIN_TURN_DEG}°",
+                    o.rot_deg
+                ));
+            }
+            if o.rot_deg.signum() == ps {
+                return Some(format!(
+                    "turned {:.1}°, the same way as the stroke before",
+                    o.rot_deg
+                ));
+            }
+            loop_failure(&o.outside, "left the loop")
         });
         prev_sign = r.rotation_deg.signum();
         out.push(r);
@@ -407,7 +604,9 @@ pub fn bind(
             odo.heading + (world_heading - a),
         )
     });
-    let mut ok = target.is_some();
+    // Why the robots' parts did not all finish, if they did not.
+    let mut unfinished =
+        Some("no corner of the group touches the rope (Ben has no target)".to_string());
     if let Some((approach, heading)) = target {
         rig.log
             .sink(&rig.robots[ben].name, rig.world.time())
@@ -429,12 +628,88 @@ pub fn bind(
         slots[ben] = Some(&mut be);
         let end = rig.run(&mut slots, (t_end - rig.world.time()).max(0.0), frame)?;
         drop(slots);
-        ok = end == RunEnd::Done
-            && c.state() == ClydeState::Done
-            && be.state() == BenState::Done
-            && bo.state() == BonnieState::Done;
+        let names = |k: usize| rig.robots[k].name.clone();
+        unfinished = if be.state() == BenState::Failed {
+            Some(format!("{} found no rope at the corner", names(ben)))
+        } else {
+            [
+                (clyde, c.state() == ClydeState::Done, c.state_name()),
+                (bonnie, bo.state() == BonnieState::Done, bo.state_name()),
+                (ben, be.state() == BenState::Done, be.state_name()),
+            ]
+            .into_iter()
+            .find(|(_, done, _)| !done)
+            .map(|(k, _, state)| format!("timeout in bind: {} still in `{state}`", names(k)))
+            .or_else(|| (end != RunEnd::Done).then(|| "timeout in bind".to_string()))
+        };
     }
-    Ok(result(rig, "bind", &from, |_, _, enc| {
-        ok && enc == Some(true)
+    let names: Vec<String> = rig.robots.iter().map(|r| r.name.clone()).collect();
+    let ben_gap = ben_clearance(rig, bonnie, clyde, ben);
+    Ok(result(rig, "bind", &from, None, |o| {
+        if let Some(f) = loop_failure(&o.outside, "is not in the loop") {
+            return Some(f);
+        }
+        if let Some(f) = &unfinished {
+            return Some(f.clone());
+        }
+        let all: Vec<&str> = names.iter().map(|n| n.as_str()).collect();
+        if let Some(f) = bind_timeout(o.events, &all) {
+            return Some(f);
+        }
+        (ben_gap < BEN_CLEARANCE_M).then(|| {
+            format!(
+                "{} is in the group's way ({ben_gap:.3} m from its path to {}, less than {BEN_CLEARANCE_M} m)",
+                names[ben], names[clyde]
+            )
+        })
     }))
+}
+
+/// The first timeout a binding robot logged: `"timeout: turned only 120°"` (an arc's) →
+/// `"timeout in Clyde's arc (turned only 120°)"`, `"turn timed out 12° short"` → `"timeout
+/// in Clyde's turn (12° short)"`.
+pub fn bind_timeout(events: &[Event], robots: &[&str]) -> Option<String> {
+    events
+        .iter()
+        .filter(|e| robots.contains(&e.robot.as_str()))
+        .find_map(|e| {
+            let (what, detail) = if let Some(rest) = e.what.strip_prefix("timeout: ") {
+                if rest.starts_with("turned only") {
+                    ("arc", rest)
+                } else {
+                    (rest, "")
+                }
+            } else {
+                e.what.split_once(" timed out ")?
+            };
+            Some(if detail.is_empty() {
+                format!("timeout in {}'s {what}", e.robot)
+            } else {
+                format!("timeout in {}'s {what} ({})", e.robot, detail.trim())
+            })
+        })
+}
+
+/// The gap between Ben's body and the group's path to Clyde, m: the convex hull of the
+/// boxes' corners swept along the ratchet's direction (Bonnie → Clyde) as far as Clyde's
+/// centre lies ahead of the group's centre. Negative when Ben overlaps it.
+pub fn ben_clearance(rig: &Rig, bonnie: usize, clyde: usize, ben: usize) -> f64 {
+    let s = rig.world.state();
+    let (pb, pc) = (
+        s.body_position[rig.robots[bonnie].body],
+        s.body_position[rig.robots[clyde].body],
+    );
+    let dir = (pc - pb).normalize_or_zero();
+    let (centre, _) = rig.group_pose();
+    let reach = (pc - centre).dot(dir).max(0.0);
+    let corners: Vec<DVec2> = rig
+        .boxes
+        .iter()
+        .flat_map(|&b| crate::metrics::body_corners(&rig.world, b))
+        .collect();
+    let mut swept = corners.clone();
+    swept.extend(corners.iter().map(|&c| c + dir * reach));
+    let hull = geom::convex_hull(&swept);
+    let ben_body = crate::metrics::body_corners(&rig.world, rig.robots[ben].body);
+    crate::metrics::convex_gap(&ben_body, &hull)
 }

@@ -124,6 +124,29 @@ pub fn prepare(
     set: &[String],
     seed: Option<u64>,
 ) -> CliResult<Prepared> {
+    let set = with_seed_and_plan(set, plan, seed);
+    let sc = load(scenario, &set).map_err(|e| plan_error(e, plan))?;
+    prepared(scenario, sc)
+}
+
+/// As [`prepare`], for a scenario given as TOML `text` (a generated scene), named `label`
+/// in errors.
+pub fn prepare_text(
+    label: &str,
+    text: &str,
+    plan: Option<&str>,
+    set: &[String],
+    seed: Option<u64>,
+) -> CliResult<Prepared> {
+    let set = with_seed_and_plan(set, plan, seed);
+    let sc = lab::scenario::load(text, &set)
+        .map_err(|e| CliError::input(format!("{label}: {}", e.field), e.reason))
+        .map_err(|e| plan_error(e, plan))?;
+    prepared(label, sc)
+}
+
+/// The overrides with `seed` and `plan` (comma-separated items) appended.
+fn with_seed_and_plan(set: &[String], plan: Option<&str>, seed: Option<u64>) -> Vec<String> {
     let mut set = set.to_vec();
     if let Some(seed) = seed {
         set.push(format!("seed={seed}"));
@@ -135,12 +158,21 @@ pub fn prepare(
             .collect();
         set.push(format!("plan=[{}]", items.join(", ")));
     }
-    let sc = load(scenario, &set).map_err(|e| match (e, plan) {
+    set
+}
+
+/// A refused `plan` named as the flag that gave it.
+fn plan_error(e: CliError, plan: Option<&str>) -> CliError {
+    match (e, plan) {
         (CliError::Input { field, reason }, Some(_)) if field.ends_with(": plan") => {
             CliError::input("--plan", reason)
         }
         (e, _) => e,
-    })?;
+    }
+}
+
+/// The plan and rig of a loaded scenario.
+fn prepared(scenario: &str, sc: Scenario) -> CliResult<Prepared> {
     let steps = parse_plan(&sc.file.plan).map_err(|e| CliError::input("--plan", e))?;
     if steps.is_empty() {
         return Err(CliError::input(
@@ -368,18 +400,26 @@ impl RunSummary {
     /// Prints the task table, each skill's real-time factor and the whole run's on stdout.
     pub fn print_table(&self) {
         println!(
-            "{:<8} {:>7} {:>9} {:>16} {:>10} {:>8}",
-            "skill", "success", "time (s)", "moved [dx, dy] m", "turn (°)", "enclosed"
+            "{:<8} {:>7} {:>9} {:>16} {:>11} {:>10} {:>8}  failure",
+            "skill",
+            "success",
+            "time (s)",
+            "moved [dx, dy] m",
+            "advance (m)",
+            "turn (°)",
+            "enclosed"
         );
         for t in &self.report.tasks {
             println!(
-                "{:<8} {:>7} {:>9.1} {:>16} {:>10.1} {:>8}",
+                "{:<8} {:>7} {:>9.1} {:>16} {:>11} {:>10.1} {:>8}  {}",
                 t.skill,
                 t.success,
                 t.duration_s,
                 format!("[{:.3}, {:.3}]", t.displacement_m[0], t.displacement_m[1]),
+                t.advance_m.map_or("-".to_string(), |a| format!("{a:.3}")),
                 t.rotation_deg,
-                t.enclosed.map_or("-".to_string(), |e| e.to_string())
+                t.enclosed.map_or("-".to_string(), |e| e.to_string()),
+                t.failure.as_deref().unwrap_or("")
             );
         }
         for s in &self.skills {
@@ -408,7 +448,14 @@ impl RunSummary {
                 .iter()
                 .enumerate()
                 .filter(|(_, t)| !t.success)
-                .map(|(k, t)| format!("task {} ({})", k + 1, t.skill))
+                .map(|(k, t)| {
+                    format!(
+                        "task {} ({}: {})",
+                        k + 1,
+                        t.skill,
+                        t.failure.as_deref().unwrap_or("failed")
+                    )
+                })
                 .collect();
             return Err(CliError::Unsuccessful(format!(
                 "the plan ran, but {} of {} tasks failed: {}",

@@ -6,8 +6,10 @@
 //! wall-clock fields.
 
 use crate::commands::demo::DEMO_SCENARIO;
-use crate::commands::run::{self, rate, tally, Outputs, SkillTally};
+use crate::commands::run::{self, rate, tally, Outputs, Prepared, SkillTally};
+use crate::commands::scenarios::SceneFlags;
 use crate::error::{CliError, CliResult};
+use lab::scenario::SceneSummary;
 use robots::plan::PlanReport;
 use serde::Serialize;
 use std::collections::BTreeMap;
@@ -47,6 +49,14 @@ pub struct TrialsArgs {
     /// lines) instead of a table on stderr.
     #[arg(long)]
     pub json: bool,
+    /// Run one generated scene per seed instead of SCENARIO: trial N runs the scene of
+    /// `cordon scenarios generate --seed N` (with the generator flags below) with sensor
+    /// seed N; its line carries the scene's parameters and hash (`scene`).
+    #[arg(long, conflicts_with = "scenario")]
+    pub generated: bool,
+    /// The generator's distribution (only with --generated).
+    #[command(flatten)]
+    pub scene: SceneFlags,
 }
 
 /// One task of a trial's line.
@@ -54,9 +64,12 @@ pub struct TrialsArgs {
 struct TrialTask {
     skill: String,
     success: bool,
+    failure: Option<String>,
     duration_s: f64,
     displacement_m: [f64; 2],
     rotation_deg: f64,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    advance_m: Option<f64>,
     enclosed: Option<bool>,
 }
 
@@ -64,6 +77,9 @@ struct TrialTask {
 #[derive(Debug, Serialize)]
 struct TrialLine {
     seed: u64,
+    /// The generated scene of this trial (`--generated`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    scene: Option<SceneSummary>,
     success: bool,
     /// The physics error that ended the trial early, if any.
     error: Option<String>,
@@ -74,9 +90,10 @@ struct TrialLine {
 }
 
 impl TrialLine {
-    fn new(seed: u64, r: &PlanReport) -> Self {
+    fn new(seed: u64, scene: Option<SceneSummary>, r: &PlanReport) -> Self {
         Self {
             seed,
+            scene,
             success: r.success,
             error: r.error.clone(),
             tasks: r
@@ -85,9 +102,11 @@ impl TrialLine {
                 .map(|t| TrialTask {
                     skill: t.skill.clone(),
                     success: t.success,
+                    failure: t.failure.clone(),
                     duration_s: t.duration_s,
                     displacement_m: t.displacement_m,
                     rotation_deg: t.rotation_deg,
+                    advance_m: t.advance_m,
                     enclosed: t.enclosed,
                 })
                 .collect(),
@@ -120,8 +139,50 @@ struct TrialsSummary {
     jobs: usize,
 }
 
+/// What a trial runs: a scenario (file or built-in name) or one generated scene per seed.
+#[derive(Debug, Clone)]
+struct Input {
+    scenario: String,
+    plan: Option<String>,
+    set: Vec<String>,
+    generated: Option<SceneFlags>,
+}
+
+impl Input {
+    /// Trial `seed`'s prepared run and, for a generated scene, its summary.
+    fn prepare(&self, seed: u64) -> CliResult<(Prepared, Option<SceneSummary>)> {
+        match &self.generated {
+            None => run::prepare(&self.scenario, self.plan.as_deref(), &self.set, Some(seed))
+                .map(|p| (p, None)),
+            Some(flags) => {
+                let g = SceneFlags::generate(&flags.params(seed, None)?)?;
+                let label = format!("generated scene {seed}");
+                run::prepare_text(&label, &g.text, self.plan.as_deref(), &self.set, Some(seed))
+                    .map(|p| (p, Some(g.summary)))
+            }
+        }
+    }
+}
+
 /// Runs `trials`.
 pub fn run(args: TrialsArgs) -> CliResult<()> {
+    if !args.generated {
+        let s = &args.scene;
+        for (flag, given) in [
+            ("--boxes", s.boxes.is_some()),
+            ("--box-count", s.box_count.is_some()),
+            ("--side-m", s.side_m.is_some()),
+            ("--mass-kg", s.mass_kg.is_some()),
+            ("--gap-m", s.gap_m.is_some()),
+            ("--spread-deg", s.spread_deg.is_some()),
+            ("--heading-deg", s.heading_deg.is_some()),
+            ("--centre-m", s.centre_m.is_some()),
+        ] {
+            if given {
+                return Err(CliError::input(flag, "only meaningful with --generated"));
+            }
+        }
+    }
     if !(1..=1_000_000).contains(&args.runs) {
         return Err(CliError::input(
             "--runs",
@@ -148,17 +209,24 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
     // Validates every flag once, before any trial starts or prints.
-    let first = run::prepare(
-        &args.scenario,
-        args.plan.as_deref(),
-        &args.set,
-        Some(args.seed_start),
-    )?;
+    let input = Arc::new(Input {
+        scenario: args.scenario.clone(),
+        plan: args.plan.clone(),
+        set: args.set.clone(),
+        generated: args.generated.then(|| args.scene.clone()),
+    });
+    let (first, _) = input.prepare(args.seed_start)?;
     let sc = first.scenario.clone();
     drop(first);
+    // A generated run has a scene per seed: it is named by the generator.
+    let name = if args.generated {
+        "generated".to_string()
+    } else {
+        sc.file.name.clone()
+    };
     eprintln!(
         "cordon trials: scenario `{}`, plan {}, seeds {}..={}, {jobs} jobs",
-        sc.file.name,
+        name,
         sc.file.plan.join(","),
         args.seed_start,
         args.seed_start + (args.runs - 1)
@@ -168,16 +236,16 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
         .build()
         .map_err(|e| CliError::Failed(format!("cannot start {jobs} threads: {e}")))?;
     let wall = std::time::Instant::now();
-    let (tx, rx) = mpsc::channel::<(u64, CliResult<PlanReport>)>();
-    let input = Arc::new((args.scenario.clone(), args.plan.clone(), args.set.clone()));
+    type Outcome = CliResult<(PlanReport, Option<SceneSummary>)>;
+    let (tx, rx) = mpsc::channel::<(u64, Outcome)>();
     for seed in args.seed_start..=args.seed_start + (args.runs - 1) {
         let (tx, input) = (tx.clone(), Arc::clone(&input));
         // FIFO, so seeds start in order and lines can be printed soon after they finish.
         pool.spawn_fifo(move || {
-            let (scenario, plan, set) = &*input;
             let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                run::prepare(scenario, plan.as_deref(), set, Some(seed))
-                    .and_then(|p| run::execute(p, Outputs::default()))
+                input
+                    .prepare(seed)
+                    .and_then(|(p, scene)| run::execute(p, Outputs::default()).map(|r| (r, scene)))
             }))
             .unwrap_or_else(|_| Err(CliError::Failed(format!("trial {seed} panicked"))));
             let _ = tx.send((seed, r));
@@ -194,8 +262,8 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
         pending.insert(seed, r);
         while let Some(r) = pending.remove(&next) {
             match r {
-                Ok(report) => {
-                    let line = serde_json::to_string(&TrialLine::new(next, &report))
+                Ok((report, scene)) => {
+                    let line = serde_json::to_string(&TrialLine::new(next, scene, &report))
                         .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
                     writeln!(stdout, "{line}")
                         .and_then(|_| stdout.flush())
@@ -216,7 +284,7 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
     }
     let wall_s = wall.elapsed().as_secs_f64();
     let summary = TrialsSummary {
-        scenario: sc.file.name.clone(),
+        scenario: name.clone(),
         plan: sc.file.plan.clone(),
         seed_start: args.seed_start,
         runs: args.runs,
