@@ -193,6 +193,12 @@ fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
 fn without_bonnies_slack_the_crossing_fails() {
     let mut p = BindParams::default();
     p.bonnie.skip_slack = true;
-    let bound: Vec<u64> = (1..=8).filter(|&seed| run(seed, p).0.success).collect();
+    let bound: Vec<u64> = (1..=8)
+        .filter(|&seed| {
+            let r = run(seed, p).0;
+            eprintln!("seed {seed} without the slack: {:?}", r.failure);
+            r.success
+        })
+        .collect();
     assert!(bound.is_empty(), "bound without the slack: seeds {bound:?}");
 }

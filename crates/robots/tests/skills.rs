@@ -104,6 +104,7 @@ fn a_low_battery_passive_robots_signal_is_missed() {
     assert!(count("Bonnie", "not towed: tug again") >= 3, "{log:?}");
     assert_eq!(count("Clyde", "tug noticed"), 0, "Clyde noticed a weak tug");
     assert_eq!(res.len(), 1);
+    eprintln!("low battery: {:?}", res[0].failure);
     assert!(!res[0].success);
 }
 
@@ -207,8 +208,8 @@ fn without_rope_friction_ratcheting_no_longer_advances() {
     for (mu, res) in [(0.0, &frictionless), (0.3, &gripping)] {
         for r in res {
             eprintln!(
-                "μ = {mu}: success {} moved [{:.3}, {:.3}] m, turned {:.1}°",
-                r.success, r.displacement_m[0], r.displacement_m[1], r.rotation_deg
+                "μ = {mu}: success {} ({:?}) moved [{:.3}, {:.3}] m, turned {:.1}°",
+                r.success, r.failure, r.displacement_m[0], r.displacement_m[1], r.rotation_deg
             );
         }
     }
