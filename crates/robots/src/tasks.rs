@@ -314,8 +314,14 @@ pub fn ratchet(
         let (an, pn) = (&rig.robots[active].name, &rig.robots[passive].name);
         out.push(result(rig, "ratchet", &from, Some(dir), |o| {
             if timed_out {
+                // A start signal the active robot never noticed is the reason it waited.
+                let tugged = o
+                    .events
+                    .iter()
+                    .any(|e| &e.robot == an && e.what.starts_with("tug noticed"));
                 return Some(format!(
-                    "timeout in ratchet (the plan's {max_s:.0} s; the active robot {})",
+                    "{}timeout in ratchet (the plan's {max_s:.0} s; the active robot {})",
+                    if tugged { "" } else { "tug missed: " },
                     rig.robots[active].state
                 ));
             }
