@@ -75,9 +75,9 @@ fn every_scene_of_seeds_1_to_200_validates_and_follows_the_distribution() {
         let mut stack = vec![0];
         reached[0] = true;
         while let Some(i) = stack.pop() {
-            for j in 0..n {
-                if !reached[j] && near(i, j) {
-                    reached[j] = true;
+            for (j, r) in reached.iter_mut().enumerate() {
+                if !*r && near(i, j) {
+                    *r = true;
                     stack.push(j);
                 }
             }
@@ -121,8 +121,8 @@ fn every_scene_of_seeds_1_to_200_validates_and_follows_the_distribution() {
         }
     }
     // Every count drawn, none rare (uniform on 2..=5: 50 each expected).
-    for n in 2..=5 {
-        assert!(counts[n] >= 30, "{n} boxes in {} of 200 seeds", counts[n]);
+    for (n, &count) in counts.iter().enumerate().skip(2) {
+        assert!(count >= 30, "{n} boxes in {count} of 200 seeds");
     }
 }
 

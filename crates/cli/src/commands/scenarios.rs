@@ -12,6 +12,8 @@ pub struct ScenariosArgs {
     command: Option<ScenariosCommand>,
 }
 
+// Parsed once per process: the size of the largest variant costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(clap::Subcommand, Debug)]
 enum ScenariosCommand {
     /// Print a built-in scenario's TOML (a starting point for your own file).
