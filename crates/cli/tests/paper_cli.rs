@@ -3,10 +3,9 @@
 //! Clyde (Figure 2) and flosses two strokes (Figure 3), each robot on its own observation,
 //! the rope the only channel between them.
 //!
-//! The claim, for seed 2: the plan bind, ratchet:3, floss:2 succeeds end to end
-//! (exit status 0), every ratchet handshake in step, and the run repeats bit for bit. (11 of
-//! seeds 1-12 succeed; in seed 12 the first iteration's pull drags the group back: README,
-//! *The paper's experiment end to end*.)
+//! The claim, for seed 2: the plan bind, ratchet:3, floss:2 succeeds end to end (exit
+//! status 0), every ratchet handshake in step, and the run repeats bit for bit. (The plan
+//! succeeds in each of seeds 1-24: `cordon trials paper --runs 24`, docs/findings.md.)
 
 mod common;
 use common::without_wall_clock;

@@ -51,9 +51,9 @@ pub struct RatchetParams {
     pub tow_speed_mps: f64,
     /// Power of the tow, fraction of full force. Default 0.7 (105 N at full battery): the
     /// passive robot's dig-in (full power, 150 N) must out-hold it with a margin, or the
-    /// stop signal is missed; at 0.8 (120 N) it was missed in one of 12 `paper` runs and,
-    /// on a rope that grips only as hard as μ says (README, *The rope model*), whenever the
-    /// group turned in its loop.
+    /// stop signal is missed; at 0.8 (120 N) it is missed in one of 12 `paper` runs on the
+    /// swept rope and, on a rope that grips only as hard as μ says (docs/physics.md, *The
+    /// rope model*), whenever the group turns in its loop.
     pub tow_power: f64,
     /// Power of translational compliance while being towed, fraction of full force.
     pub compliance_power: f64,
@@ -78,29 +78,30 @@ pub struct RatchetParams {
     /// Speed at which the active robot returns towards the group after the stop signal, m/s.
     /// The pull's speed (`tow_speed_mps`), so that its strand, the robot steering for the
     /// group (`aim`), shortens as fast as the passive robot feeds rope round the group.
-    /// Before the robot steered, its strand shortened more slowly than it drove, drew taut
-    /// before it arrived, and the passive robot, slowed, took that for the stop signal (9 of
-    /// 36 iterations of `paper` on the corrected rope of 2026-12-14). A faster approach
-    /// (0.13 m/s) kept the strand slack but left the passive robot more slack to pull out
-    /// than a 4 s `dig_in_s` lasts (README, *Findings*).
+    /// Without the steering its strand shortens more slowly than it drives, draws taut
+    /// before it arrives, and the passive robot, slowed, takes that for the stop signal (9
+    /// of 36 iterations of `paper` on the corrected rope, `RopeModelOptions::CORRECTED`). A
+    /// faster approach (0.13 m/s) keeps the strand slack but leaves the passive robot more
+    /// slack to pull out than a 4 s `dig_in_s` lasts (docs/protocols.md).
     pub approach_speed_mps: f64,
     /// Power of the approach, fraction.
     pub approach_power: f64,
     /// How long the passive robot digs its heels in, s. The active robot's speed takes about
     /// 1.1 s to fall below 0.65 of its command against a dug-in robot whose strand is taut,
     /// then the 0.25 s debounce; but a passive robot stopped by its bump has slack between
-    /// itself and the group, which the tow must take up first. 1.5 s was missed that way
+    /// itself and the group, which the tow must take up first. 1.5 s is missed that way
     /// (the stop signal lost, the robots out of step) in seed 7 of `paper` on the corrected
-    /// rope of 2026-12-14, and by a weak dig-in in seed 9 on the swept one; 3 s misses neither.
+    /// rope (`RopeModelOptions::CORRECTED`), and by a weak dig-in in seed 9 on the swept one;
+    /// 3 s misses neither.
     pub signal_hold_s: f64,
     /// The passive robot's wait, tension released, before pulling away, s (the paper: about
     /// 1.5 s; from its stop signal to its pull that makes `signal_hold_s` + this, 4.5 s).
     pub release_delay_s: f64,
     /// How long the active robot digs in at the end of its approach (its stop signal), s:
     /// long enough for the passive robot to pull its strand taut against it and notice. A
-    /// faster approach leaves more slack to pull out first: at 0.13 m/s, 4 s was noticed in
-    /// none of 36 iterations of `paper`, and the passive robot pulled on into the active
-    /// robot's next wait, which took that pull for the next tug; 8 s was noticed in all 36.
+    /// faster approach leaves more slack to pull out first: at 0.13 m/s, 4 s is noticed in
+    /// none of 36 iterations of `paper`, and the passive robot pulls on into the active
+    /// robot's next wait, which takes that pull for the next tug; 8 s is noticed in all 36.
     pub dig_in_s: f64,
     /// Pause after an iteration before the next tug, s.
     pub pause_s: f64,
@@ -127,8 +128,8 @@ pub struct RatchetParams {
     /// Whether the active robot steers for the group (its nearest sonar echo) while it
     /// approaches, so that it comes back along its strand and the strand, slack, shortens as
     /// fast as it drives. Without it the robot drives along its heading, which after binding
-    /// points 37-42° off the group on `paper`; its strand drew taut before it arrived and the
-    /// passive robot took that for the stop signal (README, *Findings*).
+    /// points 37-42° off the group on `paper`; its strand draws taut before it arrives and
+    /// the passive robot takes that for the stop signal (docs/protocols.md).
     pub aim: bool,
     /// Largest turn rate of the steering, rad/s (it turns at twice the echo's bearing).
     pub aim_rate_radps: f64,

@@ -104,8 +104,8 @@ impl StopDetector {
 /// `retry_s` s on average. A tow (0.1-0.15 m/s) covers that many times over; a tug spent
 /// taking up slack leaves the robot still, or creeping a few centimetres as the rope
 /// settles, which a fixed threshold on the total (not the rate) takes for a tow once enough
-/// time has passed (seed 11 of `paper` on the corrected rope of 2026-12-14 crept 5.8 cm in
-/// 40 s).
+/// time has passed (seed 11 of `paper` on the corrected rope, `RopeModelOptions::CORRECTED`,
+/// creeps 5.8 cm in 40 s).
 pub fn tug_lost(towed_m: f64, elapsed_s: f64, retry_s: f64, min_m: f64) -> bool {
     elapsed_s > retry_s && towed_m < min_m * elapsed_s / retry_s
 }

@@ -32,12 +32,12 @@ fn first_tow(extra: &[&str]) -> (f64, f64) {
 
 /// With no rope–box friction the tow runs the rope round the group and leaves it where it
 /// was, as the paper has it: against the same tow with friction (below) the group moves
-/// under a twentieth as far. Measured (seed 1, 2026-12-22, 16 substeps, the holding
-/// friction): 18.3 mm while Clyde tows 1.68 m, against 0.61 m with μ = 0.3 (at 32
-/// substeps 2.6 mm: the frictionless rope's push on the rounded corners nudges the group a
-/// little more at the coarser substep). On the rope model before 2026-12-21
-/// (`physics::RopeModelOptions::SWEPT`) the same tow moved the group about 0.6 m, turning it
-/// 170° (the sharp corners' false grip, README, *The rope model*).
+/// under a twentieth as far. Measured (seed 1, 16 substeps): 18.3 mm while Clyde tows
+/// 1.68 m, against 0.61 m with μ = 0.3 (at 32 substeps 2.6 mm: the frictionless rope's push
+/// on the rounded corners nudges the group a little more at the coarser substep). On the
+/// swept rope model (`physics::RopeModelOptions::SWEPT`) the same tow moves the group about
+/// 0.6 m, turning it 170°: its sharp corners grip the rope without friction
+/// (docs/physics.md, *The rope model*).
 #[test]
 fn without_rope_friction_the_tow_does_not_move_the_group() {
     let ((group, clyde), (with_friction, _)) = std::thread::scope(|s| {
@@ -52,8 +52,8 @@ fn without_rope_friction_the_tow_does_not_move_the_group() {
     );
 }
 
-/// With μ = 0.3 the same tow drags the group along. Measured (seed 1, 2026-12-22, 16
-/// substeps): 0.61 m (0.651 m at 32; 0.456 m under the ringing friction of the day before).
+/// With μ = 0.3 the same tow drags the group along. Measured (seed 1, 16 substeps): 0.61 m
+/// (0.651 m at 32).
 #[test]
 fn with_rope_friction_the_tow_moves_the_group() {
     let (group, clyde) = first_tow(&[]);
@@ -62,14 +62,13 @@ fn with_rope_friction_the_tow_moves_the_group() {
     assert!(group > 0.2, "the group moved only {group:.4} m");
 }
 
-/// The tow does not depend on the substep length. It did while the rope–box sticking
-/// friction (`physics::rope`'s `update_rope_friction`) rang: with the rope's sliding mass
-/// shared among the resting particles as its gain (about 0.4 kg a particle here, where a
-/// particle on a box face moves along it with a few grams) 99 % of the friction updates sat
-/// at ±μ·N and about half reversed it each substep: the group moved 0.284, 0.456 and
-/// 0.264 m at 16, 32 and 64 substeps (seed 1, 2026-12-22). With the pair's own effective
-/// mass as the gain, and the sliding measured after the floor's friction: 0.614, 0.651 and
-/// 0.657 m.
+/// The tow does not depend on the substep length. This pins the gain of the rope–box
+/// sticking friction (`physics::rope`'s `update_rope_friction`): with the rope's sliding
+/// mass shared among the resting particles as its gain (about 0.4 kg a particle here, where
+/// a particle on a box face moves along it with a few grams) 99 % of the friction updates
+/// sit at ±μ·N, about half reverse it each substep, and the group moves 0.284, 0.456 and
+/// 0.264 m at 16, 32 and 64 substeps (seed 1). With the pair's own effective mass as the
+/// gain, and the sliding measured after the floor's friction: 0.614, 0.651 and 0.657 m.
 #[test]
 fn the_tow_converges_in_the_substeps() {
     let moved: Vec<f64> = [16, 32, 64]

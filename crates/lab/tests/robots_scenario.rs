@@ -39,7 +39,7 @@ fn prebound_file_is_the_prebound_scene() {
 }
 
 /// The in-code scene takes a rope model as the file takes its three overrides (the swept
-/// rope of before 2026-12-21 here, every field away from the default).
+/// rope here, every field away from the default).
 #[test]
 fn a_rope_model_is_the_same_in_the_file_and_the_scene() {
     let swept = physics::RopeModelOptions::SWEPT;

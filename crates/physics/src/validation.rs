@@ -26,8 +26,9 @@
 //! A row that fails is one of the engine's open problems, not a tolerance to widen. None
 //! fails under the default rope model. The sliding wraps ([`sliding_wrap`]) are also run
 //! under [`RopeModelOptions::CORRECTED`] (β = 0.2), where they hold too; under
-//! [`RopeModelOptions::SWEPT`], the defaults until 2026-12-21, three of them fail (round a
-//! disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; README, *The rope model*).
+//! [`RopeModelOptions::SWEPT`] (sharp corners and the drift sweep) three of them fail (round
+//! a disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; docs/physics.md,
+//! *The rope model*).
 
 use crate::{
     scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, RopeModelOptions, Shape,
@@ -783,9 +784,9 @@ pub fn rope_drags_heavy_box() -> LawRow {
 /// force pullers with 1.2·μs·m·g in all, accelerates with its tow at
 /// (F − μk·m·g)/(m + 2 kg + m_rope) (rope–floor μ 0; a from v(5 s) − v(2 s); tolerance 5 %).
 /// The lumped geometric stiffness (see `rope`) adds some inertia to the taut rope's
-/// particles, which slows the tow by a little (−2 % here). Until 2026-12-13 contacts moved a
-/// particle with its true mass and the chain with its stabilised one, and the box got about
-/// 80 % of the rope's pull (a = 0.54 instead of 1.3 m/s², measured).
+/// particles, which slows the tow by a little (−2 % here). Contacts move a particle with the
+/// same stabilised mass as the chain solve does: with its true mass instead, the box gets
+/// about 80 % of the rope's pull (a = 0.54 instead of 1.3 m/s², measured).
 pub fn rope_tows_box_through_contact() -> LawRow {
     let (m, f) = (5.0, 1.2 * MU_S * 5.0 * G);
     let outcome = (|| {

@@ -166,13 +166,13 @@ fn b_wrap_laws_hold_at_the_lower_drift_rate() {
     }
 }
 
-/// (b) The rope model before 2026-12-21 (`RopeModelOptions::SWEPT`: sharp corners, the
-/// drift sweep on) broke the wrap laws, and this test keeps the record that it does: a
-/// chain of straight segments cannot turn round a sharp corner (the segment across it
-/// cuts the corner and the turn is taken at a particle on a face, whose contact normal is
-/// the face's), so a frictionless rope held 2.96 over a box's two corners; and the sweep
-/// moves particles along the rope outside the friction model, so round a disk the sliding
-/// ratio at μ = 0.3 was 2.30 against 2.57.
+/// (b) The swept rope model (`RopeModelOptions::SWEPT`: sharp corners, the drift sweep on)
+/// breaks the wrap laws, and this test keeps the record that it does: a chain of straight
+/// segments cannot turn round a sharp corner (the segment across it cuts the corner and the
+/// turn is taken at a particle on a face, whose contact normal is the face's), so a
+/// frictionless rope holds 2.96 over a box's two corners; and the sweep moves particles
+/// along the rope outside the friction model, so round a disk the sliding ratio at μ = 0.3
+/// is 2.30 against 2.57.
 #[test]
 fn b_the_swept_rope_breaks_the_wrap_laws() {
     let swept = physics::RopeModelOptions::SWEPT;
@@ -308,8 +308,9 @@ fn pullers_drag_the_bound_group() {
 
 /// With 8 kg boxes the loop's pull, the drives' 2 × 39.7 N, is below the group's kinetic
 /// friction (μk·m·g = 94 N) and static friction (118 N): once the loop is tight the group
-/// stands still (asserted: under the 1 mm/s and 1 mm of drift; measured: exactly 0). Before the floor solved its implicit friction step exactly, the
-/// boxes crept on in the drives' direction at 3-4 mm/s (the floor took off 80-96 % of
+/// stands still (asserted: under 1 mm/s and 1 mm of drift; measured: exactly 0). It needs
+/// the floor's implicit friction step solved exactly: a fixed-point iteration of it lets
+/// the boxes creep on in the drives' direction at 3-4 mm/s (the floor takes off 80-96 % of
 /// μk·m·g from boxes sliding at a few mm/s with a little spin).
 #[test]
 fn heavy_bound_group_stands_still() {
@@ -317,10 +318,10 @@ fn heavy_bound_group_stands_still() {
 }
 
 /// Under `RopeModelOptions::CORRECTED` (β = 0.2, otherwise the default rope) the group
-/// crept at 2.0 cm/s with the rope–box friction before 2026-12-22, which measured the
-/// particles' sliding against a box the floor had not yet held (`rope::update_rope_friction`);
-/// measured from the velocities the substep ends with, it stands still at β = 0.2 too
-/// (measured 1.9e-7 m/s, 2.6e-7 m).
+/// stands still too (measured 1.9e-7 m/s, 2.6e-7 m), because the rope–box friction
+/// (`rope::update_rope_friction`) measures the particles' sliding from the velocities the
+/// substep ends with; measured against a box the floor has not yet held, the group creeps
+/// at 2.0 cm/s.
 #[test]
 fn at_the_lower_drift_rate_the_heavy_bound_group_stands_still_too() {
     heavy_bound_group_stands_still_under(

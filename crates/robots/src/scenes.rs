@@ -43,8 +43,8 @@ pub struct PreboundScene {
     pub control_rate_hz: f64,
     /// Physics substeps per 1/60 s step.
     pub substeps: usize,
-    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The rope model*, for
-    /// the others).
+    /// The rope model (default [`RopeModelOptions::DEFAULT`]; docs/physics.md, *The rope
+    /// model*, for the others).
     pub rope_model: RopeModelOptions,
 }
 
@@ -52,9 +52,7 @@ impl Default for PreboundScene {
     /// Three small boxes (0.45 × 0.3, 0.35 × 0.3, 0.4 × 0.3 m, 3 kg each, μs 0.5 / μk 0.4)
     /// flush in a 0.8 × 0.6 m group (1 mm gaps; the bound state the paper observes), the loop laid on a 0.6 m circle, the robots 2.2 m from the
     /// centre, 140 segments, μ_rope 0.3, full batteries, seed 1, 20 Hz, 16 substeps (the
-    /// plans succeed as at 32 since the rope–box friction holds, 2026-12-22, at half the
-    /// cost; before, the ratchet's tow depended on the substep, and in 2026-12-13's model
-    /// the loop blew up within a minute of flossing at 16).
+    /// plans succeed as at 32, at half the cost).
     fn default() -> Self {
         Self {
             boxes: vec![
@@ -217,8 +215,8 @@ pub struct PaperScene {
     pub control_rate_hz: f64,
     /// Physics substeps per 1/60 s step.
     pub substeps: usize,
-    /// The rope model (default [`RopeModelOptions::DEFAULT`]; README, *The rope model*, for
-    /// the others).
+    /// The rope model (default [`RopeModelOptions::DEFAULT`]; docs/physics.md, *The rope
+    /// model*, for the others).
     pub rope_model: RopeModelOptions,
 }
 
@@ -233,12 +231,10 @@ impl Default for PaperScene {
     /// allow); Ben at (−1.0, −1.5) facing north. Each circling robot has the group on the
     /// side its rope is tied: Clyde on his left (counter-clockwise), Bonnie on her right.
     ///
-    /// Bonnie stands 0.45 m south of the group's centre (0.3 m further than before) so that
-    /// Clyde's 180° circle ends short of her strand, "less than two feet from the length of
-    /// rope running from Bonnie to the box nearest to her" (0.35-0.61 m in 11 of seeds 1-12;
-    /// 0.14 m in seed 6), and his 45°
-    /// move crosses it. At (−2.8, −0.15) he ended his circle on top of it (0.10 m from his
-    /// centre), so there was no crossing to fail.
+    /// Bonnie stands 0.45 m south of the group's centre so that Clyde's 180° circle ends
+    /// short of her strand, "less than two feet from the length of rope running from Bonnie
+    /// to the box nearest to her", and his 45° move crosses it. At (−2.8, −0.15) he would end
+    /// his circle on top of it (0.10 m from his centre), leaving no crossing to fail.
     fn default() -> Self {
         let pre = PreboundScene::default();
         let (slack, length) = (0.3, 5.5);

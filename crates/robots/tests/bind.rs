@@ -48,8 +48,8 @@ fn the_paper_scene_binds_through_the_rope_signals_in_order() {
     // Not the paper's order at the end of the crossing: Clyde's 45° ends under Bonnie's
     // retension, not before she wakes. His arc turns only as the rope pulls him round, and
     // on her slack strand he drives on nearly straight until she pulls it taut again
-    // (2026-12-22: in 24 of 24 `paper` seeds at 16 substeps, 7 of 24 at 32, both with the
-    // holding rope–box friction; with a later wake, 45 s, his 45° just comes later). The
+    // (in 24 of 24 `paper` seeds at 16 substeps, 7 of 24 at 32; with a later wake, 45 s,
+    // his 45° just comes later). The
     // rope crosses itself all the same, and binding succeeds.
     assert!(holding < crossing && crossing < retension && retension < retensioned);
     assert!(crossing < crossed && crossed <= retensioned);
@@ -141,7 +141,7 @@ fn crossing(seed: u64, skip_slack: bool) -> Crossing {
 
 /// The paper's reason for Bonnie's slack, reproduced: her strand must lie on the floor
 /// (Fp = 0) for Clyde to cross it. With the slack the rope carries about 2 N at most while
-/// he crosses (1.9-2.0 N, seeds 1-8, 2026-12-22); without it her strand stays lifted and
+/// he crosses (1.9-2.0 N, seeds 1-8); without it her strand stays lifted and
 /// taut, and he runs into it at 19.9-22.0 N.
 #[test]
 fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
@@ -178,16 +178,13 @@ fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
 
 /// The paper: if Bonnie skips giving slack, Clyde's crossing fails. The cause is reproduced
 /// (above: he runs into her taut strand), the failure is not: without her slack 7 of seeds
-/// 1-8 still bind (16 substeps and the holding rope–box friction, 2026-12-22). He pushes on
+/// 1-8 still bind (at the scenes' 16 substeps). He pushes on
 /// against the strand at 20-22 N and gets across: the rope closes round the group at
 /// 175.9-178.4 s (with the slack 176.4-189.4 s, and in seeds 1-6 only after Bonnie wakes,
 /// 184.5-185.4 s). His push drags Ben's claw back, and in seeds 5-8 Ben takes it for
 /// Bonnie's retension and leaves at 172.1-175.5 s, 10 s early; in seeds 1, 3 and 4 he leaves
 /// on her retension as the paper has it. Seed 2 fails, but not at the crossing: the rope
-/// closed round the group at 176.4 s, and Ben is never pushed back, so he never leaves. On
-/// the day before (32 substeps, the ringing friction) all eight bound: Clyde was held at
-/// the strand until Bonnie's turn back from the box slackened it; on the swept rope
-/// (2026-12-13) 7 of 8 bound.
+/// closes round the group at 176.4 s, and Ben is never pushed back, so he never leaves.
 #[test]
 #[ignore = "not reproduced: without her slack seeds 1-8 still bind"]
 fn without_bonnies_slack_the_crossing_fails() {

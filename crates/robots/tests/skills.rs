@@ -27,8 +27,7 @@ fn ratchet_advances_the_group_towards_the_active_robot() {
             r.success, r.duration_s, r.displacement_m[0], r.displacement_m[1], r.rotation_deg
         );
     }
-    // Measured (seed 1, 2026-12-21): +0.404 m then +0.137 m along x, turning −125° and
-    // −59°: the group turns as it translates, as the paper says.
+    // The group turns as it translates, as the paper says (the eprintln above shows it).
     assert_eq!(res.len(), 2);
     for r in &res {
         assert!(r.displacement_m[0] > 0.0, "did not advance: {r:?}");
@@ -73,15 +72,14 @@ fn flossing_turns_the_group_back_and_forth() {
 
 /// The paper: with a low battery the passive robot's signal is missed. At 50 % Bonnie's
 /// tugs, the signal that starts Clyde's tow, no longer pull through the wrap to him: he
-/// never notices one, she tugs again every 8.1 s, and the iteration fails (measured
-/// 2026-12-22, 16 substeps: at 50 % and below the tug is missed, at 55 % he notices it).
+/// never notices one, she tugs again every 8.1 s, and the iteration fails (measured at 16
+/// substeps: at 50 % and below the tug is missed, at 55 % he notices it).
 /// On the `prebound` scenario file (`cordon run prebound --plan stage,ratchet:1 --set
 /// robot.1.battery=0.55`) it is her stop signal that is missed: a later tug starts him
 /// (52.1 s), she digs in at 69.4 s, he does not slow below 0.65 of his command and tows on
 /// to his timeout (92.1 s), and she takes his tow for his stop signal at 76.9 s
 /// (premature); at 50 % her tugs are missed there too, at 60 % and above he notices her
-/// stop signal within 2.5 s. (Until the rope–box friction held, 2026-12-22, her tug got
-/// through at 55 % and her stop signal was missed at 50-60 %.)
+/// stop signal within 2.5 s.
 #[test]
 fn a_low_battery_passive_robots_signal_is_missed() {
     let scene = PreboundScene {
@@ -181,13 +179,11 @@ fn a_controller_sees_only_its_observations() {
 /// With a frictionless rope the paper expects no advance: the rope slides round the group
 /// instead of gripping it. Three iterations at μ = 0 and at the scene's μ = 0.3, side by side
 /// (the tasks' own success: the group advancing 5 cm towards the active robot, every box in
-/// the loop). Measured (seed 1, 2026-12-21): at μ = 0.3 the iterations advance the group
-/// 0.404, 0.137 and 0.126 m (0.667 m in all, turning it 59-125° each); at μ = 0 none
-/// succeeds: +0.031, −0.063 and −0.054 m (−0.086 m in all; 0.10-0.12 m sideways, as the
-/// frictionless loop draws the group towards the crossing where the strands leave). Under
-/// the rope model before 2026-12-21 (`RopeModelOptions::SWEPT`) this did not hold: the
-/// rope's false grip at the boxes' sharp corners (a 2.96 tension ratio with no friction at
-/// all) dragged the group +0.525 m in the first iteration at μ = 0.
+/// the loop; the test prints each iteration's advance). At μ = 0 the frictionless loop
+/// draws the group sideways, towards the crossing where the strands leave. Under the swept
+/// rope model (`RopeModelOptions::SWEPT`) this does not hold: the rope's false grip at the
+/// boxes' sharp corners (a 2.96 tension ratio with no friction at all) drags the group
+/// about half a metre in the first iteration at μ = 0.
 #[test]
 fn without_rope_friction_ratcheting_no_longer_advances() {
     let run = |rope_friction: f64| {

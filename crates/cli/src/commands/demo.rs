@@ -5,7 +5,7 @@
 //! ratchet:3 and floss:2 on `paper`; then stage, ratchet:3 and floss:2 on `prebound`, a
 //! group the rope is laid round with the robots holding it at their fronts, for comparison
 //! (on `paper` the strands leave the bound group at one corner and it rocks on the rope as
-//! it is ratcheted; README, *Findings*). `--scenario` or `--plan` runs one act.
+//! it is ratcheted; docs/findings.md). `--scenario` or `--plan` runs one act.
 //!
 //! Each act is `cordon run`'s ([`run::prepare`], [`run::execute`]); the folder appears
 //! complete or not at all: everything is written into a staging folder next to it first and

@@ -1,5 +1,5 @@
-//! The scenario file's fields, with their units, defaults and valid ranges (the README's
-//! scenario table is the same list).
+//! The scenario file's fields, with their units, defaults and valid ranges (docs/scenarios.md
+//! is the same list).
 
 use super::{err, Scenario, ScenarioError};
 use serde::{Deserialize, Serialize};
@@ -38,7 +38,7 @@ pub struct ScenarioFile {
     #[serde(default = "default_control_rate")]
     pub control_rate_hz: f64,
     /// `[ratchet]`: the ratcheting protocol's numbers (every field optional; the count comes
-    /// from the plan). README, *Scenario files*.
+    /// from the plan). docs/scenarios.md, `ratchet`.
     #[serde(default)]
     pub ratchet: control::ratchet::RatchetParams,
     /// `[floss]`: the flossing protocol's numbers, as `[ratchet]`.
