@@ -26,11 +26,11 @@
 //!    exactly; if the sweeps converge first the body slides, and a body that was sticking
 //!    breaks away and is solved again with μk.
 //!
-//! The points' solve replaced fixed-point iteration of the sliding step
+//! The points' solve, not a fixed-point iteration of the sliding step
 //! (v ← v₀ − h·M⁻¹·F(v), F summing μk·Nᵢ against each point's velocity): at a few mm/s
-//! with a little spin that map is discontinuous and does not converge; it flipped the spin
-//! and took off as little as 80 % of μk·m·g, so a pull below μk·m·g kept a body sliding at
-//! 2-4 mm/s for ever (the three-box loop with 8 kg boxes, and one box pushed at
+//! with a little spin that map is discontinuous and does not converge; it flips the spin
+//! and takes off as little as 80 % of μk·m·g, so a pull below μk·m·g keeps a body sliding
+//! at 2-4 mm/s for ever (the three-box loop with 8 kg boxes, and one box pushed at
 //! 0.8·μk·m·g: `validation::kinetic_hold`).
 //!
 //! Rope particles: each feels μ_floor·m·g against its velocity, the same way.
@@ -116,8 +116,8 @@ pub(crate) fn solve_floor_friction(
     // Rope particles on the floor.
     // The impulse is bounded by μ·m·g·h and, like the chain's own, moves the particle with
     // its stabilised mass (see `rope`): under tension that mass is several times m, and a
-    // bound on the velocity change alone let the floor hold 3.4× its Coulomb force in
-    // tension (once the rope's strain was right, a 70 N rope read up to 71.1 N along it).
+    // bound on the velocity change alone lets the floor hold 3.4× its Coulomb force in
+    // tension (a 70 N rope reads up to 71.1 N along it).
     for r in &model.ropes {
         for i in r.first..r.first + r.nodes() {
             if model.particle_inv_mass[i] == 0.0 {
