@@ -1,0 +1,275 @@
+#!/usr/bin/env python3
+"""Renders the docs' measured tables from the committed outputs under docs/results/.
+
+    python3 scripts/docs_tables.py        (scripts/perf-table.sh runs it)
+
+Each table sits in a docs/*.md file between `<!-- table:NAME -->` and `<!-- /table -->`; this
+script rewrites what lies between, from docs/results/*.json(l) alone (scripts/docs-results.sh
+regenerates those). A table whose input is missing is left as it is and named on stderr.
+"""
+import json
+import pathlib
+import re
+import sys
+
+ROOT = pathlib.Path(__file__).resolve().parent.parent
+RES = ROOT / "docs" / "results"
+
+
+def load(name):
+    p = RES / name
+    if not p.exists():
+        raise FileNotFoundError(name)
+    if name.endswith(".jsonl"):
+        return [json.loads(l) for l in p.read_text().splitlines() if l.strip()]
+    return json.loads(p.read_text())
+
+
+def table(header, rows):
+    out = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
+    out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
+    return "\n".join(out)
+
+
+def g(x, digits=4):
+    """A number with `digits` significant digits, no exponent for ordinary magnitudes."""
+    if x is None:
+        return "—"
+    if x == 0:
+        return "0"
+    a = abs(x)
+    if a >= 1e6 or a < 1e-4:
+        return f"{x:.{digits - 1}e}"
+    return f"{x:.{digits}g}"
+
+
+def rng(vals, fmt="{:.2f}"):
+    vals = list(vals)
+    if not vals:
+        return "—"
+    lo, hi = min(vals), max(vals)
+    return fmt.format(lo) if fmt.format(lo) == fmt.format(hi) else f"{fmt.format(lo)} to {fmt.format(hi)}"
+
+
+def machine_note():
+    m = (RES / "machine.txt").read_text().split("\n") if (RES / "machine.txt").exists() else []
+    c = (RES / "commit.txt").read_text().strip() if (RES / "commit.txt").exists() else "?"
+    return m, c
+
+
+# ---- tables -------------------------------------------------------------------------------
+
+
+def t_validate():
+    v = load("validate.json")
+    rows = []
+    for r in v["rows"]:
+        absolute = (r.get("note") or "").startswith("absolute")
+        if r["rel_error"] is None:
+            err, tol = "—", g(r["tolerance"])
+        elif absolute:
+            err, tol = g(r["rel_error"], 3), f"{g(r['tolerance'])} (absolute)"
+        else:
+            err, tol = f"{100 * r['rel_error']:.2f} %", f"{100 * r['tolerance']:g} %"
+        rows.append([r["law"], g(r["expected"]), g(r["measured"]), err, tol, "yes" if r["pass"] else "**no**"])
+    return table(["law (unit)", "expected", "measured", "error", "tolerance", "pass"], rows) + (
+        f"\n\n{v['passed']} pass, {v['failed']} fail (`cordon validate --json`).")
+
+
+def act_table(act):
+    rows = []
+    for t in act["tasks"]:
+        dx, dy = t["displacement_m"]
+        rows.append([t["skill"], "yes" if t["success"] else "**no**", f"{t['duration_s']:.1f}",
+                     f"{dx:+.3f}, {dy:+.3f}", f"{t['rotation_deg']:+.1f}",
+                     {True: "yes", False: "**no**", None: "—"}[t["enclosed"]]])
+    return table(["task", "success", "duration (s)", "group moved dx, dy (m)", "turned (deg)",
+                  "boxes in the loop"], rows)
+
+
+def t_demo():
+    d = load("demo.json")
+    parts = []
+    for k, act in enumerate(d["acts"], 1):
+        parts.append(f"Act {k}, `{act['scenario']}`, plan `{','.join(act['plan'])}`, seed {act['seed']}: "
+                     f"{'every task succeeds' if act['success'] else 'a task fails'}, "
+                     f"{act['sim_seconds']:.1f} s simulated.\n\n" + act_table(act))
+    return "\n\n".join(parts)
+
+
+def trials_summary(name):
+    lines = load(name)
+    trials = [l for l in lines if "seed" in l]
+    summary = [l for l in lines if "trials_succeeded" in l][0]
+    seeds = [t["seed"] for t in trials]
+    rows = []
+    for s in summary["skills"]:
+        tasks = [x for t in trials for x in t["tasks"] if x["skill"] == s["skill"]]
+        moved = [(x["displacement_m"][0] ** 2 + x["displacement_m"][1] ** 2) ** 0.5 for x in tasks]
+        turned = [abs(x["rotation_deg"]) for x in tasks]
+        dur = [x["duration_s"] for x in tasks]
+        rows.append([s["skill"], f"{s['successes']} of {s['attempts']}", rng(dur, "{:.0f}"),
+                     rng(moved, "{:.2f}"), rng(turned, "{:.0f}")])
+    head = (f"`{summary['scenario']}`, plan `{','.join(summary['plan'])}`, seeds {min(seeds)}-{max(seeds)}: "
+            f"**{summary['trials_succeeded']} of {summary['runs']}** plans succeed end to end, "
+            f"{summary['world_failures']} world failures.")
+    return head + "\n\n" + table(["skill", "successes", "task duration (s)", "group moved (m)",
+                                  "group turned (|deg|)"], rows)
+
+
+def t_trials_paper():
+    return trials_summary("trials-paper.jsonl")
+
+
+def t_trials_prebound():
+    return trials_summary("trials-prebound.jsonl")
+
+
+def t_rope_friction():
+    rows = []
+    for name, mu in [("run-prebound-rope03.json", "0.3"), ("run-prebound-rope0.json", "0")]:
+        r = load(name)
+        its = [t for t in r["tasks"] if t["skill"] == "ratchet"]
+        rows.append([mu] + [f"{t['displacement_m'][0]:+.3f} ({'yes' if t['success'] else 'no'})" for t in its]
+                    + [f"{sum(t['displacement_m'][0] for t in its):+.3f}"])
+    return table(["rope–box μ", "iteration 1: dx (m), success", "iteration 2", "iteration 3", "in all (m)"], rows)
+
+
+def t_sim():
+    rows = []
+    for kind, label in [("", "5 kg boxes"), ("8kg-", "8 kg boxes")]:
+        for n in (55, 110, 220):
+            s = load(f"sim-tightening-{kind}{n}.json")
+            rows.append([label, n, f"{s['real_time_factor']:.0f}", f"{s['wall_seconds']:.2f}",
+                         f"{100 * s['max_stretch']:.2f} %", g(s["max_box_speed_end"], 3),
+                         f"{s['hull_perimeter_end']:.3f}"])
+    for name in ("sim-tightening-drives.json", "sim-lasso.json"):
+        s = load(name)
+        rows.append([f"`{s['scenario']}`", "file", f"{s['real_time_factor']:.0f}", f"{s['wall_seconds']:.2f}",
+                     f"{100 * s['max_stretch']:.2f} %", g(s["max_box_speed_end"], 3),
+                     f"{s['hull_perimeter_end']:.3f}"])
+    return table(["scene", "rope segments", "real-time factor", "wall (s)", "largest stretch",
+                  "fastest box at the end (m/s)", "hull perimeter at the end (m)"], rows)
+
+
+def t_robot_runs():
+    rows = []
+    d = load("demo.json")
+    rows.append(["`demo` (both acts at once)", f"{d['sim_seconds']:.1f}", f"{d['wall_seconds']:.1f}",
+                 f"{d['real_time_factor']:.0f}"])
+    for act in d["acts"]:
+        per = ", ".join(f"{s['skill']} {s['real_time_factor']:.0f}" for s in act["skills"])
+        rows.append([f"  act `{act['scenario']}`", f"{act['sim_seconds']:.1f}", f"{act['wall_seconds']:.1f}",
+                     f"{act['real_time_factor']:.0f} ({per})"])
+    r = load("run-paper-seed1.json")
+    rows.append(["`run paper --seed 1`", f"{r['sim_seconds']:.1f}", f"{r['wall_seconds']:.1f}",
+                 f"{r['real_time_factor']:.0f}"])
+    for name in ("trials-paper.jsonl", "trials-prebound.jsonl"):
+        try:
+            lines = load(name)
+        except FileNotFoundError:
+            continue
+        s = [l for l in lines if "trials_succeeded" in l][0]
+        w = [l["wall_seconds"] for l in lines if "seed" in l]
+        rows.append([f"`trials {s['scenario']} --runs {s['runs']} --jobs {s['jobs']}`", f"{s['sim_seconds']:.0f}",
+                     f"{s['wall_seconds']:.1f} ({min(w):.1f}-{max(w):.1f} a trial)",
+                     f"{s['real_time_factor']:.0f}"])
+    return table(["run", "simulated (s)", "wall (s)", "real-time factor"], rows)
+
+
+def t_enumerate():
+    rows = []
+    for name in ("enumerate-5deg-1job.json", "enumerate-5deg.json", "enumerate-1deg.json"):
+        try:
+            e = load(name)
+        except FileNotFoundError:
+            continue
+        rows.append([f"{e['dtheta_deg']}° / {e['res']} m", e["threads"], f"{e['arrangements']:,}",
+                     f"{e['seconds']:.2f}", g(e["arrangements_per_second"], 3), f"{e['min_perimeter']:.4f}"])
+    return table(["sampling", "threads", "arrangements", "wall (s)", "arrangements / s (loop)",
+                  "min perimeter (m)"], rows)
+
+
+def t_minima():
+    e = load("enumerate-5deg.json")
+    rows = []
+    for k, m in enumerate(e["local_minima"], 1):
+        s = m["settled"]
+        rows.append([k, f"{m['perimeter']:.4f}", m["kind"], f"{s['perimeter']:.4f}", s["kind"],
+                     f"{1000 * s['moved']:.1f}"])
+    head = (f"{e['arrangements']:,} arrangements at {e['dtheta_deg']}° / {e['res']} m; "
+            f"{sum(m['kind'] == 'flush' for m in e['local_minima'])} flush and "
+            f"{sum(m['kind'] == 'jammed' for m in e['local_minima'])} jammed among the "
+            f"{len(e['local_minima'])} best distinct discrete minima"
+            f"{' (more exist)' if e['local_minima_truncated'] else ''}.")
+    return head + "\n\n" + table(["rank", "perimeter (m)", "kind", "settled perimeter (m)", "settled kind",
+                                  "settling moved (mm)"], rows)
+
+
+def t_classes():
+    parts = []
+    for name, label in [("classes-90.json", "random boxes, θ < 90°"),
+                        ("classes-45.json", "w1 0.3, l2 3, w2 0.4, θ < 45°"),
+                        ("classes-90-fixed.json", "w1 0.3, l2 3, w2 0.4, θ < 90°")]:
+        try:
+            c = load(name)
+        except FileNotFoundError:
+            continue
+        rows = [[", ".join(k["hull"]), k["paper_label"] or "(not in the paper)", f"{k['count']:,}",
+                 f"{100 * k['count'] / c['samples']:.1f} %"] for k in c["classes"]]
+        parts.append(f"{label}, {c['samples']:,} samples (seed {c['seed']}): {len(c['classes'])} classes; "
+                     f"the paper's not found: {', '.join(c['paper_classes_not_found']) or 'none'}.\n\n"
+                     + table(["hull (counter-clockwise)", "paper", "samples", "share"], rows))
+    return "\n\n".join(parts)
+
+
+def t_two_box():
+    s = load("two-box-minima-sweep.json")
+    return table(["dimension triples", "minima", "edge-edge", "vertex-edge", "vertex-vertex",
+                  "rigid minima", "not edge-edge among the rigid"],
+                 [[s["dims_tested"], s["minima"], s["edge_edge"], s["vertex_edge"], s["vertex_vertex"],
+                   s["rigid_minima"], s["not_edge_edge_rigid"]]])
+
+
+def t_machine():
+    m, c = machine_note()
+    load_lines = [l for l in m if "load" in l]
+    return (f"Measured on `{m[0] if m else '?'}`, {m[1] if len(m) > 1 else '?'} cores, at commit `{c}`"
+            + (f"; load average {load_lines[0].split('load average:')[-1].strip()} at the end of the run"
+               if load_lines else "") + ".")
+
+
+TABLES = {
+    "validate": t_validate, "demo": t_demo, "trials-paper": t_trials_paper,
+    "trials-prebound": t_trials_prebound, "rope-friction": t_rope_friction, "sim": t_sim,
+    "robot-runs": t_robot_runs, "enumerate": t_enumerate, "minima": t_minima,
+    "classes": t_classes, "two-box": t_two_box, "machine": t_machine,
+}
+
+
+def main():
+    pat = re.compile(r"(<!-- table:([a-z0-9-]+) -->\n)(.*?)(<!-- /table -->)", re.S)
+    status = 0
+    for md in sorted((ROOT / "docs").glob("*.md")):
+        text = md.read_text()
+
+        def sub(m):
+            nonlocal status
+            name = m.group(2)
+            try:
+                body = TABLES[name]()
+            except (FileNotFoundError, KeyError) as e:
+                print(f"{md.name}: table {name} not rendered: {e}", file=sys.stderr)
+                status = 1
+                return m.group(0)
+            return m.group(1) + body + "\n" + m.group(4)
+
+        new = pat.sub(sub, text)
+        if new != text:
+            md.write_text(new)
+            print(f"rendered {md.relative_to(ROOT)}")
+    return status
+
+
+if __name__ == "__main__":
+    sys.exit(main())
