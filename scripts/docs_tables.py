@@ -239,7 +239,46 @@ def t_machine():
                if load_lines else "") + ".")
 
 
+def t_battery():
+    rows = []
+    for b in ("0.5", "0.55", "0.6", "1"):
+        r = load(f"run-prebound-battery-{b}.json")
+        it = [t for t in r["tasks"] if t["skill"] == "ratchet"][0]
+        ev = it["events"]
+
+        def first(robot, what):
+            for e in ev:
+                if e["robot"] == robot and what in e["what"]:
+                    return f"{e['time_s']:.1f}"
+            return "never"
+        tugs = sum(1 for e in ev if e["robot"] == "Bonnie" and e["what"].startswith("tug sent"))
+        rows.append([f"{float(b) * 100:.0f} %", tugs, first("Clyde", "tug noticed"),
+                     first("Bonnie", "stop signal sent"), first("Clyde", "stop signal noticed"),
+                     f"{it['displacement_m'][0]:+.3f}", "yes" if it["success"] else "**no**"])
+    return ("`cordon run prebound --plan stage,ratchet:1 --set robot.1.battery=B --json` (seed 1; "
+            "Bonnie is robot 1, the passive robot; times in s):\n\n"
+            + table(["Bonnie's battery", "tugs sent", "Clyde notices a tug", "Bonnie digs in",
+                     "Clyde notices her stop signal", "group dx (m)", "iteration succeeds"], rows))
+
+
+def t_settle():
+    p = load("analyze-demo.json")["slice"]["path"]
+    st, fp = p["start"], p["final_pose"]
+    return table(["", "x (m)", "y (m)", "heading (deg)", "perimeter (m)"],
+                 [["start", f"{st['x']:.3f}", f"{st['y']:.3f}", f"{st['heading_deg']:.1f}",
+                   f"{p['start_perimeter']:.4f}"],
+                  [f"end ({p['kind']}, {p['steps']} steps)", f"{fp['x']:.3f}", f"{fp['y']:.3f}",
+                   f"{fp['heading_deg']:.1f}", f"{p['final_perimeter']:.4f}"]])
+
+
+def t_lasso():
+    text = (RES / "tightening-test.txt").read_text()
+    keep = [l for l in text.splitlines() if l.strip() and not l.startswith(("running", "test result", "     Running"))]
+    return "Its output (`docs/results/tightening-test.txt`):\n\n```text\n" + "\n".join(keep) + "\n```"
+
+
 TABLES = {
+    "battery": t_battery, "settle": t_settle, "lasso": t_lasso,
     "validate": t_validate, "demo": t_demo, "trials-paper": t_trials_paper,
     "trials-prebound": t_trials_prebound, "rope-friction": t_rope_friction, "sim": t_sim,
     "robot-runs": t_robot_runs, "enumerate": t_enumerate, "minima": t_minima,
