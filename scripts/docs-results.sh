@@ -3,10 +3,11 @@
 #
 #   scripts/docs-results.sh [--quick]
 #
-# Each file is one command's --json output (the command is in docs/results/README.md). With
-# --quick the long runs (the 24-seed paper trials, the 10^7-sample class census, the full
-# enumeration landscape) are skipped and their earlier files kept.
-# Then run scripts/perf-table.sh to render docs/performance.md's tables from these files.
+# Each FILE is one command's --json output (the docs name the command beside each table), and
+# FILE.time its `user system elapsed` seconds (GNU time). With --quick the long runs (the
+# 24-seed paper trials, the 10^7-sample class census, the lasso test) are skipped and their
+# earlier files kept. machine.txt records the machine, its cores and its load average.
+# Then run scripts/perf-table.sh to render the docs' tables from these files.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 quick=0
@@ -18,8 +19,10 @@ mkdir -p "$R"
 run() { # run FILE CMD... : the command's stdout into $R/FILE, atomically
     local f="$1"; shift
     echo "== $f: cordon $*" >&2
-    "$C" "$@" >"$R/$f.tmp" || { local rc=$?; [[ $rc -eq 3 ]] || { rm -f "$R/$f.tmp"; return $rc; }; }
+    /usr/bin/time -f '%U %S %e' -o "$R/$f.time.tmp" "$C" "$@" >"$R/$f.tmp" ||
+        { local rc=$?; [[ $rc -eq 3 ]] || { rm -f "$R/$f.tmp" "$R/$f.time.tmp"; return $rc; }; }
     mv "$R/$f.tmp" "$R/$f"
+    mv "$R/$f.time.tmp" "$R/$f.time"
 }
 run validate.json validate --json
 run demo.json demo --json --out out/docs-demo
@@ -40,12 +43,20 @@ run sim-lasso.json sim lasso --json
 run run-paper-seed1.json run paper --seed 1 --json
 run run-prebound-rope0.json run prebound --plan stage,ratchet:3 --seed 1 --set rope.friction=0 --json
 run run-prebound-rope03.json run prebound --plan stage,ratchet:3 --seed 1 --json
+for b in 0.5 0.55 0.6 1; do
+    run "run-prebound-battery-$b.json" run prebound --plan stage,ratchet:1 --seed 1 --set robot.1.battery=$b --json
+done
 run trials-prebound.jsonl trials prebound --runs 8 --plan stage,ratchet:3,floss:4 --jobs 2 --json
 if [[ $quick -eq 0 ]]; then
     run classes-90.json analyze classes --samples 10000000 --seed 1 --theta-max-deg 90 --json
     run trials-paper.jsonl trials paper --runs 24 --jobs 2 --json
+    # The lasso against the potential's descent: an ignored test (it does not hold), its output.
+    cargo test --release -p lab --test tightening -- --ignored --nocapture >"$R/tightening-test.txt.tmp" 2>&1 || true
+    grep -v -E '^\s*(Compiling|Finished|Running|Blocking)' "$R/tightening-test.txt.tmp" >"$R/tightening-test.txt"
+    rm -f "$R/tightening-test.txt.tmp"
 fi
 uname -srm >"$R/machine.txt"
 nproc >>"$R/machine.txt"
+uptime >>"$R/machine.txt"
 git rev-parse --short HEAD >"$R/commit.txt"
 echo "done" >&2

@@ -25,6 +25,20 @@ def load(name):
     return json.loads(p.read_text())
 
 
+def cpu(name):
+    """User + system CPU seconds of the command that wrote `name` (its .time file), or None."""
+    p = RES / (name + ".time")
+    if not p.exists():
+        return None
+    u, sy, _ = (float(x) for x in p.read_text().split()[:3])
+    return u + sy
+
+
+def cpu_cell(name):
+    c = cpu(name)
+    return "—" if c is None else f"{c:.2f}"
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
@@ -114,7 +128,7 @@ def trials_summary(name):
             f"**{summary['trials_succeeded']} of {summary['runs']}** plans succeed end to end, "
             f"{summary['world_failures']} world failures.")
     return head + "\n\n" + table(["skill", "successes", "task duration (s)", "group moved (m)",
-                                  "group turned (|deg|)"], rows)
+                                  "group turned, either way (deg)"], rows)
 
 
 def t_trials_paper():
@@ -137,33 +151,35 @@ def t_rope_friction():
 
 def t_sim():
     rows = []
-    for kind, label in [("", "5 kg boxes"), ("8kg-", "8 kg boxes")]:
-        for n in (55, 110, 220):
-            s = load(f"sim-tightening-{kind}{n}.json")
-            rows.append([label, n, f"{s['real_time_factor']:.0f}", f"{s['wall_seconds']:.2f}",
-                         f"{100 * s['max_stretch']:.2f} %", g(s["max_box_speed_end"], 3),
-                         f"{s['hull_perimeter_end']:.3f}"])
-    for name in ("sim-tightening-drives.json", "sim-lasso.json"):
+    def row(label, segs, name):
         s = load(name)
-        rows.append([f"`{s['scenario']}`", "file", f"{s['real_time_factor']:.0f}", f"{s['wall_seconds']:.2f}",
+        c = cpu(name)
+        rows.append([label, segs, f"{s['real_time_factor']:.0f}", f"{s['wall_seconds']:.2f}",
+                     "—" if c is None else f"{c:.2f}", "—" if c is None else f"{s['sim_seconds'] / c:.0f}",
                      f"{100 * s['max_stretch']:.2f} %", g(s["max_box_speed_end"], 3),
                      f"{s['hull_perimeter_end']:.3f}"])
-    return table(["scene", "rope segments", "real-time factor", "wall (s)", "largest stretch",
-                  "fastest box at the end (m/s)", "hull perimeter at the end (m)"], rows)
+    for kind, label in [("", "5 kg boxes"), ("8kg-", "8 kg boxes")]:
+        for n in (55, 110, 220):
+            row(label, n, f"sim-tightening-{kind}{n}.json")
+    for name, label in (("sim-tightening-drives.json", "`tightening-drives`"), ("sim-lasso.json", "`lasso`")):
+        row(label, "file", name)
+    return table(["scene", "rope segments", "real-time factor", "wall (s)", "CPU (s)",
+                  "simulated s per CPU s", "largest stretch", "fastest box at the end (m/s)",
+                  "hull perimeter at the end (m)"], rows)
 
 
 def t_robot_runs():
     rows = []
     d = load("demo.json")
     rows.append(["`demo` (both acts at once)", f"{d['sim_seconds']:.1f}", f"{d['wall_seconds']:.1f}",
-                 f"{d['real_time_factor']:.0f}"])
+                 cpu_cell("demo.json"), f"{d['real_time_factor']:.0f}"])
     for act in d["acts"]:
         per = ", ".join(f"{s['skill']} {s['real_time_factor']:.0f}" for s in act["skills"])
-        rows.append([f"  act `{act['scenario']}`", f"{act['sim_seconds']:.1f}", f"{act['wall_seconds']:.1f}",
-                     f"{act['real_time_factor']:.0f} ({per})"])
+        rows.append([f"act `{act['scenario']}`", f"{act['sim_seconds']:.1f}", f"{act['wall_seconds']:.1f}",
+                     "", f"{act['real_time_factor']:.0f} ({per})"])
     r = load("run-paper-seed1.json")
     rows.append(["`run paper --seed 1`", f"{r['sim_seconds']:.1f}", f"{r['wall_seconds']:.1f}",
-                 f"{r['real_time_factor']:.0f}"])
+                 cpu_cell("run-paper-seed1.json"), f"{r['real_time_factor']:.0f}"])
     for name in ("trials-paper.jsonl", "trials-prebound.jsonl"):
         try:
             lines = load(name)
@@ -173,8 +189,8 @@ def t_robot_runs():
         w = [l["wall_seconds"] for l in lines if "seed" in l]
         rows.append([f"`trials {s['scenario']} --runs {s['runs']} --jobs {s['jobs']}`", f"{s['sim_seconds']:.0f}",
                      f"{s['wall_seconds']:.1f} ({min(w):.1f}-{max(w):.1f} a trial)",
-                     f"{s['real_time_factor']:.0f}"])
-    return table(["run", "simulated (s)", "wall (s)", "real-time factor"], rows)
+                     cpu_cell(name), f"{s['real_time_factor']:.0f}"])
+    return table(["run", "simulated (s)", "wall (s)", "CPU (s)", "real-time factor"], rows)
 
 
 def t_enumerate():
@@ -185,8 +201,9 @@ def t_enumerate():
         except FileNotFoundError:
             continue
         rows.append([f"{e['dtheta_deg']}° / {e['res']} m", e["threads"], f"{e['arrangements']:,}",
-                     f"{e['seconds']:.2f}", g(e["arrangements_per_second"], 3), f"{e['min_perimeter']:.4f}"])
-    return table(["sampling", "threads", "arrangements", "wall (s)", "arrangements / s (loop)",
+                     f"{e['seconds']:.2f}", cpu_cell(name), g(e["arrangements_per_second"], 3),
+                     f"{e['min_perimeter']:.4f}"])
+    return table(["sampling", "threads", "arrangements", "wall (s)", "CPU (s)", "arrangements / s (loop)",
                   "min perimeter (m)"], rows)
 
 

@@ -70,8 +70,8 @@ pub struct FlossParams {
     /// that the tension it leaves neither moves the group nor tows the partner, who retensions
     /// at the same power and then waits compliant at `wait_power`. Nothing synchronises the
     /// two: a start tug sent while the partner still retensions drags it, which its tensioner
-    /// takes for the rope holding it, and it notices the rest of the 3 s tug (on `paper`, the
-    /// robots went taut 0-1.1 s apart and no start tug needed a retry in 24 of 24 seeds).
+    /// takes for the rope holding it, and it notices the rest of the 3 s tug (on `paper` the
+    /// two go taut within about a second of each other).
     pub retension_power: f64,
     /// How long the robot's speed must stay low before the rope counts as holding it, s.
     pub retension_settle_s: f64,

@@ -32,9 +32,9 @@
 //! T·h²/m_particle (70 N · (1/960 s)² / 0.9 g ≈ 8 cm per 1.8 cm segment, i.e. it does not
 //! converge at all). Each substep instead solves all of a rope's segments together, a
 //! tridiagonal (Thomas) solve at the *velocity* level, O(n), exact whatever the mass ratio
-//! (see [`rope`]). Two lessons from building it, measured in tests/laws.rs:
+//! (see [`rope`]). Why this form, measured in tests/laws.rs:
 //! - a position-level linearised solve overshoots transversally at nearly straight kinks
-//!   (a 1° kink under 50 N exploded within 3 steps); the velocity level does not;
+//!   (a 1° kink under 50 N explodes within 3 steps); the velocity level does not;
 //! - the tension's transverse pull is explicit in the segment directions, unstable when
 //!   T·h²/(m·L) > 1 (4.7 for 70 N on 0.9 g, 1.8 cm segments); a lumped geometric stiffness
 //!   (Tournier et al. 2015) makes it stable at any tension.
@@ -43,9 +43,9 @@
 //! and stretches 0.3501 %, T/EA at EA = 2·10⁴ N; a 30 kg box dragged at 70 N through 0.9 g
 //! particles: 0.34 %.
 //!
-//! Box2D v3's soft step (Catto, *Solver2D*, 2024) was the alternative; its Gauss–Seidel
+//! Box2D v3's soft step (Catto, *Solver2D*, 2024) is the alternative; its Gauss–Seidel
 //! relaxation has the same one-segment-per-iteration propagation between light links and
-//! heavy bodies, so it would have needed the same direct chain solve.
+//! heavy bodies, so it would need the same direct chain solve.
 //!
 //! # Determinism and allocation
 //!

@@ -97,8 +97,8 @@ impl BridgeHull {
     ///
     /// Vertices closer than 1e-10 of the scene's size to the chord of their neighbours are
     /// dropped: corners of two boxes that touch corner to corner give hull vertices 1e-16 m
-    /// apart, and the local bridge tests cannot tell such a pair apart (this was a bug: the
-    /// walk then stopped at a wrong pair and reported perimeters far too small). Dropping
+    /// apart, and the local bridge tests cannot tell such a pair apart (kept, they make the
+    /// walk stop at a wrong pair and report perimeters far too small). Dropping
     /// them changes the perimeter by at most twice that distance.
     pub fn set_fixed(&mut self, h: &[DVec2]) {
         self.h.clear();
