@@ -17,7 +17,7 @@ pub struct BoxSpec {
 
 /// The pre-bound scene: the rope already looped once round the group with its strands
 /// crossing, Bonnie (west) and Clyde (east) at its ends facing the group, for ratcheting and
-/// flossing before binding works.
+/// flossing without binding first.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PreboundScene {
     /// The boxes.
