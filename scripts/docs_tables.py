@@ -39,6 +39,11 @@ def cpu_cell(name):
     return "—" if c is None else f"{c:.2f}"
 
 
+def per_cpu(sim_s, name):
+    c = cpu(name)
+    return "—" if c is None else f"{sim_s / c:.0f}"
+
+
 def table(header, rows):
     out = ["| " + " | ".join(header) + " |", "| " + " | ".join("---" for _ in header) + " |"]
     out += ["| " + " | ".join(str(c) for c in r) + " |" for r in rows]
@@ -172,14 +177,15 @@ def t_robot_runs():
     rows = []
     d = load("demo.json")
     rows.append(["`demo` (both acts at once)", f"{d['sim_seconds']:.1f}", f"{d['wall_seconds']:.1f}",
-                 cpu_cell("demo.json"), f"{d['real_time_factor']:.0f}"])
+                 cpu_cell("demo.json"), per_cpu(d["sim_seconds"], "demo.json"), f"{d['real_time_factor']:.0f}"])
     for act in d["acts"]:
         per = ", ".join(f"{s['skill']} {s['real_time_factor']:.0f}" for s in act["skills"])
         rows.append([f"act `{act['scenario']}`", f"{act['sim_seconds']:.1f}", f"{act['wall_seconds']:.1f}",
-                     "", f"{act['real_time_factor']:.0f} ({per})"])
+                     "", "", f"{act['real_time_factor']:.0f} ({per})"])
     r = load("run-paper-seed1.json")
     rows.append(["`run paper --seed 1`", f"{r['sim_seconds']:.1f}", f"{r['wall_seconds']:.1f}",
-                 cpu_cell("run-paper-seed1.json"), f"{r['real_time_factor']:.0f}"])
+                 cpu_cell("run-paper-seed1.json"), per_cpu(r["sim_seconds"], "run-paper-seed1.json"),
+                 f"{r['real_time_factor']:.0f}"])
     for name in ("trials-paper.jsonl", "trials-prebound.jsonl"):
         try:
             lines = load(name)
@@ -189,8 +195,8 @@ def t_robot_runs():
         w = [l["wall_seconds"] for l in lines if "seed" in l]
         rows.append([f"`trials {s['scenario']} --runs {s['runs']} --jobs {s['jobs']}`", f"{s['sim_seconds']:.0f}",
                      f"{s['wall_seconds']:.1f} ({min(w):.1f}-{max(w):.1f} a trial)",
-                     cpu_cell(name), f"{s['real_time_factor']:.0f}"])
-    return table(["run", "simulated (s)", "wall (s)", "CPU (s)", "real-time factor"], rows)
+                     cpu_cell(name), per_cpu(s["sim_seconds"], name), f"{s['real_time_factor']:.0f}"])
+    return table(["run", "simulated (s)", "wall (s)", "CPU (s)", "simulated s per CPU s", "real-time factor"], rows)
 
 
 def t_enumerate():
@@ -268,14 +274,21 @@ def t_battery():
                 if e["robot"] == robot and what in e["what"]:
                     return f"{e['time_s']:.1f}"
             return "never"
-        tugs = sum(1 for e in ev if e["robot"] == "Bonnie" and e["what"].startswith("tug sent"))
-        rows.append([f"{float(b) * 100:.0f} %", tugs, first("Clyde", "tug noticed"),
-                     first("Bonnie", "stop signal sent"), first("Clyde", "stop signal noticed"),
+        tugs = sum(1 for e in ev if e["robot"] == "Bonnie"
+                   and (e["what"].startswith("tug sent") or "tug again" in e["what"]))
+        noticed = first("Clyde", "tug noticed")
+        if noticed == "never":
+            ends = "never starts"
+        elif any(e["robot"] == "Clyde" and "timeout" in e["what"] for e in ev):
+            ends = "timeout, " + first("Clyde", "timeout")
+        else:
+            ends = "her stop signal, " + first("Clyde", "stop signal noticed")
+        rows.append([f"{float(b) * 100:.0f} %", tugs, noticed, first("Bonnie", "stop signal sent"), ends,
                      f"{it['displacement_m'][0]:+.3f}", "yes" if it["success"] else "**no**"])
     return ("`cordon run prebound --plan stage,ratchet:1 --set robot.1.battery=B --json` (seed 1; "
             "Bonnie is robot 1, the passive robot; times in s):\n\n"
             + table(["Bonnie's battery", "tugs sent", "Clyde notices a tug", "Bonnie digs in",
-                     "Clyde notices her stop signal", "group dx (m)", "iteration succeeds"], rows))
+                     "Clyde's tow ends at", "group dx (m)", "iteration succeeds"], rows))
 
 
 def t_settle():
