@@ -54,7 +54,7 @@ if [[ $quick -eq 0 ]]; then
     run trials-paper.jsonl trials paper --runs 24 --jobs 2 --json
     # The lasso against the potential's descent: an ignored test (it does not hold), its output.
     cargo test --release -p lab --test tightening -- --ignored --nocapture >"$R/tightening-test.txt.tmp" 2>&1 || true
-    grep -v -E '^\s*(Compiling|Finished|Running|Blocking)' "$R/tightening-test.txt.tmp" >"$R/tightening-test.txt"
+    grep -E '^(perimeter |[0-9]+ of [0-9]+ agree)' "$R/tightening-test.txt.tmp" >"$R/tightening-test.txt"
     rm -f "$R/tightening-test.txt.tmp"
 fi
 uname -srm >"$R/machine.txt"

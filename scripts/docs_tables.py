@@ -303,8 +303,10 @@ def t_settle():
 
 def t_lasso():
     text = (RES / "tightening-test.txt").read_text()
-    keep = [l for l in text.splitlines() if l.strip() and not l.startswith(("running", "test result", "     Running"))]
-    return "Its output (`docs/results/tightening-test.txt`):\n\n```text\n" + "\n".join(keep) + "\n```"
+    keep = [l for l in text.splitlines() if l.strip()]
+    return ("Its output, one start a line (the hull perimeter at the start, then at the end of the simulation "
+            "and of the descent; the touching pairs of each; whether they agree), then the count "
+            "(`docs/results/tightening-test.txt`):\n\n```text\n" + "\n".join(keep) + "\n```")
 
 
 TABLES = {

@@ -4,13 +4,13 @@
 /// NOT REPRODUCED, for the paper's reason. The issue asks for the simulated end state to
 /// agree with the potential's descent (same touching pairs, perimeters within 2 %) in at
 /// least 8 of 10 starts. Measured (seed 1, the default rope, under which every law of
-/// `cordon validate` holds): 3 of 10. 8 of 10 end with all three boxes touching, as
-/// the descent always does; the perimeters are 0.2-5.3 % from the descent's (mean 2.8 %);
-/// of the seven that disagree, four end with the descent's contacts *below* its minimum, by
-/// 2.8-4.7 % (the local descent stops in a higher valley than the loop finds), two with one
-/// pair fewer touching (held by friction at a box), one 5.3 % above. On the swept rope
-/// (`CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_drift_rate=0.2"`),
-/// whose sharp corners hold the loop: 0 of 10, 2 of 10 all touching.
+/// `cordon validate` holds): 3 of 10 (docs/results/tightening-test.txt). 7 of 10 end with all
+/// three boxes touching, as the descent always does; the perimeters are 0.1-5.3 % from the
+/// descent's (mean 2.7 %); of the seven that disagree, three end with the descent's contacts
+/// *below* its minimum, by 2.7-4.6 % (the local descent stops in a higher valley than the
+/// loop finds), three with one pair fewer touching (held by friction at a box), one 5.3 %
+/// above. `CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_drift_rate=0.2"`
+/// runs the same starts on the swept rope.
 /// `cargo test --release -p lab --test tightening -- --ignored
 /// --nocapture` prints each trial.
 #[test]
