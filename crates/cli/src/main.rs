@@ -40,9 +40,10 @@ enum Command {
     /// built-in `paper` scenario, then ratcheting and flossing on `prebound`; a summary
     /// table, and in an output folder the JSON summary, phase snapshots and HTML replays.
     Demo(commands::demo::DemoArgs),
-    /// Run a scenario's plan once per seed, in parallel: one JSON line per trial in seed
-    /// order, then each skill's successes out of attempts (the paper's Figure 9).
-    Trials(commands::trials::TrialsArgs),
+    /// Run a scenario's plan once per seed, in parallel: one JSON line per trial (on stdout,
+    /// or appended to `--out` and resumed), then each skill's successes out of attempts (the
+    /// paper's Figure 9); `--shard I/N` for a cluster, `trials merge` to combine the shards.
+    Trials(commands::trials::TrialsCommand),
     /// Run a scenario's planar world (boxes, rope, pullers) for its duration and report it.
     Sim(commands::sim::SimArgs),
     /// Run a task plan (bind, stage, ratchet:N, floss:N) with a scenario's robots, signalling only
@@ -108,7 +109,7 @@ fn dispatch(cli: Cli) -> error::CliResult<()> {
             AnalyzeCommand::Demo(args) => commands::analyze_demo::run(args),
         },
         Command::Demo(args) => commands::demo::run(args),
-        Command::Trials(args) => commands::trials::run(args),
+        Command::Trials(cmd) => commands::trials::dispatch(cmd),
         Command::Sim(args) => commands::sim::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Scenarios(args) => commands::scenarios::run(args),

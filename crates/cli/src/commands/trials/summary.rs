@@ -1,0 +1,240 @@
+//! The closing summary of a trials run or a merge: each skill's successes out of attempts
+//! (the paper's Figure 9), world failures, missing seeds, and the throughput.
+
+use super::line::{Identity, TrialLine, TrialTask, SCHEMA_VERSION};
+use crate::commands::run::{rate, SkillTally};
+use crate::error::{CliError, CliResult};
+use serde::Serialize;
+use std::io::Write;
+
+/// How fast the trials ran. A run measures its own wall clock; a merge only has the trials'
+/// own wall times.
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+pub enum Throughput {
+    /// Of one `trials` process.
+    Run(RunThroughput),
+    /// Of merged files: from the lines' `wall_seconds`.
+    Merged(MergedThroughput),
+}
+
+/// Throughput of one `trials` process.
+#[derive(Debug, Serialize)]
+pub struct RunThroughput {
+    /// Wall time of the command, s.
+    pub wall_seconds: f64,
+    /// Trials run at once (`--jobs`).
+    pub jobs: usize,
+    /// Cores the machine offers this process (its available parallelism).
+    pub cores: usize,
+    /// Cores the run occupied, min(jobs, cores).
+    pub cores_used: usize,
+    /// Trials this process ran (not read back from `--out`).
+    pub trials_run: u64,
+    /// Trials read back from `--out` and not rerun.
+    pub trials_resumed: u64,
+    /// `trials_run` per hour of wall time.
+    pub trials_per_hour: f64,
+    /// `trials_run` per core-hour, the hours of wall time times `cores_used`.
+    pub trials_per_core_hour: f64,
+    /// Simulated seconds of the trials run per wall second (all jobs together).
+    pub real_time_factor: f64,
+}
+
+/// Throughput of merged trial files.
+#[derive(Debug, Serialize)]
+pub struct MergedThroughput {
+    /// The trials' wall times summed, s: the thread-seconds they took.
+    pub trial_wall_seconds: f64,
+    /// Trials per hour of `trial_wall_seconds`: trials per core-hour when every trial had a
+    /// core to itself.
+    pub trials_per_core_hour: f64,
+}
+
+/// The summary of the trials of one experiment (all of it or a shard's share).
+#[derive(Debug, Serialize)]
+pub struct TrialsSummary {
+    /// [`SCHEMA_VERSION`] of the lines summarised.
+    pub schema_version: u32,
+    /// The scenario's `name`.
+    pub scenario: String,
+    /// The resolved scenario's hash (the trial lines').
+    pub scenario_hash: String,
+    /// The plan's items.
+    pub plan: Vec<String>,
+    /// The experiment's first seed.
+    pub seed_start: u64,
+    /// The experiment's number of trials, all shards together.
+    pub runs: u64,
+    /// `I/N` when the summary covers one shard, null for the whole experiment.
+    pub shard: Option<String>,
+    /// Trials summarised (lines present).
+    pub trials: u64,
+    /// Trials in which every task succeeded.
+    pub trials_succeeded: u64,
+    /// Trials whose world failed (numerically) before the plan's end.
+    pub world_failures: u64,
+    /// Whether every seed covered has its line.
+    pub complete: bool,
+    /// Seeds covered without a line, ascending.
+    pub missing_seeds: Vec<u64>,
+    /// Per skill over all trials: successes out of attempts, and its real-time factor.
+    pub skills: Vec<SkillTally>,
+    /// Simulated seconds of all trials.
+    pub sim_seconds: f64,
+    /// How fast they ran.
+    pub throughput: Throughput,
+}
+
+/// Adds `tasks` to `tallies`, one tally per skill in order of first appearance.
+fn tally(tallies: &mut Vec<SkillTally>, tasks: &[TrialTask]) {
+    for t in tasks {
+        let k = match tallies.iter().position(|s| s.skill == t.skill) {
+            Some(k) => k,
+            None => {
+                tallies.push(SkillTally {
+                    skill: t.skill.clone(),
+                    attempts: 0,
+                    successes: 0,
+                    sim_seconds: 0.0,
+                    wall_seconds: 0.0,
+                    real_time_factor: 0.0,
+                });
+                tallies.len() - 1
+            }
+        };
+        let s = &mut tallies[k];
+        s.attempts += 1;
+        s.successes += usize::from(t.success);
+        s.sim_seconds += t.duration_s;
+        s.wall_seconds += t.wall_seconds;
+        s.real_time_factor = rate(s.sim_seconds, s.wall_seconds);
+    }
+}
+
+impl TrialsSummary {
+    /// The summary of `lines` (in seed order) of the experiment `id`; `missing` are the seeds
+    /// covered without a line.
+    pub fn new<'a>(
+        id: &Identity,
+        shard: Option<String>,
+        lines: impl IntoIterator<Item = &'a TrialLine>,
+        missing: Vec<u64>,
+        throughput: Throughput,
+    ) -> Self {
+        let mut s = TrialsSummary {
+            schema_version: SCHEMA_VERSION,
+            scenario: id.scenario.clone(),
+            scenario_hash: id.scenario_hash.clone(),
+            plan: id.plan.clone(),
+            seed_start: id.seed_start,
+            runs: id.runs,
+            shard,
+            trials: 0,
+            trials_succeeded: 0,
+            world_failures: 0,
+            complete: missing.is_empty(),
+            missing_seeds: missing,
+            skills: Vec::new(),
+            sim_seconds: 0.0,
+            throughput,
+        };
+        for l in lines {
+            s.trials += 1;
+            s.trials_succeeded += u64::from(l.success);
+            s.world_failures += u64::from(l.error.is_some());
+            s.sim_seconds += l.sim_seconds;
+            tally(&mut s.skills, &l.tasks);
+        }
+        s
+    }
+
+    /// Writes the summary as one JSON line on `out`.
+    pub fn write_json(&self, out: &mut impl Write) -> CliResult<()> {
+        let line = serde_json::to_string(self)
+            .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
+        writeln!(out, "{line}").map_err(|e| CliError::Failed(format!("cannot write: {e}")))
+    }
+
+    /// The summary as a table for people.
+    pub fn table(&self) -> String {
+        let mut t = format!("{:<8} {:>9} {:>8}\n", "skill", "successes", "rate");
+        for s in &self.skills {
+            t += &format!(
+                "{:<8} {:>9} {:>7.1}%   (real-time factor {:.1})\n",
+                s.skill,
+                format!("{}/{}", s.successes, s.attempts),
+                100.0 * s.successes as f64 / s.attempts.max(1) as f64,
+                s.real_time_factor
+            );
+        }
+        let shard = self
+            .shard
+            .as_ref()
+            .map_or(String::new(), |s| format!(" (shard {s})"));
+        t += &format!(
+            "{}/{} trials succeeded{shard}, {} world failures, {} seeds missing; {:.0} s simulated\n",
+            self.trials_succeeded,
+            self.trials,
+            self.world_failures,
+            self.missing_seeds.len(),
+            self.sim_seconds,
+        );
+        match &self.throughput {
+            Throughput::Run(r) => t += &format!(
+                "{} trials run ({} resumed) in {:.1} s on {} jobs, {} cores: {:.0} trials/hour, \
+                     {:.0} trials per core-hour (real-time factor {:.1})\n",
+                r.trials_run,
+                r.trials_resumed,
+                r.wall_seconds,
+                r.jobs,
+                r.cores,
+                r.trials_per_hour,
+                r.trials_per_core_hour,
+                r.real_time_factor
+            ),
+            Throughput::Merged(m) => {
+                t += &format!(
+                    "{:.0} s of trial wall time: {:.0} trials per core-hour\n",
+                    m.trial_wall_seconds, m.trials_per_core_hour
+                )
+            }
+        }
+        t
+    }
+
+    /// The exit status the summary calls for: an error when a world failed or seeds are
+    /// missing (the summary has been printed first).
+    pub fn verdict(&self) -> CliResult<()> {
+        if self.world_failures > 0 {
+            return Err(CliError::Failed(format!(
+                "{} of {} trials' worlds failed (their lines carry the error)",
+                self.world_failures, self.trials
+            )));
+        }
+        if !self.missing_seeds.is_empty() {
+            let n = self.missing_seeds.len();
+            let shown: Vec<String> = self
+                .missing_seeds
+                .iter()
+                .take(10)
+                .map(|s| s.to_string())
+                .collect();
+            let more = if n > 10 { ", ..." } else { "" };
+            return Err(CliError::Failed(format!(
+                "{n} seeds have no trial line: {}{more}",
+                shown.join(", ")
+            )));
+        }
+        Ok(())
+    }
+}
+
+/// Trials per hour of `hours` (0 when no time was measured).
+pub fn per_hour(trials: u64, hours: f64) -> f64 {
+    if hours > 0.0 {
+        trials as f64 / hours
+    } else {
+        0.0
+    }
+}
