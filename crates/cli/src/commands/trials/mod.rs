@@ -84,7 +84,7 @@ pub struct TrialsArgs {
     pub jobs: Option<usize>,
     /// Run only shard I of N (from 0): the seeds with (seed - S) mod N = I. For a Slurm job
     /// array or a Kubernetes Indexed Job; `trials merge` combines the shards' files.
-    #[arg(long, value_name = "I/N")]
+    #[arg(long, value_name = "I/N", allow_hyphen_values = true)]
     pub shard: Option<String>,
     /// Append each trial's line to FILE as it finishes (instead of printing the lines on
     /// stdout). A rerun with the same FILE skips the seeds already there: a killed run resumes.

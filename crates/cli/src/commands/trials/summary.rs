@@ -181,7 +181,8 @@ impl TrialsSummary {
             self.sim_seconds,
         );
         match &self.throughput {
-            Throughput::Run(r) => t += &format!(
+            Throughput::Run(r) => {
+                t += &format!(
                 "{} trials run ({} resumed) in {:.1} s on {} jobs, {} cores: {:.0} trials/hour, \
                      {:.0} trials per core-hour (real-time factor {:.1})\n",
                 r.trials_run,
@@ -192,7 +193,8 @@ impl TrialsSummary {
                 r.trials_per_hour,
                 r.trials_per_core_hour,
                 r.real_time_factor
-            ),
+            )
+            }
             Throughput::Merged(m) => {
                 t += &format!(
                     "{:.0} s of trial wall time: {:.0} trials per core-hour\n",
