@@ -27,6 +27,7 @@ export CORDON
 
 work=$(mktemp -d /tmp/cordon-slurm.XXXXXX)
 chmod 755 "$work"
+echo "== work folder $work (slurm.conf, daemon logs, shard files)"
 host=$(hostname -s)
 pids=()
 stop() {
@@ -39,7 +40,7 @@ trap stop EXIT
 if ! (munge -n | unmunge) >/dev/null 2>&1; then
     [ -s /etc/munge/munge.key ] || { mungekey --create --force && chown munge:munge /etc/munge/munge.key; }
     mkdir -p /run/munge && chown munge:munge /run/munge
-    runuser -u munge -- /usr/sbin/munged --foreground &
+    runuser -u munge -- /usr/sbin/munged --foreground >"$work/munged.out" 2>&1 &
     pids+=($!)
     for _ in $(seq 50); do (munge -n | unmunge) >/dev/null 2>&1 && break; sleep 0.1; done
 fi
@@ -71,9 +72,9 @@ NodeName=$host CPUs=$cpus State=UNKNOWN
 PartitionName=test Nodes=$host Default=YES MaxTime=INFINITE State=UP OverSubscribe=NO
 CONF
 export SLURM_CONF=$work/slurm.conf
-slurmctld -D -c -f "$SLURM_CONF" &
+slurmctld -D -c -f "$SLURM_CONF" >"$work/slurmctld.out" 2>&1 &
 pids+=($!)
-slurmd -D -f "$SLURM_CONF" &
+slurmd -D -f "$SLURM_CONF" >"$work/slurmd.out" 2>&1 &
 pids+=($!)
 for _ in $(seq 100); do
     sinfo -h -o %T 2>/dev/null | grep -qE '^(idle|mixed|allocated)' && break
@@ -93,7 +94,7 @@ sacct_note=$(scontrol show job "$merge" 2>/dev/null | grep -o 'JobState=[A-Z]*' 
 echo "merge job $merge: ${sacct_note:-gone from slurmctld}"
 echo "== the jobs ended after $(($(date +%s) - start)) s"
 for f in "$work"/out/slurm-*.out; do echo "--- $(basename "$f")"; cat "$f"; done
-[ -s "$work/out/summary.json" ] || { echo "test.sh: no merged summary"; cat "$work"/slurmctld.log | tail -20; exit 1; }
+[ -s "$work/out/summary.json" ] || { echo "test.sh: no merged summary"; tail -20 "$work"/slurm*.log; exit 1; }
 
 echo "== single process"
 # shellcheck disable=SC2086
