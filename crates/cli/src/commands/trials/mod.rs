@@ -180,6 +180,24 @@ fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
 }
 
+/// CPU time of this process so far (user and system, all threads), s.
+#[cfg(unix)]
+fn cpu_seconds() -> Option<f64> {
+    // SAFETY: getrusage writes into the zeroed struct it is given and reads nothing else.
+    let mut u: libc::rusage = unsafe { std::mem::zeroed() };
+    if unsafe { libc::getrusage(libc::RUSAGE_SELF, &mut u) } != 0 {
+        return None;
+    }
+    let t = |tv: libc::timeval| tv.tv_sec as f64 + tv.tv_usec as f64 * 1e-6;
+    Some(t(u.ru_utime) + t(u.ru_stime))
+}
+
+/// CPU time is not measured off Unix.
+#[cfg(not(unix))]
+fn cpu_seconds() -> Option<f64> {
+    None
+}
+
 /// Where the lines go: appended to `--out`, or printed on stdout in seed order.
 enum Sink {
     File(Appender),
@@ -288,11 +306,12 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
              stay, outside this summary"
         );
     }
-    let wall = std::time::Instant::now();
+    let (wall, cpu0) = (std::time::Instant::now(), cpu_seconds());
     let mut progress = Progress::new(args.progress, todo.len() as u64, done.len() as u64);
     let ran = run_seeds(&args, &plan, &todo, &mut sink, &mut progress)?;
     progress.finish();
     let wall_s = wall.elapsed().as_secs_f64();
+    let cpu_s = cpu_seconds().zip(cpu0).map(|(end, start)| end - start);
     let (mut fault, mut new_sim) = (None, 0.0);
     let trials_run = ran.values().filter(|r| r.is_ok()).count() as u64;
     for (seed, r) in ran {
@@ -316,6 +335,8 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
         trials_resumed: (plan.seeds.len() - todo.len()) as u64,
         trials_per_hour: per_hour(trials_run, wall_s / 3600.0),
         trials_per_core_hour: per_hour(trials_run, wall_s / 3600.0 * used as f64),
+        cpu_seconds: cpu_s,
+        trials_per_cpu_hour: cpu_s.map(|c| per_hour(trials_run, c / 3600.0)),
         real_time_factor: run::rate(new_sim, wall_s),
     });
     let missing = plan

@@ -37,6 +37,12 @@ pub struct RunThroughput {
     pub trials_per_hour: f64,
     /// `trials_run` per core-hour, the hours of wall time times `cores_used`.
     pub trials_per_core_hour: f64,
+    /// CPU time (user and system, all threads) the process spent while the trials ran, s;
+    /// null where the platform does not say.
+    pub cpu_seconds: Option<f64>,
+    /// `trials_run` per hour of `cpu_seconds`: the throughput a core gives when it is not
+    /// shared (on a loaded machine `trials_per_core_hour` is lower).
+    pub trials_per_cpu_hour: Option<f64>,
     /// Simulated seconds of the trials run per wall second (all jobs together).
     pub real_time_factor: f64,
 }
