@@ -6,7 +6,7 @@
 //! depends on its seed alone, so the lines are the same whatever `--jobs`, `--shard` or a
 //! resume is, apart from the wall-clock fields.
 //!
-//! The parts: [`seeds`] (which seeds a run covers), [`line`] (the line format and the
+//! The parts: [`seeds`] (which seeds a run covers), [`mod@line`] (the line format and the
 //! experiment's identity), [`store`] (trial files: append, read back, torn lines),
 //! [`progress`] (stderr), [`summary`] (the closing summary and throughput), [`merge`].
 

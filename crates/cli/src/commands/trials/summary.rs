@@ -188,18 +188,21 @@ impl TrialsSummary {
         );
         match &self.throughput {
             Throughput::Run(r) => {
+                let cpu = r
+                    .trials_per_cpu_hour
+                    .map_or(String::new(), |c| format!(", {c:.0} per CPU-hour"));
                 t += &format!(
-                "{} trials run ({} resumed) in {:.1} s on {} jobs, {} cores: {:.0} trials/hour, \
-                     {:.0} trials per core-hour (real-time factor {:.1})\n",
-                r.trials_run,
-                r.trials_resumed,
-                r.wall_seconds,
-                r.jobs,
-                r.cores,
-                r.trials_per_hour,
-                r.trials_per_core_hour,
-                r.real_time_factor
-            )
+                    "{} trials run ({} resumed) in {:.1} s on {} jobs, {} cores: {:.0} trials/hour, \
+                     {:.0} trials per core-hour{cpu} (real-time factor {:.1})\n",
+                    r.trials_run,
+                    r.trials_resumed,
+                    r.wall_seconds,
+                    r.jobs,
+                    r.cores,
+                    r.trials_per_hour,
+                    r.trials_per_core_hour,
+                    r.real_time_factor
+                )
             }
             Throughput::Merged(m) => {
                 t += &format!(
