@@ -253,19 +253,18 @@ fn open_sink(args: &TrialsArgs, id: &Identity) -> CliResult<(Sink, BTreeMap<u64,
         Some(f) => {
             let (complete, torn) = (f.complete_len, f.torn_len);
             let done = store::check(f, path, "--out", id, "this run's")?;
-            (done, (torn > 0).then_some(complete))
+            (done, (torn > 0).then_some((complete, torn)))
         }
         None => (BTreeMap::new(), None),
     };
     let mut appender = Appender::open(path)?;
-    if let Some(len) = torn {
-        let bytes = std::fs::metadata(path).map_or(0, |m| m.len()) - len;
+    if let Some((complete, bytes)) = torn {
         eprintln!(
             "cordon trials: {}: dropped a torn last line ({bytes} bytes, a write cut short); \
              its trial runs again",
             path.display()
         );
-        appender.truncate(len)?;
+        appender.truncate(complete)?;
     }
     let done = done.into_iter().map(|(s, l)| (s, l.line)).collect();
     Ok((Sink::File(appender), done))
