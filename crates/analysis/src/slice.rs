@@ -34,6 +34,13 @@ pub struct Slice {
     pub steps: Vec<f64>,
     /// Hull perimeter (m) at each sample of each row.
     pub perimeter: Vec<Vec<f64>>,
+    /// Arc length (m) of each row's point straight below box 1's centre ([`below_origin`]):
+    /// where the figures start p3, so that p3 = 0 moves continuously with θ3. (The walk's
+    /// own start, the boundary's lowest vertex, jumps along the bottom edge where an edge of
+    /// box 3 turns horizontal, at θ3 = 90° for rectangles: measured from it, the rows above
+    /// and below 90° are shifted against each other, a seam in the heat map that is not in
+    /// the potential.)
+    pub below_m: Vec<f64>,
     /// Smallest perimeter in the slice, metres, and where: (θ3 deg, p3 m).
     pub min: (f64, f64, f64),
 }
@@ -78,6 +85,7 @@ pub fn slice(boxes: &[BoxDims], box2: &Pose, dtheta: f64, res: f64) -> Result<Sl
         lengths: Vec::new(),
         steps: Vec::new(),
         perimeter: Vec::new(),
+        below_m: Vec::new(),
         min: (f64::INFINITY, 0.0, 0.0),
     };
     let mut j = 0;
@@ -107,6 +115,7 @@ pub fn slice(boxes: &[BoxDims], box2: &Pose, dtheta: f64, res: f64) -> Result<Sl
         }
         out.theta3_deg.push(theta.to_degrees());
         out.lengths.push(b.length());
+        out.below_m.push(below_origin(&b));
         out.steps.push(step);
         out.perimeter.push(row);
         j += 1;
@@ -141,6 +150,49 @@ pub fn profile(
             )
         })
         .collect())
+}
+
+/// The arc length (m, along the walk from the lowest vertex) of the boundary point straight
+/// below box 1's centre: the lowest crossing of the vertical line x = 0 below the origin
+/// (the boundary encloses box 1's obstacle, which holds the origin, so there is one; 0 if
+/// the boundary is degenerate). It moves continuously with θ3, unlike the walk's start.
+pub fn below_origin(b: &ClosedBoundary) -> f64 {
+    let pts = b.points();
+    let n = pts.len();
+    let mut best: Option<geom::DVec2> = None;
+    for i in 0..n {
+        let (p, q) = (pts[i], pts[(i + 1) % n]);
+        if (p.x <= 0.0) == (q.x <= 0.0) {
+            continue;
+        }
+        let t = -p.x / (q.x - p.x);
+        let y = p.y + t * (q.y - p.y);
+        if y < 0.0 && best.is_none_or(|c| y < c.y) {
+            best = Some(geom::DVec2::new(0.0, y));
+        }
+    }
+    best.map_or(0.0, |c| b.project(c).0)
+}
+
+/// `s` (m, along the walk from the lowest vertex) measured instead from `below` (m, see
+/// [`below_origin`]) on a boundary of `length` (m), in `[0, length)`.
+pub fn from_below(s: f64, below: f64, length: f64) -> f64 {
+    if length > 0.0 {
+        (s - below).rem_euclid(length)
+    } else {
+        0.0
+    }
+}
+
+/// [`below_origin`] of the boundary for box 3 at heading `theta3` (rad), and that
+/// boundary's length (m).
+pub fn below_origin_at(
+    boxes: &[BoxDims],
+    box2: &Pose,
+    theta3: f64,
+) -> Result<(f64, f64), SliceError> {
+    let b = boundary(boxes, box2, theta3.rem_euclid(std::f64::consts::PI))?;
+    Ok((below_origin(&b), b.length()))
 }
 
 /// Box 2's pose from its slice coordinates: heading θ2 (rad) and arc length p2 (m) along

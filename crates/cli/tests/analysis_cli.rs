@@ -282,8 +282,8 @@ fn sim_reports_and_refuses_bad_input() {
     // The replay holds the run: 1 s at 30 frames/s, plus the first frame.
     let page = std::fs::read_to_string(&html).unwrap();
     let data = lab::replay::embedded_json(&page).expect("the page embeds its data");
-    let replay: serde_json::Value = serde_json::from_str(data).unwrap();
-    assert_eq!(replay["frames"].as_array().unwrap().len(), 31);
+    let replay: lab::replay::Replay = serde_json::from_str(data).unwrap();
+    assert_eq!(replay.frames.len(), 31);
     refused(
         &[
             "sim",

@@ -206,10 +206,15 @@ fn scene_svg_and_png() {
     let (shapes, outlines) = sample_shapes();
     for ext in ["svg", "png"] {
         let out = dir.join(format!("scene.{ext}"));
-        figures::scene(&out, &shapes, &outlines, "Three boxes & their hull").unwrap();
+        let axes = Axes::new("Three boxes & their hull", "x (m)", "y (m)", "");
+        figures::scene(&out, &shapes, &outlines, &axes).unwrap();
         match ext {
-            // The SVG escapes '&'.
-            "svg" => check_svg(&out, "Three boxes &amp; their hull"),
+            // The SVG escapes '&' and names both axes with their unit.
+            "svg" => {
+                check_svg(&out, "Three boxes &amp; their hull");
+                check_svg(&out, "x (m)");
+                check_svg(&out, "y (m)");
+            }
             _ => check_png(&out),
         }
     }
@@ -265,7 +270,7 @@ fn errors_leave_no_file() {
     assert_eq!(fs::read(&out).unwrap(), before);
 
     let missing = dir.join("no/such/dir/fig.svg");
-    let err = figures::scene(&missing, &[], &[], "x").unwrap_err();
+    let err = figures::scene(&missing, &[], &[], &Axes::new("x", "", "", "")).unwrap_err();
     assert!(matches!(err, FigureError::Io { .. }), "{err}");
     assert!(err.to_string().contains("no/such/dir"), "{err}");
     no_temp_files(&dir);
@@ -418,7 +423,12 @@ fn render_samples() {
             &dir.join(format!("scene.{ext}")),
             &shapes,
             &outlines,
-            "Arrangements: jammed (left) and settled (right)",
+            &Axes::new(
+                "Arrangements: jammed (left) and settled (right)",
+                "x (m)",
+                "y (m)",
+                "",
+            ),
         )
         .unwrap();
     }

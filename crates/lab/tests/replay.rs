@@ -3,7 +3,7 @@
 use geom::{DVec2, Pose};
 use lab::replay::{
     embedded_json, from_world_run, render_html, write_html, BoxShape, Recorder, Replay,
-    ReplayError, RobotShape, Scene, WorldRecorder, FORMAT,
+    ReplayError, RobotShape, Role, Scene, WorldRecorder, FORMAT,
 };
 
 /// Steps the three-box scene for `seconds` and records it at 30 frames/s.
@@ -58,6 +58,10 @@ fn a_physics_run_round_trips_through_the_html() {
         replay.robots.len(),
         2,
         "the two pullers are drawn as robots"
+    );
+    assert!(
+        replay.robots.iter().all(|r| r.role == Role::Puller),
+        "and known as pullers, so the page calls them so"
     );
     assert_eq!(replay.rope_segments, vec![40]);
     let html = render_html(&replay).unwrap();
@@ -427,6 +431,75 @@ fn a_long_run_stays_small() {
     let html = render_html(&replay).unwrap();
     let mb = html.len() as f64 / 1e6;
     assert!(mb < 5.0, "a 60 s run is {mb:.2} MB");
+}
+
+/// A run whose controllers finish in the last control period: the state labels change after
+/// the last step, at the time of the last frame. The final frame forced at that time must
+/// show the final states (issue: prebound's Clyde showed "passive: dig in" after its
+/// "DigIn -> Done" event).
+#[test]
+fn the_last_frame_shows_the_states_after_the_last_event() {
+    let scene = Scene {
+        title: "last frame".into(),
+        boxes: vec![],
+        robots: vec![RobotShape::disk("Clyde", 0.17, "#d55e00")],
+        rope_segments: vec![],
+    };
+    let mut rec = Recorder::new(scene, 30.0).unwrap();
+    let pose = [Pose::new(0.0, 0.0, 0.0)];
+    for step in 0..=60 {
+        let t = step as f64 / 60.0;
+        rec.push_frame(t, &[], &pose, &["passive: dig in"], &[], &[])
+            .unwrap();
+    }
+    rec.push_event(1.0, "Clyde", "state: DigIn → Done").unwrap();
+    let frames = rec.frame_count();
+    // The run ends at the time of the last frame, its controller now done.
+    let moved = [Pose::new(0.01, 0.0, 0.0)];
+    assert!(!rec.force_frame(1.0, &[], &moved, &["done"], &[], &[]).unwrap());
+    assert_eq!(rec.frame_count(), frames, "replaced, not added");
+    // A bad final frame is refused and the frame before it kept.
+    assert!(rec.force_frame(1.0, &[], &[], &["done"], &[], &[]).is_err());
+    let replay = rec.finish().unwrap();
+    let last = replay.frames.last().unwrap();
+    assert_eq!(last.states, ["done"]);
+    assert_eq!(last.robots[0].x_mm, 10);
+    let back = parse_back(&render_html(&replay).unwrap());
+    assert_eq!(back.frames.last().unwrap().states, ["done"]);
+    assert_eq!(back.frames[frames - 2].states, ["passive: dig in"]);
+}
+
+/// The embedded frames are delta-encoded text that a changed byte makes unreadable with an
+/// error naming the stream, never a panic or a silently different replay.
+#[test]
+fn a_corrupted_frame_stream_is_an_error() {
+    let html = render_html(&synthetic_robot_run(2.0)).unwrap();
+    let json = embedded_json(&html).unwrap();
+    let mut v: serde_json::Value = serde_json::from_str(json).unwrap();
+    assert_eq!(v["frames"]["encoding"], "delta-zigzag-varint-b64");
+    let rope = v["frames"]["rope"].as_str().unwrap().to_owned();
+    v["frames"]["rope"] = serde_json::Value::String(format!("{rope}A"));
+    let err = serde_json::from_value::<Replay>(v.clone()).unwrap_err();
+    assert!(err.to_string().contains("frames.rope"), "{err}");
+    v["frames"]["rope"] = serde_json::Value::String(rope.replacen('A', "*", 1));
+    let err = serde_json::from_value::<Replay>(v).unwrap_err();
+    assert!(err.to_string().contains("not base-64"), "{err}");
+}
+
+/// The page's decoder and colours are those of the Rust side.
+#[test]
+fn the_viewer_shares_the_encoding_and_the_tension_colours() {
+    let html = render_html(&synthetic_robot_run(1.0)).unwrap();
+    assert!(html.contains(lab::replay::wire::ENCODING));
+    assert!(html.contains("ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_"));
+    let stops: Vec<String> = lab::figures::TENSION_STOPS
+        .iter()
+        .map(|(r, g, b)| format!("[{r}, {g}, {b}]"))
+        .collect();
+    assert!(
+        html.contains(&format!("const TENSION_STOPS = [{}];", stops.join(", "))),
+        "viewer.js's TENSION_STOPS differ from lab::figures::TENSION_STOPS"
+    );
 }
 
 /// A synthetic run with robots of both shapes, state changes and events: what the robots

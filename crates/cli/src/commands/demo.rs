@@ -153,9 +153,14 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     });
     let elapsed_s = started.elapsed().as_secs_f64();
     let mut summaries = Vec::new();
-    for ((sc, ..), report) in runs.iter().zip(reports) {
+    let n_acts = runs.len();
+    for (k, ((sc, ..), report)) in runs.iter().zip(reports).enumerate() {
         let summary = RunSummary::new(sc, report?);
         if !args.json {
+            if k > 0 {
+                println!();
+            }
+            println!("{}", act_heading(k, n_acts, &summary));
             summary.print_table();
         }
         let failed = summary.report.error.is_some();
@@ -185,6 +190,7 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     if args.json {
         print_json(&demo)?;
     } else if demo.acts.len() > 1 {
+        println!();
         println!(
             "the experiment: {:.1} s simulated in {:.2} s (real-time factor {:.1})",
             demo.sim_seconds, demo.wall_seconds, demo.real_time_factor
@@ -210,6 +216,17 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
         a.outcome()?;
     }
     Ok(())
+}
+
+/// The line above an act's table: which act, scenario, plan and seed it is.
+fn act_heading(k: usize, n: usize, s: &RunSummary) -> String {
+    format!(
+        "act {} of {n}: scenario `{}`, plan {}, seed {}",
+        k + 1,
+        s.scenario,
+        s.plan.join(","),
+        s.seed
+    )
 }
 
 /// A hidden folder next to the output folder that the run writes into; removed on drop

@@ -3,7 +3,7 @@
 use crate::commands::sim::load;
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
-use lab::figures::{self, Shape};
+use lab::figures;
 use lab::replay;
 use lab::scenario::Scenario;
 use robots::plan::{parse_plan, run_plan, PlanReport, PlanStep};
@@ -207,11 +207,15 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         bonnie,
         clyde,
     } = p;
+    let scale_n = tension_scale_n(&rig, bonnie, clyde);
     let mut recorder = match out.html {
-        Some(_) => Some(
-            replay::Recorder::new(replay_scene(&rig, &sc.file.name), 30.0)
-                .map_err(|e| CliError::Failed(format!("replay: {e}")))?,
-        ),
+        Some(_) => {
+            let mut rec = replay::Recorder::new(replay_scene(&rig, &sc.file.name), 30.0)
+                .map_err(|e| CliError::Failed(format!("replay: {e}")))?;
+            rec.set_tension_scale_n(scale_n)
+                .map_err(|e| CliError::Failed(format!("replay: {e}")))?;
+            Some(rec)
+        }
         None => None,
     };
     let mut replay_error: Option<replay::ReplayError> = None;
@@ -221,7 +225,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         }
     }
     if let Some(dir) = out.svg_dir {
-        snapshot(&dir.join(snapshot_name(0, "start")), &rig, "start")?;
+        snapshot(&dir.join(snapshot_name(0, "start")), &rig, "start", scale_n)?;
     }
     let mut total = PlanReport {
         tasks: vec![],
@@ -258,6 +262,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
                 &dir.join(snapshot_name(k + 1, item)),
                 &rig,
                 &format!("after {}", item.trim()),
+                scale_n,
             )?;
         }
         if r.error.is_some() {
@@ -445,54 +450,78 @@ pub fn run(args: RunArgs) -> CliResult<()> {
     summary.outcome()
 }
 
-/// Boxes filled, robots as 16-gons (or rectangles) with a heading tick, the rope as a line.
-fn snapshot(path: &Path, rig: &Rig, what: &str) -> CliResult<()> {
+/// The top of the tension colour scale of a rig's replay and snapshots, N: the full drive
+/// forces of the two robots holding the rope's ends added (the most they can pull against
+/// each other with), rounded up to a multiple of 50 N. Fixed by the scenario's robots, not
+/// by the run, so every snapshot and the replay of a scenario share one scale.
+pub fn tension_scale_n(rig: &Rig, bonnie: usize, clyde: usize) -> f64 {
+    let f = rig.robots[bonnie].spec.max_force_n + rig.robots[clyde].spec.max_force_n;
+    ((f / 50.0).ceil() * 50.0).max(50.0)
+}
+
+/// The floor as the replay shows it: tan boxes, robots in their replay colours with their
+/// states, the rope coloured by tension on the scenario's fixed scale.
+fn snapshot(path: &Path, rig: &Rig, what: &str, scale_n: f64) -> CliResult<()> {
     let s = rig.world.state();
-    let mut shapes = Vec::new();
-    for (k, &b) in rig.boxes.iter().enumerate() {
-        shapes.push(Shape {
-            vertices: robots::metrics::body_corners(&rig.world, b)
+    let boxes = rig
+        .boxes
+        .iter()
+        .enumerate()
+        .map(|(k, &b)| figures::FloorBox {
+            corners: robots::metrics::body_corners(&rig.world, b)
                 .iter()
                 .map(|v| (v.x, v.y))
                 .collect(),
-            label: format!("{}", k + 1),
-            color: k,
-            filled: true,
-        });
-    }
-    let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
-    for (k, r) in rig.robots.iter().enumerate() {
-        let c = s.body_position[r.body];
-        let a = s.body_angle[r.body];
-        let n = 16;
-        let vertices = (0..n)
-            .map(|i| {
-                let p = c + r
-                    .spec
-                    .rim_at(std::f64::consts::TAU * i as f64 / n as f64)
-                    .rotate(physics::DVec2::from_angle(a));
-                (p.x, p.y)
-            })
-            .collect();
-        shapes.push(Shape {
-            vertices,
-            label: r.name.clone(),
-            color: 4 + k,
-            filled: false,
-        });
-        let tip = c + physics::DVec2::from_angle(a) * r.spec.half_length();
-        lines.push(vec![(c.x, c.y), (tip.x, tip.y)]);
-    }
-    if let Some(rope) = rig.rope {
-        lines.push(
-            rig.world
-                .rope_nodes(rope)
-                .iter()
-                .map(|v| (v.x, v.y))
-                .collect(),
-        );
-    }
-    let title = format!("{what}, t = {:.1} s", rig.world.time());
-    figures::scene(path, &shapes, &lines, &title)
-        .map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
+            label: format!("box {}", k + 1),
+        })
+        .collect();
+    let robots = rig
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let c = s.body_position[r.body];
+            let a = s.body_angle[r.body];
+            let outline: Vec<(f64, f64)> = match r.spec.kind {
+                robots::RobotKind::Pioneer => robots::metrics::body_corners(&rig.world, r.body)
+                    .iter()
+                    .map(|v| (v.x, v.y))
+                    .collect(),
+                robots::RobotKind::B14 => (0..48)
+                    .map(|i| {
+                        let p = c + physics::DVec2::from_angle(std::f64::consts::TAU * i as f64 / 48.0)
+                            * r.spec.radius_m;
+                        (p.x, p.y)
+                    })
+                    .collect(),
+            };
+            figures::FloorRobot {
+                name: r.name.clone(),
+                state: r.state.to_string(),
+                outline,
+                centre: (c.x, c.y),
+                heading_rad: a,
+                front_m: r.spec.half_length(),
+                colour: figures::hex_colour(replay::robot_colour(k)),
+            }
+        })
+        .collect();
+    let ropes = rig
+        .rope
+        .map(|rope| {
+            vec![figures::FloorRope {
+                nodes: rig.world.rope_nodes(rope).iter().map(|v| (v.x, v.y)).collect(),
+                tensions_n: rig.world.segment_tension(rope).to_vec(),
+            }]
+        })
+        .unwrap_or_default();
+    let floor = figures::Floor {
+        title: format!("{what}, t = {:.1} s", rig.world.time()),
+        boxes,
+        robots,
+        ropes,
+        tension_scale_n: scale_n,
+        tension_scale_note: "scale fixed for the scenario".into(),
+    };
+    figures::floor(path, &floor).map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
 }

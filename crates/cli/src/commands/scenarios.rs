@@ -18,10 +18,37 @@ enum ScenariosCommand {
     },
 }
 
+/// Width the listing is wrapped to, columns: the name column, two spaces, the description.
+const LINE_WIDTH: usize = 100;
+
+/// `text` broken at spaces into lines of at most `width` characters (a longer word gets a
+/// line of its own).
+fn wrap(text: &str, width: usize) -> Vec<String> {
+    let width = width.max(20);
+    let mut lines = vec![String::new()];
+    for word in text.split_whitespace() {
+        let cur = lines.last_mut().expect("one line at least");
+        if !cur.is_empty() && cur.chars().count() + 1 + word.chars().count() > width {
+            lines.push(word.to_string());
+        } else {
+            if !cur.is_empty() {
+                cur.push(' ');
+            }
+            cur.push_str(word);
+        }
+    }
+    lines
+}
+
 /// Runs `scenarios`.
 pub fn run(args: ScenariosArgs) -> CliResult<()> {
     match args.command {
         None => {
+            let width = lab::scenario::BUILT_IN
+                .iter()
+                .map(|(n, _)| n.chars().count())
+                .max()
+                .unwrap_or(0);
             for (name, text) in lab::scenario::BUILT_IN {
                 let about = text
                     .lines()
@@ -29,7 +56,10 @@ pub fn run(args: ScenariosArgs) -> CliResult<()> {
                     .map(|l| l.trim_start_matches('#').trim())
                     .collect::<Vec<_>>()
                     .join(" ");
-                println!("{name:<12} {about}");
+                for (k, line) in wrap(&about, LINE_WIDTH.saturating_sub(width + 2)).iter().enumerate() {
+                    let label = if k == 0 { *name } else { "" };
+                    println!("{label:<width$}  {line}");
+                }
             }
             Ok(())
         }
@@ -50,5 +80,20 @@ pub fn run(args: ScenariosArgs) -> CliResult<()> {
                 ),
             )),
         },
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::wrap;
+
+    #[test]
+    fn wrapping_keeps_lines_within_the_width() {
+        let text = "one two three four five six seven eight nine ten eleven twelve thirteen";
+        let lines = wrap(text, 20);
+        assert!(lines.len() > 2);
+        assert!(lines.iter().all(|l| l.chars().count() <= 20), "{lines:?}");
+        assert_eq!(lines.join(" "), text);
+        assert_eq!(wrap("", 20), vec![String::new()]);
     }
 }

@@ -2,7 +2,7 @@
 
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
-use lab::figures::{self, Shape};
+use lab::figures;
 use lab::scenario::{self, Scenario};
 use lab::sim::{run_with_replay as simulate, SimError};
 use std::path::{Path, PathBuf};
@@ -108,16 +108,16 @@ pub fn run(args: SimArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// The final scene: boxes filled, the rope as a line, point pullers as small squares and
-/// puller bodies as their disks.
+/// The final scene as the replay shows it: tan boxes, the rope coloured by tension (the
+/// scale fitted to this snapshot), point pullers as small disks and puller bodies as theirs.
 fn draw(path: &Path, sc: &Scenario, world: &physics::World) -> CliResult<()> {
     let s = world.state();
-    let mut shapes: Vec<Shape> = sc
+    let boxes = sc
         .box_dims()
         .iter()
         .enumerate()
-        .map(|(i, d)| Shape {
-            vertices: d
+        .map(|(i, d)| figures::FloorBox {
+            corners: d
                 .corners(&geom::Pose {
                     position: s.body_position[i],
                     heading: s.body_angle[i],
@@ -125,41 +125,64 @@ fn draw(path: &Path, sc: &Scenario, world: &physics::World) -> CliResult<()> {
                 .iter()
                 .map(|v| (v.x, v.y))
                 .collect(),
-            label: format!("{}", i + 1),
-            color: i,
-            filled: true,
+            label: format!("box {}", i + 1),
         })
         .collect();
     let slots = sc.puller_slots();
     let positions = lab::sim::puller_positions(&slots, world);
-    for (k, (p, f)) in positions.iter().zip(&sc.file.pullers).enumerate() {
-        let vertices = match f.radius {
-            // A 32-gon: round to the eye at any size the figure draws a drive.
-            Some(r) => (0..32)
-                .map(|i| {
-                    let a = std::f64::consts::TAU * i as f64 / 32.0;
-                    (p.x + r * a.cos(), p.y + r * a.sin())
-                })
-                .collect(),
-            None => {
-                let h = 0.04;
-                vec![
-                    (p.x - h, p.y - h),
-                    (p.x + h, p.y - h),
-                    (p.x + h, p.y + h),
-                    (p.x - h, p.y + h),
-                ]
+    let robots = positions
+        .iter()
+        .zip(&sc.file.pullers)
+        .enumerate()
+        .map(|(k, (p, f))| {
+            let r = f.radius.unwrap_or(lab::replay::PULLER_RADIUS_M);
+            figures::FloorRobot {
+                name: format!("puller {}", k + 1),
+                state: String::new(),
+                // A 48-gon: round to the eye at any size the figure draws it.
+                outline: (0..48)
+                    .map(|i| {
+                        let a = std::f64::consts::TAU * i as f64 / 48.0;
+                        (p.x + r * a.cos(), p.y + r * a.sin())
+                    })
+                    .collect(),
+                centre: (p.x, p.y),
+                heading_rad: 0.0,
+                front_m: 0.0,
+                colour: figures::hex_colour(lab::replay::robot_colour(k)),
             }
-        };
-        shapes.push(Shape {
-            vertices,
-            label: format!("P{}", k + 1),
-            color: 6,
-            filled: true,
+        })
+        .collect();
+    let mut ropes = Vec::new();
+    let mut max_t = 0.0f64;
+    for k in 0..world.model().ropes.len() {
+        let t = world.segment_tension(k);
+        max_t = t.iter().fold(max_t, |m, &x| m.max(x));
+        ropes.push(figures::FloorRope {
+            nodes: world.rope_nodes(k).iter().map(|v| (v.x, v.y)).collect(),
+            tensions_n: t.to_vec(),
         });
     }
-    let rope: Vec<(f64, f64)> = s.particle_position.iter().map(|v| (v.x, v.y)).collect();
-    let title = format!("{} at t = {:.1} s", sc.file.name, s.time);
-    figures::scene(path, &shapes, &[rope], &title)
-        .map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
+    let scale = nice_ceil(max_t.max(1.0));
+    let floor = figures::Floor {
+        title: format!("{} at t = {:.1} s", sc.file.name, s.time),
+        boxes,
+        robots,
+        ropes,
+        tension_scale_n: scale,
+        tension_scale_note: format!("scale fitted to this snapshot (max {max_t:.1} N)"),
+    };
+    figures::floor(path, &floor).map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
+}
+
+/// The smallest of 1, 1.2, 1.5, 2, 2.5, 3, 4, 5, 6, 8 × 10ᵏ that is at least `x` (> 0): the
+/// replay page's rule for the top of a fitted tension scale.
+fn nice_ceil(x: f64) -> f64 {
+    let p = 10f64.powf(x.log10().floor());
+    for m in [1.0, 1.2, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 8.0, 10.0] {
+        if m * p >= x * (1.0 - 1e-9) {
+            return m * p;
+        }
+    }
+    10.0 * p
 }

@@ -206,7 +206,9 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         let b3 = &p.poses[2];
         let pose = Pose::new(b3.x, b3.y, b3.heading_deg.to_radians());
         let (t, s, _) = project(&boxes, &box2, &pose).map_err(slice_error)?;
-        path.push((s, t));
+        let (below, len) = analysis::slice::below_origin_at(&boxes, &box2, t.to_radians())
+            .map_err(slice_error)?;
+        path.push((analysis::slice::from_below(s, below, len), t));
     }
 
     std::fs::create_dir_all(&args.out)
@@ -219,27 +221,41 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
     );
     let axes6 = Axes::new(
         &title6,
-        "p3: arc length along the boundary (m)",
+        P3_LABEL,
         "θ3 (deg)",
         "hull perimeter (m)",
     );
-    let marks = vec![(sl.min.2, sl.min.1, format!("min {:.3} m", sl.min.0))];
+    // The figures measure p3 from the point below box 1's centre (`Slice::below_m`).
+    let min_row = sl
+        .theta3_deg
+        .iter()
+        .position(|&t| t == sl.min.1)
+        .unwrap_or(0);
+    let min_p3 = analysis::slice::from_below(sl.min.2, sl.below_m[min_row], sl.lengths[min_row]);
+    let marks = vec![(min_p3, sl.min.1, format!("min {:.3} m", sl.min.0))];
     let axes8 = Axes::new(
         "Settling path of box 3 on the potential",
-        "p3: arc length along the boundary (m)",
+        P3_LABEL,
         "θ3 (deg)",
         "hull perimeter (m)",
     );
+    let (below, len) =
+        analysis::slice::below_origin_at(&boxes, &box2, theta3).map_err(slice_error)?;
+    let mut points: Vec<(f64, f64)> = prof
+        .iter()
+        .map(|&(s, v)| (analysis::slice::from_below(s, below, len), v))
+        .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
     let series = vec![Series {
         name: format!("θ3 = {:.1}°", theta3.to_degrees()),
-        points: prof.clone(),
+        points,
     }];
     let axes7 = Axes::new(
         &format!(
             "Perimeter along the whole boundary, θ3 = {:.1}°",
             theta3.to_degrees()
         ),
-        "p3: arc length along the boundary (m)",
+        P3_LABEL,
         "hull perimeter (m)",
         "",
     );
@@ -298,7 +314,11 @@ fn fig_error(e: figures::FigureError) -> CliError {
     CliError::Failed(format!("cannot write figure: {e}"))
 }
 
-/// The slice as a heat-map grid: columns of width `res` along p3, NaN past a row's length.
+/// The x axis of Figures 6-8: p3 measured from the point below box 1's centre.
+const P3_LABEL: &str = "p3: arc length from below box 1 (m)";
+
+/// The slice as a heat-map grid: columns of width `res` along p3 (measured from the point
+/// below box 1's centre, `Slice::below_m`), NaN past a row's length.
 fn slice_grid(sl: &Slice, res: f64) -> Grid {
     let max_len = sl.lengths.iter().fold(0.0f64, |m, &l| m.max(l));
     let nx = ((max_len / res).ceil() as usize).clamp(1, 1200);
@@ -314,7 +334,8 @@ fn slice_grid(sl: &Slice, res: f64) -> Grid {
         for ix in 0..nx {
             let s = (ix as f64 + 0.5) * dx;
             if s < sl.lengths[iy] {
-                let i = ((s / sl.steps[iy]).round() as usize).min(row.len() - 1);
+                let walk = (s + sl.below_m[iy]).rem_euclid(sl.lengths[iy]);
+                let i = ((walk / sl.steps[iy]).round() as usize) % row.len();
                 z[iy * nx + ix] = row[i];
             }
         }
@@ -391,5 +412,6 @@ pub fn draw_settle(
         "Settling: perimeter {:.3} m → {:.3} m ({:?})",
         settled.path[0].perimeter, settled.final_state.perimeter, settled.kind
     );
-    figures::scene(path, &shapes, &outlines, &title).map_err(fig_error)
+    let axes = Axes::new(&title, "x (m)", "y (m)", "");
+    figures::scene(path, &shapes, &outlines, &axes).map_err(fig_error)
 }

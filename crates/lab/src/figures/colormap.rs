@@ -3,6 +3,32 @@
 
 use std::sync::OnceLock;
 
+/// The rope's tension colours, slack (0) to the top of the scale: the plasma map without
+/// its palest end, which would vanish on a light floor. The replay page uses the same stops
+/// (`TENSION_STOPS` in `replay/viewer.js`; a test keeps the two equal).
+pub const TENSION_STOPS: [(u8, u8, u8); 5] = [
+    (13, 8, 135),
+    (106, 0, 168),
+    (177, 42, 144),
+    (225, 100, 98),
+    (246, 150, 40),
+];
+
+/// The colour of a tension `t_n` (N) on a scale from 0 to `max_n` (N; values beyond it take
+/// the top colour), interpolated linearly in sRGB between [`TENSION_STOPS`] as the replay
+/// page does.
+pub fn tension_colour(t_n: f64, max_n: f64) -> (u8, u8, u8) {
+    let u = if max_n > 0.0 && t_n.is_finite() {
+        (t_n / max_n).clamp(0.0, 1.0)
+    } else {
+        0.0
+    } * (TENSION_STOPS.len() - 1) as f64;
+    let i = (u.floor() as usize).min(TENSION_STOPS.len() - 2);
+    let (a, b, f) = (TENSION_STOPS[i], TENSION_STOPS[i + 1], u - i as f64);
+    let mix = |x: u8, y: u8| (x as f64 + (y as f64 - x as f64) * f).round() as u8;
+    (mix(a.0, b.0), mix(a.1, b.1), mix(a.2, b.2))
+}
+
 /// Grey used for cells without data.
 pub(crate) const NO_DATA: (u8, u8, u8) = (200, 200, 200);
 

@@ -14,6 +14,7 @@
 //! Units belong in the caller's axis labels (for example `"θ₃ (rad)"`).
 
 mod colormap;
+mod floor;
 mod font;
 mod heatmap;
 mod layout;
@@ -24,7 +25,7 @@ mod ticks;
 
 use std::path::{Path, PathBuf};
 
-pub use colormap::viridis;
+pub use colormap::{tension_colour, viridis, TENSION_STOPS};
 
 /// A regular grid of values `z[iy][ix]` over `x` in `[x_min, x_max]` (`nx` columns) and `y`
 /// in `[y_min, y_max]` (`ny` rows).
@@ -341,7 +342,8 @@ pub fn line_plot(
 }
 
 /// Writes a scene of polygons with equal aspect ratio (one data unit is as long on both axes):
-/// e.g. the box outlines of an arrangement, or several arrangements side by side.
+/// e.g. the box outlines of an arrangement, or several arrangements side by side, titled
+/// `axes.title` with `axes.x_label` and `axes.y_label` on the axes (`axes.z_label` unused).
 ///
 /// Each [`Shape`] is outlined in its palette colour, optionally filled with a translucent tint,
 /// and labelled at its centroid. `outlines` are extra polylines drawn dashed and thinner in
@@ -353,13 +355,99 @@ pub fn scene(
     path: &Path,
     shapes: &[Shape],
     outlines: &[Vec<(f64, f64)>],
-    title: &str,
+    axes: &Axes,
 ) -> Result<(), FigureError> {
     let format = Format::from_path(path)?;
     let fig = scene::Scene {
         shapes,
         outlines,
-        title,
+        axes,
     };
     output::write(path, format, &fig)
+}
+
+/// A top-down snapshot of a run's floor for [`floor`]: what the HTML replay shows at one
+/// instant, in its colours.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct Floor {
+    /// Title drawn above the plot.
+    pub title: String,
+    /// The boxes.
+    pub boxes: Vec<FloorBox>,
+    /// The robots (or pullers).
+    pub robots: Vec<FloorRobot>,
+    /// The ropes.
+    pub ropes: Vec<FloorRope>,
+    /// Top of the tension colour scale, N (> 0).
+    pub tension_scale_n: f64,
+    /// What the scale is, printed with the colour bar's label (e.g. `"scale fixed for the
+    /// scenario"`, `"scale fitted to this snapshot"`).
+    pub tension_scale_note: String,
+}
+
+/// A box of a [`Floor`]: a rectangle's four corners (m, in order) and its label (`"box 3"`;
+/// drawn inside the box when it fits, else only its number, else not at all).
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FloorBox {
+    /// Corners, m, in order round the rectangle.
+    pub corners: Vec<(f64, f64)>,
+    /// Label.
+    pub label: String,
+}
+
+/// A robot of a [`Floor`]: its outline filled in its colour, a heading tick, and a tag with
+/// its name and state placed outside it, clear of the rope where there is room.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FloorRobot {
+    /// Name, first line of its tag.
+    pub name: String,
+    /// State, second line of its tag.
+    pub state: String,
+    /// Outline, m (a polygon; a disk as a many-sided one).
+    pub outline: Vec<(f64, f64)>,
+    /// Centre, m.
+    pub centre: (f64, f64),
+    /// Heading, rad, counter-clockwise from +x.
+    pub heading_rad: f64,
+    /// Distance from the centre to its front, m (the heading tick's length).
+    pub front_m: f64,
+    /// Fill colour, sRGB (the replay's: [`crate::replay::robot_colour`]).
+    pub colour: (u8, u8, u8),
+}
+
+/// A rope of a [`Floor`]: its nodes (m) and the tension of each segment (N), drawn thick
+/// and coloured by tension as in the replay.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FloorRope {
+    /// Nodes, m.
+    pub nodes: Vec<(f64, f64)>,
+    /// Tension of each segment, N (one fewer than nodes).
+    pub tensions_n: Vec<f64>,
+}
+
+/// Writes a [`Floor`] snapshot: equal aspect, axes `x (m)` and `y (m)`, the rope coloured by
+/// tension with a colour bar from 0 to `tension_scale_n` N.
+///
+/// # Errors
+/// Unsupported extension, a non-positive tension scale ([`FigureError::InvalidData`]), I/O
+/// or plotting failure.
+pub fn floor(path: &Path, floor: &Floor) -> Result<(), FigureError> {
+    let format = Format::from_path(path)?;
+    if !(floor.tension_scale_n.is_finite() && floor.tension_scale_n > 0.0) {
+        return Err(FigureError::InvalidData(format!(
+            "the tension scale must be positive and finite, got {} N",
+            floor.tension_scale_n
+        )));
+    }
+    output::write(path, format, &floor::FloorFigure { floor })
+}
+
+/// `"#rrggbb"` as sRGB, or mid grey when it is not such a colour.
+pub fn hex_colour(hex: &str) -> (u8, u8, u8) {
+    let h = hex.trim_start_matches('#');
+    let part = |i: usize| h.get(i..i + 2).and_then(|s| u8::from_str_radix(s, 16).ok());
+    match (h.len(), part(0), part(2), part(4)) {
+        (6, Some(r), Some(g), Some(b)) => (r, g, b),
+        _ => (128, 128, 128),
+    }
 }

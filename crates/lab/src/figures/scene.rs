@@ -5,14 +5,14 @@ use super::layout::{
 };
 use super::output::Figure;
 use super::ticks::Ticks;
-use super::{palette, FigureError, Shape};
+use super::{palette, Axes, FigureError, Shape};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
 pub(crate) struct Scene<'a> {
     pub shapes: &'a [Shape],
     pub outlines: &'a [Vec<(f64, f64)>],
-    pub title: &'a str,
+    pub axes: &'a Axes,
 }
 
 const OUTLINE: RGBColor = RGBColor(60, 60, 60);
@@ -46,7 +46,7 @@ fn centroid(v: &[(f64, f64)]) -> (f64, f64) {
 
 /// Widens `(x, y)` ranges symmetrically so one data unit has the same length in pixels on
 /// both axes of `rect`.
-fn equal_aspect(x: (f64, f64), y: (f64, f64), rect: Rect) -> ((f64, f64), (f64, f64)) {
+pub(crate) fn equal_aspect(x: (f64, f64), y: (f64, f64), rect: Rect) -> ((f64, f64), (f64, f64)) {
     let (w, h) = (rect.w().max(1) as f64, rect.h().max(1) as f64);
     let u = ((x.1 - x.0) / w).max((y.1 - y.0) / h);
     let (cx, cy) = ((x.0 + x.1) / 2.0, (y.0 + y.1) / 2.0);
@@ -63,7 +63,7 @@ impl Figure for Scene<'_> {
         th: &Theme,
     ) -> Result<(), FigureError> {
         let (w, h) = root.dim_in_pixel();
-        let top = layout::title(root, th, self.title)?;
+        let top = layout::title(root, th, &self.axes.title)?;
         let pts = self
             .shapes
             .iter()
@@ -102,8 +102,8 @@ impl Figure for Scene<'_> {
         let mut ax = AxesLayout {
             x_ticks: Ticks::new(data.0 .0, data.0 .1, 6),
             y_ticks: Ticks::new(data.1 .0, data.1 .1, 5),
-            x_label: "",
-            y_label: "",
+            x_label: &self.axes.x_label,
+            y_label: &self.axes.y_label,
         };
         let mut rect = outer;
         for _ in 0..3 {

@@ -32,7 +32,7 @@
 //! let replay = rec.finish().unwrap();
 //! assert_eq!(replay.frames.len(), 30);
 //! let html = lab::replay::render_html(&replay).unwrap();
-//! assert!(html.contains("cordon-replay/1"));
+//! assert!(html.contains("cordon-replay/2"));
 //! // lab::replay::write_html(&replay, "run.html".as_ref()) writes it atomically.
 //! ```
 //!
@@ -45,35 +45,40 @@
 //!
 //! The HTML carries the [`Replay`] serialised as JSON in
 //! `<script type="application/json" id="replay-data">`, readable back with
-//! [`embedded_json`]. To keep a 60 s run at 30 frames/s with a 110-node rope at a few MB,
-//! frames are stored quantised (see [`Frame`]): positions in whole millimetres, headings in
-//! milliradians, tensions in tenths of a newton, so a value is within half a unit of what
-//! was pushed (0.5 mm, 0.5 mrad, 0.05 N). The JSON's `format` field is [`FORMAT`] and its
-//! `units` field spells the units out for a reader of the file.
+//! [`embedded_json`] and `serde_json::from_str::<Replay>`. Frames are stored quantised (see
+//! [`Frame`]): positions in whole millimetres, headings in milliradians, tensions in tenths
+//! of a newton, so a value is within half a unit of what was pushed (0.5 mm, 0.5 mrad,
+//! 0.05 N). In the JSON the frames are columns of delta-encoded integers packed into text
+//! (the `wire` module's layout, decoded by the page), about 1 byte per rope coordinate and
+//! frame: a 390 s run at 30 frames/s with a 141-node rope takes a few MB. The JSON's
+//! `format` field is [`FORMAT`] and its `units` field spells the units out for a reader of
+//! the file.
 //!
 //! # The page
 //!
 //! The floor is drawn with x right, y up (the world convention, angles counter-clockwise),
-//! fitted to the bounding box of everything over the whole run, with a metre grid and a
-//! scale bar. URL parameters let a headless browser check it: `#t=12.5` shows the replay at
-//! 12.5 s, `?play=1` (or `#play=1`) starts playing, `?speed=4` sets the speed. When it has
-//! drawn, the page sets `data-rendered="1"` on `<body>` (and `data-time` to the time shown);
-//! a script error sets `data-error` and shows a red banner. `scripts/replay-screenshot.sh`
-//! uses both.
+//! at first fitted to the boxes over the whole run (`docs/replay.md` describes the
+//! controls: wheel zoom, drag pan, fit buttons, speeds up to 64×, played by wall-clock
+//! time). URL parameters let a headless browser check it: `#t=12.5` shows the replay at
+//! 12.5 s, `?play=1` (or `#play=1`) starts playing, `?speed=4` sets the speed, `?view=all`
+//! fits everything instead of the group. When it has drawn, the page sets
+//! `data-rendered="1"` on `<body>` (and `data-time` to the time shown); a script error sets
+//! `data-error` and shows a red banner. `scripts/replay-screenshot.sh` uses both.
 
 mod html;
 mod recorder;
+pub mod wire;
 mod world;
 
 pub use html::{embedded_json, render_html, write_html};
 pub use recorder::Recorder;
-pub use world::{from_world_run, WorldRecorder};
+pub use world::{from_world_run, WorldRecorder, PULLER_RADIUS_M};
 
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 
 /// The value of the `format` field of the embedded JSON; bumped when the layout changes.
-pub const FORMAT: &str = "cordon-replay/1";
+pub const FORMAT: &str = "cordon-replay/2";
 
 /// Millimetres per metre: positions are stored as whole millimetres.
 pub const MM_PER_M: f64 = 1000.0;
@@ -88,7 +93,10 @@ pub const DECI_N_PER_N: f64 = 10.0;
 /// frame; frame times finite and strictly increasing; every frame has one pose per box and
 /// per robot, one state label per robot, `sum(rope_segments) + ropes` rope nodes and
 /// `sum(rope_segments)` tensions.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+///
+/// It serialises as the `wire` module's [`wire::Wire`] (frames delta-encoded), and
+/// deserialises from it.
+#[derive(Debug, Clone, PartialEq)]
 pub struct Replay {
     /// Always [`FORMAT`].
     pub format: String,
@@ -98,6 +106,10 @@ pub struct Replay {
     pub title: String,
     /// Nominal interval between frames, s (1 / the recorder's frame rate).
     pub frame_dt_s: f64,
+    /// Top of the rope's tension colour scale, N, when the caller fixes it (for a scenario,
+    /// so that its runs and snapshots share one scale); `None`: the page fits the scale to
+    /// the run's largest tension. The page's legend says which.
+    pub tension_scale_n: Option<f64>,
     /// The boxes, in the order of [`Frame::boxes`].
     pub boxes: Vec<BoxShape>,
     /// The robots (or pullers), in the order of [`Frame::robots`].
@@ -204,7 +216,20 @@ impl RobotKind {
     }
 }
 
-/// A robot: its name, outline and colour.
+/// What a [`RobotShape`] stands for, so the page names it rightly.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Role {
+    /// A robot with a controller (Bonnie, Clyde, Ben).
+    #[default]
+    Robot,
+    /// A scenario's puller: a point or body driven along a set velocity or force.
+    Puller,
+    /// A disk body of the world that is neither.
+    Body,
+}
+
+/// A robot (or a puller, or a disk body): its name, outline, colour and role.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RobotShape {
     /// Name drawn beside it and used by [`Event::robot`] (e.g. `"A"`, `"helper"`).
@@ -213,6 +238,9 @@ pub struct RobotShape {
     pub shape: RobotKind,
     /// Fill colour, a CSS colour such as `"#0072b2"`; also its events' colour.
     pub colour: String,
+    /// What it is (`"robot"`, `"puller"` or `"body"` in the JSON; default robot).
+    #[serde(default)]
+    pub role: Role,
 }
 
 impl RobotShape {
@@ -222,6 +250,7 @@ impl RobotShape {
             name: name.into(),
             shape: RobotKind::Disk { radius_m },
             colour: colour.into(),
+            role: Role::Robot,
         }
     }
 
@@ -236,7 +265,14 @@ impl RobotShape {
             name: name.into(),
             shape: RobotKind::Rect { length_m, width_m },
             colour: colour.into(),
+            role: Role::Robot,
         }
+    }
+
+    /// The same shape with `role`.
+    pub fn with_role(mut self, role: Role) -> Self {
+        self.role = role;
+        self
     }
 }
 
@@ -313,7 +349,7 @@ pub(crate) fn quantise(value: f64, per_unit: f64) -> i32 {
 }
 
 /// One frame of a [`Replay`], stored quantised (see the module docs for the error bounds).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Frame {
     /// Simulated time, s, to the microsecond.
     pub time_s: f64,
@@ -385,6 +421,19 @@ pub enum ReplayError {
     },
 }
 
+impl Serialize for Replay {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        wire::Wire::from(self).serialize(s)
+    }
+}
+
+impl<'de> Deserialize<'de> for Replay {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let w = wire::Wire::deserialize(d)?;
+        Replay::try_from(w).map_err(serde::de::Error::custom)
+    }
+}
+
 impl Replay {
     /// Total rope nodes per frame: each rope has one node more than segments.
     pub fn rope_nodes(&self) -> usize {
@@ -403,6 +452,13 @@ impl Replay {
     /// [`ReplayError::Scene`] or [`ReplayError::Frame`] naming the first problem otherwise.
     pub fn validate(&self) -> Result<(), ReplayError> {
         check_scene_parts(&self.boxes, &self.robots, &self.rope_segments)?;
+        if let Some(t) = self.tension_scale_n {
+            if !(t.is_finite() && t > 0.0) {
+                return Err(ReplayError::Scene(format!(
+                    "tension_scale_n must be positive and finite, got {t} N"
+                )));
+            }
+        }
         if !(self.frame_dt_s.is_finite() && self.frame_dt_s > 0.0) {
             return Err(ReplayError::Scene(format!(
                 "frame_dt_s must be positive and finite, got {}",

@@ -54,6 +54,7 @@ impl Recorder {
                 units: Units::default(),
                 title: scene.title,
                 frame_dt_s: 1.0 / frame_rate_hz,
+                tension_scale_n: None,
                 boxes: scene.boxes,
                 robots: scene.robots,
                 rope_segments: scene.rope_segments,
@@ -65,6 +66,18 @@ impl Recorder {
             nodes,
             segments,
         })
+    }
+
+    /// Fixes the top of the page's tension colour scale at `max_n` (N, > 0 and finite;
+    /// otherwise [`ReplayError::Scene`]) instead of fitting it to the run.
+    pub fn set_tension_scale_n(&mut self, max_n: f64) -> Result<(), ReplayError> {
+        if !(max_n.is_finite() && max_n > 0.0) {
+            return Err(ReplayError::Scene(format!(
+                "the tension scale must be positive and finite, got {max_n} N"
+            )));
+        }
+        self.replay.tension_scale_n = Some(max_n);
+        Ok(())
     }
 
     /// Interval between frames, s.
@@ -141,9 +154,11 @@ impl Recorder {
         Ok(true)
     }
 
-    /// Like [`Recorder::push_frame`] but keeps the frame whether or not it is due (unless a
-    /// frame at the same time exists, when it returns `Ok(false)`): use it for the last
-    /// state of a run, so the replay ends where the run ended.
+    /// Like [`Recorder::push_frame`] but keeps the frame whether or not it is due: use it
+    /// for the last state of a run, so the replay ends where the run ended. A frame at the
+    /// same time as the last one replaces it (and `Ok(false)` says no frame was added): the
+    /// state labels may have changed after the last step (a controller that finished in its
+    /// last control period), and the last frame must show the run's final states.
     pub fn force_frame<S: AsRef<str>>(
         &mut self,
         time_s: f64,
@@ -156,6 +171,13 @@ impl Recorder {
         let time_s = round_time(time_s);
         if let Some(last) = self.last_time_s() {
             if time_s == last {
+                let kept = self.replay.frames.pop().expect("a last frame exists");
+                let next_due_s = self.next_due_s;
+                if let Err(e) = self.record(time_s, boxes, robots, states, rope_nodes, tensions_n) {
+                    self.replay.frames.push(kept);
+                    return Err(e);
+                }
+                self.next_due_s = next_due_s;
                 return Ok(false);
             }
             if time_s < last || time_s.is_nan() {

@@ -1,13 +1,17 @@
 "use strict";
 /*
  * cordon replay viewer: plays back the run in <script id="replay-data">, written by
- * crates/lab/src/replay (see mod.rs there for the Rust side). Its JSON:
+ * crates/lab/src/replay (see mod.rs and wire.rs there for the Rust side). Its JSON:
  *   boxes[k]  = {label, length_m, width_m}
- *   robots[k] = {name, shape: {kind: "disk", radius_m} | {kind: "rect", length_m, width_m}, colour}
+ *   robots[k] = {name, shape: {kind: "disk", radius_m} | {kind: "rect", length_m, width_m},
+ *                colour, role: "robot" | "puller" | "body"}
  *   rope_segments[k] = segments of rope k (rope k has one node more)
- *   frames[i] = {time_s, boxes: [[x_mm, y_mm, heading_mrad], ...], robots: [...], states: [...],
- *                rope_mm: [x0, y0, x1, y1, ...] (ropes one after the other),
- *                tension_dn: [tenths of a newton per segment]}
+ *   tension_scale_n = top of the tension colour scale, N, or null (fitted to the run)
+ *   frames = {encoding, count, time_us, boxes, robots, rope, tension: streams of delta-encoded
+ *             integers (wire.rs), states: {labels, runs}}, which decodeFrames turns into
+ *             frames[i] = {time_s, boxes: [[x_mm, y_mm, heading_mrad], ...], robots: [...],
+ *                          states: [...], rope_mm: Int32Array [x0, y0, x1, y1, ...],
+ *                          tension_dn: Int32Array [tenths of a newton per segment]}
  *   events[j] = {time_s, robot, what}, sorted by time
  * Positions are stored in mm, headings in mrad and tensions in 0.1 N to keep the file small;
  * everything below works in metres, radians and newtons.
@@ -16,13 +20,15 @@
  * point goes through view.toScreen, never straight to the canvas.
  *
  * For headless checks: #t=SECONDS seeks, ?play=1 (or #play=1) plays, ?speed=X sets the
- * speed; after the first draw <body> has data-rendered="1" and data-time="<s shown>"; an
+ * speed, ?view=group fits the view to the boxes; after the first draw <body> has data-rendered="1" and data-time="<s shown>"; an
  * error sets data-error and shows a red banner.
  */
 (function () {
-  const SPEEDS = [0.25, 0.5, 1, 2, 4, 8];
-  // Tension colours, slack to the run's maximum: the plasma map without its palest end,
-  // which would vanish on the light floor.
+  const SPEEDS = [0.25, 0.5, 1, 2, 4, 8, 16, 32, 64];
+  const WATCH_S = 60; // the default speed is the slowest that plays the run within this (s)
+  // Tension colours, slack to the top of the scale: the plasma map without its palest end,
+  // which would vanish on the light floor (the SVG snapshots use the same stops:
+  // lab::figures::TENSION_STOPS).
   const TENSION_STOPS = [[13, 8, 135], [106, 0, 168], [177, 42, 144], [225, 100, 98], [246, 150, 40]];
   // Light tints for state bands on the timeline, given to states in order of appearance.
   const STATE_TINTS = ["#cfe3f3", "#d6ecd2", "#fbe0bf", "#e6d3ee", "#f6cfcf",
@@ -101,6 +107,70 @@
     return lo;
   }
 
+  // ---- decoding the frames (wire.rs) --------------------------------------------------------
+
+  /** Value of each base-64 character (URL-safe alphabet), -1 for any other. */
+  const B64 = new Int8Array(128).fill(-1);
+  "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789-_".split("").forEach((c, i) => { B64[c.charCodeAt(0)] = i; });
+
+  /** A stream of `frames` x `width` zigzag varint deltas as absolute values, frame-major. */
+  function decodeColumns(s, frames, width, what) {
+    const n = frames * width;
+    const out = n <= 0 ? new Float64Array(0) : new Float64Array(n);
+    let k = 0, z = 0, mul = 1;
+    for (let i = 0; i < s.length; i++) {
+      const c = s.charCodeAt(i), d = c < 128 ? B64[c] : -1;
+      if (d < 0) throw new Error(`frames.${what}: character ${i} is not base-64`);
+      z += (d & 31) * mul;
+      if (d & 32) { mul *= 32; continue; }
+      if (k >= n) throw new Error(`frames.${what}: more than ${n} values`);
+      // zigzag: 0, 1, 2, 3, ... -> 0, -1, 1, -2, ... (arithmetic, not bitwise: beyond 32 bits)
+      const v = z % 2 === 0 ? z / 2 : -(z + 1) / 2;
+      out[k] = k >= width ? out[k - width] + v : v;
+      k++; z = 0; mul = 1;
+    }
+    if (k !== n || mul !== 1) throw new Error(`frames.${what}: ${k} values, ${frames} frames need ${n}`);
+    return out;
+  }
+
+  /** The frames of the JSON as one object per frame (see the header comment). */
+  function decodeFrames(d) {
+    const w = d.frames;
+    if (!w || w.encoding !== "delta-zigzag-varint-b64") throw new Error(`unknown frame encoding ${w && w.encoding}`);
+    const n = w.count, nb = d.boxes.length, nr = d.robots.length;
+    const nodes = d.rope_segments.reduce((a, s) => a + s + 1, 0), segs = d.rope_segments.reduce((a, s) => a + s, 0);
+    const time = decodeColumns(w.time_us, n, 1, "time_us");
+    const boxes = decodeColumns(w.boxes, n, 3 * nb, "boxes");
+    const robots = decodeColumns(w.robots, n, 3 * nr, "robots");
+    const rope = Int32Array.from(decodeColumns(w.rope, n, 2 * nodes, "rope"));
+    const tension = Int32Array.from(decodeColumns(w.tension, n, segs, "tension"));
+    const states = [];
+    for (let i = 0; i < n; i++) states.push(new Array(nr));
+    w.states.runs.forEach((runs, k) => {
+      runs.forEach(([start, label], j) => {
+        const end = j + 1 < runs.length ? runs[j + 1][0] : n;
+        for (let i = start; i < end; i++) states[i][k] = w.states.labels[label];
+      });
+    });
+    const poses = (a, i, m) => {
+      const out = [];
+      for (let k = 0; k < m; k++) out.push([a[(i * m + k) * 3], a[(i * m + k) * 3 + 1], a[(i * m + k) * 3 + 2]]);
+      return out;
+    };
+    const frames = [];
+    for (let i = 0; i < n; i++) {
+      frames.push({
+        time_s: time[i] / 1e6,
+        boxes: poses(boxes, i, nb),
+        robots: poses(robots, i, nr),
+        states: states[i],
+        rope_mm: rope.subarray(i * 2 * nodes, (i + 1) * 2 * nodes),
+        tension_dn: tension.subarray(i * segs, (i + 1) * segs),
+      });
+    }
+    return frames;
+  }
+
   // ---- the run, prepared once ----------------------------------------------------------------
 
   /** Bounding radius of a robot's outline, m. */
@@ -117,8 +187,9 @@
     });
   }
 
-  /** Bounding box of everything over the whole run, m, so the view never moves. */
-  function runBounds(d) {
+  /** Bounding box over the whole run, m, of everything (or, with `groupOnly`, of the boxes
+   *  and the rope within 0.5 m of them): the two views the fit buttons restore. */
+  function runBounds(d, groupOnly) {
     const b = { xmin: Infinity, ymin: Infinity, xmax: -Infinity, ymax: -Infinity };
     const add = (x, y) => {
       b.xmin = Math.min(b.xmin, x); b.xmax = Math.max(b.xmax, x);
@@ -129,6 +200,7 @@
         const s = d.boxes[k];
         for (const c of rectCorners(p[0] / 1000, p[1] / 1000, p[2] / 1000, s.length_m, s.width_m)) add(c[0], c[1]);
       });
+      if (groupOnly) continue;
       f.robots.forEach((p, k) => {
         const r = robotRadius(d.robots[k]);
         add(p[0] / 1000 - r, p[1] / 1000 - r);
@@ -136,6 +208,12 @@
       });
       for (let j = 0; j < f.rope_mm.length; j += 2) add(f.rope_mm[j] / 1000, f.rope_mm[j + 1] / 1000);
     }
+    if (groupOnly && isFinite(b.xmin)) {
+      // The group with room for the rope round it and the labels.
+      const g = { xmin: b.xmin - 0.5, ymin: b.ymin - 0.5, xmax: b.xmax + 0.5, ymax: b.ymax + 0.5 };
+      return g;
+    }
+    if (groupOnly) return runBounds(d, false); // no box: the group view is the whole view
     if (!isFinite(b.xmin)) return { xmin: -1, ymin: -1, xmax: 1, ymax: 1 }; // nothing to draw
     // A margin of 6 % (at least 0.15 m) so outlines and labels at the edge stay in view.
     const m = Math.max(0.15, 0.06 * Math.max(b.xmax - b.xmin, b.ymax - b.ymin));
@@ -156,7 +234,8 @@
   }
 
   function prepare(d) {
-    if (!d.frames || d.frames.length === 0) throw new Error("the replay has no frame");
+    d.frames = decodeFrames(d);
+    if (d.frames.length === 0) throw new Error("the replay has no frame");
     const times = d.frames.map((f) => f.time_s);
     let tMaxSeen = 0;
     for (const f of d.frames) for (const t of f.tension_dn) tMaxSeen = Math.max(tMaxSeen, t / 10);
@@ -182,10 +261,11 @@
       if (!tints.has(run.state)) tints.set(run.state, STATE_TINTS[tints.size % STATE_TINTS.length]);
     }
     const t0 = times[0], t1 = times[times.length - 1];
+    const fixed = typeof d.tension_scale_n === "number" && d.tension_scale_n > 0;
     return {
       d, times, t0, t1, span: Math.max(t1 - t0, d.frame_dt_s),
-      tMax: scaleCeil(Math.max(1, tMaxSeen)), tMaxSeen, ropes,
-      bounds: runBounds(d), rows, rowOf, runs, tints,
+      tMax: fixed ? d.tension_scale_n : scaleCeil(Math.max(1, tMaxSeen)), tFixed: fixed, tMaxSeen, ropes,
+      bounds: runBounds(d, false), groupBounds: runBounds(d, true), rows, rowOf, runs, tints,
       eventColour: (e) => rows[rowOf.get(e.robot)].colour,
     };
   }
@@ -222,14 +302,22 @@
 
   // ---- the floor -------------------------------------------------------------------------
 
-  /** World <-> canvas mapping fitting `bounds` into w x h px, y up, equal scales. */
-  function makeView(bounds, w, h) {
-    // Room at the edges for the tick labels (left, bottom) and the clock (top).
-    const pad = { left: 52, right: 14, top: 34, bottom: 26 };
+  // Room at the edges for the tick labels (left, bottom) and the clock (top), px.
+  const PAD = { left: 52, right: 14, top: 34, bottom: 26 };
+  const MIN_SCALE = 1, MAX_SCALE = 20000; // px per m: the zoom's limits
+
+  /** The camera {mx, my, s} (world point at the centre of the padded area, px per m) that
+   *  fits `bounds` into w x h px. */
+  function fitCamera(bounds, w, h) {
     const bw = bounds.xmax - bounds.xmin, bh = bounds.ymax - bounds.ymin;
-    const s = Math.max(1e-6, Math.min((w - pad.left - pad.right) / bw, (h - pad.top - pad.bottom) / bh));
+    const s = clamp(Math.min((w - PAD.left - PAD.right) / bw, (h - PAD.top - PAD.bottom) / bh), MIN_SCALE, MAX_SCALE);
+    return { mx: (bounds.xmin + bounds.xmax) / 2, my: (bounds.ymin + bounds.ymax) / 2, s };
+  }
+
+  /** World <-> canvas mapping of camera `cam` on a w x h px canvas, y up, equal scales. */
+  function makeView(cam, w, h) {
+    const { mx, my, s } = cam, pad = PAD;
     const cx = pad.left + (w - pad.left - pad.right) / 2, cy = pad.top + (h - pad.top - pad.bottom) / 2;
-    const mx = (bounds.xmin + bounds.xmax) / 2, my = (bounds.ymin + bounds.ymax) / 2;
     return {
       s, w, h, pad,
       toScreen: (x, y) => [cx + (x - mx) * s, cy - (y - my) * s],
@@ -264,21 +352,25 @@
 
     ctx.font = "11px system-ui, 'DejaVu Sans', sans-serif";
     ctx.fillStyle = "#6b675c";
+    // Axis names with the unit, in the corners; a tick label that would touch one is left
+    // out (a gap of 8 px at least), so "4" and "x (m)" never run into "4x (m)".
+    const xTitle = "x (m) \u2192", yTitle = "\u2191 y (m)";
+    const xTitleLeft = v.w - 6 - ctx.measureText(xTitle).width - 8;
+    const yTitleBottom = v.pad.top - 2 + 12 + 8;
     ctx.textBaseline = "alphabetic"; ctx.textAlign = "center";
     for (let x = Math.ceil(wx0 / major) * major; x <= wx1; x += major) {
-      const px = v.toScreen(x, 0)[0];
-      if (px > v.pad.left - 4 && px < v.w - 30) haloText(ctx, metres(x, major), px, v.h - 8);
+      const px = v.toScreen(x, 0)[0], label = metres(x, major), half = ctx.measureText(label).width / 2;
+      if (px - half > v.pad.left - 4 && px + half < xTitleLeft) haloText(ctx, label, px, v.h - 8);
     }
     ctx.textAlign = "right"; ctx.textBaseline = "middle";
     for (let y = Math.ceil(wy0 / major) * major; y <= wy1; y += major) {
       const py = v.toScreen(0, y)[1];
-      if (py > v.pad.top && py < v.h - v.pad.bottom) haloText(ctx, metres(y, major), v.pad.left - 8, py);
+      if (py - 6 > yTitleBottom && py < v.h - v.pad.bottom) haloText(ctx, metres(y, major), v.pad.left - 8, py);
     }
-    // Axis names with the unit, in the corners the labels leave free.
     ctx.textAlign = "right"; ctx.textBaseline = "alphabetic";
-    haloText(ctx, "x (m) \u2192", v.w - 6, v.h - 8);
+    haloText(ctx, xTitle, v.w - 6, v.h - 8);
     ctx.textAlign = "left"; ctx.textBaseline = "top";
-    haloText(ctx, "\u2191 y (m)", 6, v.pad.top - 2);
+    haloText(ctx, yTitle, 6, v.pad.top - 2);
   }
 
   /** Text with a halo of the floor colour, readable over grid lines and rope. */
@@ -321,10 +413,29 @@
       ctx.fillStyle = "#e0cfa9"; ctx.fill();
       ctx.strokeStyle = "#8a6d3b"; ctx.lineWidth = 1.5; ctx.stroke();
       const [px, py] = v.toScreen(x, y);
-      ctx.fillStyle = "#5b4420"; ctx.font = "12px system-ui, 'DejaVu Sans', sans-serif";
-      ctx.textAlign = "center"; ctx.textBaseline = "middle";
-      ctx.fillText(shape.label, px, py);
+      ctx.font = "12px system-ui, 'DejaVu Sans', sans-serif";
+      const label = boxLabel(ctx, shape, h, v.s);
+      if (!label) return;
+      ctx.fillStyle = "#5b4420"; ctx.textAlign = "center"; ctx.textBaseline = "middle";
+      ctx.fillText(label, px, py);
     });
+  }
+
+  /** The label to write upright at a box's centre: the whole label if it fits inside the
+   *  box as turned (with 2 px to spare), else its number, else nothing ("". A label never
+   *  spills over the box's edges). */
+  function boxLabel(ctx, shape, heading, scale) {
+    const c = Math.abs(Math.cos(heading)), s = Math.abs(Math.sin(heading));
+    const L = shape.length_m * scale - 4, W = shape.width_m * scale - 4, th = 12;
+    const number = (shape.label.match(/\d+/g) || []).join("");
+    for (const text of [shape.label, number]) {
+      if (!text) continue;
+      const tw = ctx.measureText(text).width;
+      // An upright tw x th rectangle fits in the turned box when its projections on the
+      // box's axes do.
+      if (tw * c + th * s <= L && tw * s + th * c <= W) return text;
+    }
+    return "";
   }
 
   /** The rope as a polyline, each segment coloured by its tension, over a light halo. */
@@ -397,8 +508,9 @@
   }
 
   /** Each robot's name and state in a tag beside it. Tags are placed greedily at the
-   *  candidate spot that overlaps least with tags already placed, robots, boxes and the
-   *  canvas edge (robots close together would otherwise write over each other). */
+   *  candidate spot that overlaps least with tags already placed, robots, the rope, boxes
+   *  and the canvas edge (robots close together would otherwise write over each other, and
+   *  a tag over the rope hides where it leaves the robot). */
   function drawRobotLabels(ctx, v, R, S) {
     const H = 32;
     const obstacles = []; // [rect, weight]
@@ -413,6 +525,14 @@
       return { px, py, r };
     });
     for (const d of discs) obstacles.push([{ x: d.px - d.r, y: d.py - d.r, w: 2 * d.r, h: 2 * d.r }, 3]);
+    // The rope as small squares along it, at least 4 px apart.
+    let lastX = -1e9, lastY = -1e9;
+    for (let j = 0; j < S.rope.length; j += 2) {
+      const [rx, ry] = v.toScreen(S.rope[j], S.rope[j + 1]);
+      if (Math.abs(rx - lastX) + Math.abs(ry - lastY) < 4) continue;
+      lastX = rx; lastY = ry;
+      obstacles.push([{ x: rx - 4, y: ry - 4, w: 8, h: 8 }, 6]);
+    }
     const canvasRect = { x: 0, y: 0, w: v.w, h: v.h };
     S.robots.forEach((_, k) => {
       const robot = R.d.robots[k], state = S.states[k];
@@ -421,11 +541,13 @@
       ctx.font = "11px system-ui, 'DejaVu Sans', sans-serif";
       W = Math.max(W, ctx.measureText(state).width) + 14;
       const { px, py, r } = discs[k];
-      const g = r + 4, q = 0.72 * g;
-      const candidates = [
-        [px + q, py - q - H], [px - q - W, py - q - H], [px + q, py + q], [px - q - W, py + q],
-        [px + g, py - H / 2], [px - g - W, py - H / 2], [px - W / 2, py - g - H], [px - W / 2, py + g],
-      ];
+      const candidates = [];
+      for (const g of [r + 4, r + 22, r + 48]) {
+        const q = 0.72 * g;
+        candidates.push(
+          [px + q, py - q - H], [px - q - W, py - q - H], [px + q, py + q], [px - q - W, py + q],
+          [px + g, py - H / 2], [px - g - W, py - H / 2], [px - W / 2, py - g - H], [px - W / 2, py + g]);
+      }
       let best = null, bestScore = Infinity;
       candidates.forEach(([x, y], c) => {
         const rect = { x, y, w: W, h: H };
@@ -601,8 +723,11 @@
       ctx.fillRect(x, y + h, 1, 3);
       ctx.fillText(`${+t.toFixed(3)}`, x, y + h + 4);
     }
-    ctx.textAlign = "right";
-    ctx.fillText(`N (run max ${R.tMaxSeen.toFixed(1)} N)`, x1, y + h + 20);
+    ctx.textAlign = "left";
+    ctx.fillText(R.tFixed
+      ? `N \u00b7 scale fixed for the scenario (0\u2013${+R.tMax.toFixed(1)} N)`
+      : `N \u00b7 scale fitted to this run (0\u2013${+R.tMax.toFixed(1)} N)`, x0, y + h + 18);
+    ctx.fillText(`largest tension in the run: ${R.tMaxSeen.toFixed(1)} N`, x0, y + h + 32);
   }
 
   function updateRecent(ui, R, t) {
@@ -644,12 +769,24 @@
 
     document.getElementById("title").textContent = d.title;
     const segs = d.rope_segments.reduce((a, b) => a + b, 0);
+    // Robots, pullers and bare bodies are counted and headed by what they are.
+    const roleCount = (role) => d.robots.filter((r) => (r.role || "robot") === role).length;
+    const movers = [["robot", "robot"], ["puller", "puller"], ["body", "disk body", "disk bodies"]]
+      .filter(([role]) => roleCount(role) > 0)
+      .map(([role, one, many]) => count(roleCount(role), one, many));
     document.getElementById("subtitle").textContent =
       [`${(R.t1 - R.t0).toFixed(1)} s`, `${count(d.frames.length, "frame")} at ${+(1 / d.frame_dt_s).toFixed(2)}/s`,
-        count(d.boxes.length, "box", "boxes"), count(d.robots.length, "robot"),
+        count(d.boxes.length, "box", "boxes"), ...(movers.length ? movers : ["no robot"]),
         `${count(d.rope_segments.length, "rope")} (${count(segs, "segment")})`, count(d.events.length, "event")].join(" \u00b7 ");
+    const heads = [["robot", "Robots"], ["puller", "Pullers"], ["body", "Disk bodies"]]
+      .filter(([role]) => roleCount(role) > 0).map(([, h]) => h);
+    document.getElementById("robots-head").textContent = heads.length ? heads.join(" and ").replace(/ and (?=.* and )/g, ", ") : "Robots";
 
-    const state = { t: R.t0, playing: false, speed: 1, lastWall: null };
+    // The default speed: the slowest that plays the whole run within WATCH_S seconds.
+    const defaultSpeed = SPEEDS.find((x) => (R.t1 - R.t0) / x <= WATCH_S) || SPEEDS[SPEEDS.length - 1];
+    // While playing, the time shown is anchor.t + (wall clock - anchor.wall) x speed: played
+    // by the wall clock, however seldom the browser draws.
+    const state = { t: R.t0, playing: false, speed: defaultSpeed, anchor: null, cam: null, fit: "all" };
     const ui = {
       floor: { canvas: document.getElementById("floor") },
       timeline: { canvas: document.getElementById("timeline"), layer: document.createElement("canvas") },
@@ -665,7 +802,7 @@
     ui.timeline.ctx = ui.timeline.canvas.getContext("2d");
     drawLegend(R);
 
-    for (const s of SPEEDS) ui.speed.add(new Option(`${s}\u00d7`, String(s), s === 1, s === 1));
+    for (const s of SPEEDS) ui.speed.add(new Option(`${s}\u00d7`, String(s), s === defaultSpeed, s === defaultSpeed));
     ui.scrub.min = String(R.t0);
     ui.scrub.max = String(R.t1);
 
@@ -685,7 +822,28 @@
       const w = wrap.clientWidth, h = wrap.clientHeight;
       ui.floor.canvas.width = Math.round(w * dpr); ui.floor.canvas.height = Math.round(h * dpr);
       ui.floor.ctx.setTransform(dpr, 0, 0, dpr, 0, 0);
-      ui.floor.view = makeView(R.bounds, w, h);
+      ui.floor.size = [w, h];
+      if (!state.cam || state.fit) state.cam = fitCamera(state.fit === "group" ? R.groupBounds : R.bounds, w, h);
+      ui.floor.view = makeView(state.cam, w, h);
+    }
+
+    /** Fits the view to the group ("group") or to everything ("all"); a fit is kept on a
+     *  resize until the view is zoomed or panned by hand. */
+    function fit(which) {
+      state.fit = which;
+      state.cam = null;
+      layout();
+      draw();
+    }
+
+    /** Zooms by `factor` about the canvas point (px, py), which stays where it is. */
+    function zoomAt(px, py, factor) {
+      const v = ui.floor.view, [wx, wy] = v.toWorld(px, py);
+      const s = clamp(state.cam.s * factor, MIN_SCALE, MAX_SCALE), k = state.cam.s / s;
+      state.cam = { mx: wx + (state.cam.mx - wx) * k, my: wy + (state.cam.my - wy) * k, s };
+      state.fit = null;
+      ui.floor.view = makeView(state.cam, ...ui.floor.size);
+      draw();
     }
 
     function draw() {
@@ -706,9 +864,19 @@
 
     function setPlaying(on) {
       state.playing = on;
-      state.lastWall = null;
+      state.anchor = on ? { t: state.t, wall: performance.now() } : null;
       ui.play.innerHTML = on ? "&#10074;&#10074; Pause" : "&#9654; Play";
-      if (on) requestAnimationFrame(tick);
+      if (on) schedule();
+    }
+
+    // Frames are drawn on animation frames; a timer stands in where the browser gives none
+    // (a hidden tab, a headless run), so playing never stalls.
+    const pending = { raf: 0, timer: 0 };
+    function schedule() {
+      cancelAnimationFrame(pending.raf);
+      clearTimeout(pending.timer);
+      pending.raf = requestAnimationFrame(tick);
+      pending.timer = setTimeout(() => tick(performance.now()), 100);
     }
 
     function togglePlay() {
@@ -717,21 +885,58 @@
       draw();
     }
 
-    // Simulated time advances by wall time x speed; a long gap (a background tab) counts
-    // as at most 0.25 s, so coming back does not jump.
+    // Simulated time follows the wall clock x speed from where playing started.
     function tick(now) {
       if (!state.playing) return;
-      if (state.lastWall !== null) state.t += Math.min(0.25, (now - state.lastWall) / 1000) * state.speed;
-      state.lastWall = now;
+      state.t = state.anchor.t + Math.max(0, now - state.anchor.wall) / 1000 * state.speed;
       if (state.t >= R.t1) { state.t = R.t1; setPlaying(false); }
       draw();
-      if (state.playing) requestAnimationFrame(tick);
+      if (state.playing) schedule();
     }
 
-    ui.seek = (t) => { state.t = clamp(t, R.t0, R.t1); draw(); };
+    ui.seek = (t) => {
+      state.t = clamp(t, R.t0, R.t1);
+      if (state.playing) state.anchor = { t: state.t, wall: performance.now() };
+      draw();
+    };
     ui.play.addEventListener("click", togglePlay);
     ui.scrub.addEventListener("input", () => ui.seek(parseFloat(ui.scrub.value)));
-    ui.speed.addEventListener("change", () => { state.speed = parseFloat(ui.speed.value); });
+    ui.speed.addEventListener("change", () => {
+      state.speed = parseFloat(ui.speed.value);
+      if (state.playing) state.anchor = { t: state.t, wall: performance.now() };
+    });
+    document.getElementById("fit-group").addEventListener("click", () => fit("group"));
+    document.getElementById("fit-all").addEventListener("click", () => fit("all"));
+
+    // The floor: the wheel zooms about the pointer, a drag pans, a double click fits the group.
+    const floorPoint = (e) => {
+      const r = ui.floor.canvas.getBoundingClientRect();
+      return [e.clientX - r.left, e.clientY - r.top];
+    };
+    ui.floor.canvas.addEventListener("wheel", (e) => {
+      e.preventDefault();
+      const [px, py] = floorPoint(e);
+      zoomAt(px, py, Math.exp(-e.deltaY * (e.deltaMode === 1 ? 0.05 : 0.0015)));
+    }, { passive: false });
+    let drag = null;
+    ui.floor.canvas.addEventListener("pointerdown", (e) => {
+      drag = { p: floorPoint(e), cam: state.cam };
+      ui.floor.canvas.setPointerCapture(e.pointerId);
+      ui.floor.canvas.classList.add("dragging");
+    });
+    ui.floor.canvas.addEventListener("pointermove", (e) => {
+      if (!drag) return;
+      const [px, py] = floorPoint(e);
+      const s = drag.cam.s;
+      state.cam = { mx: drag.cam.mx - (px - drag.p[0]) / s, my: drag.cam.my + (py - drag.p[1]) / s, s };
+      state.fit = null;
+      ui.floor.view = makeView(state.cam, ...ui.floor.size);
+      draw();
+    });
+    const endDrag = () => { drag = null; ui.floor.canvas.classList.remove("dragging"); };
+    ui.floor.canvas.addEventListener("pointerup", endDrag);
+    ui.floor.canvas.addEventListener("pointercancel", endDrag);
+    ui.floor.canvas.addEventListener("dblclick", () => fit("group"));
 
     // One frame forwards (the first frame after the time shown) or backwards (the last one
     // before it); the time shown may lie between frames after a seek or while playing.
@@ -752,6 +957,15 @@
       else if (e.key === "ArrowLeft") { e.preventDefault(); stepFrame(-1); }
       else if (e.key === "Home") ui.seek(R.t0);
       else if (e.key === "End") ui.seek(R.t1);
+      else if (e.key === "g") fit("group");
+      else if (e.key === "a") fit("all");
+      else if (e.key === "+" || e.key === "=") zoomAt(ui.floor.size[0] / 2, ui.floor.size[1] / 2, 1.25);
+      else if (e.key === "-") zoomAt(ui.floor.size[0] / 2, ui.floor.size[1] / 2, 0.8);
+      else if (e.key === "]" || e.key === "[") {
+        const j = clamp(SPEEDS.indexOf(state.speed) + (e.key === "]" ? 1 : -1), 0, SPEEDS.length - 1);
+        ui.speed.value = String(SPEEDS[j]);
+        ui.speed.dispatchEvent(new Event("change"));
+      }
     });
 
     // Timeline: hover tells, click seeks (to the event under the pointer, or to that time).
@@ -793,9 +1007,10 @@
         state.speed = parseFloat(p.get("speed"));
         ui.speed.value = String(state.speed);
       }
+      if (p.get("view") === "group" || p.get("view") === "all") { state.fit = p.get("view"); state.cam = null; }
     };
     applyParams();
-    window.addEventListener("hashchange", () => { applyParams(); draw(); });
+    window.addEventListener("hashchange", () => { applyParams(); layout(); draw(); });
     window.addEventListener("resize", () => { layout(); draw(); });
 
     layout();

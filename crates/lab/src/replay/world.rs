@@ -6,7 +6,7 @@
 //! bodies; [`WorldRecorder::with_robot_bodies`] names the bodies that are robots, and
 //! [`WorldRecorder::record_with_states`] takes their state labels.
 
-use super::{robot_colour, BoxShape, Recorder, Replay, ReplayError, RobotShape, Scene};
+use super::{robot_colour, BoxShape, Recorder, Replay, ReplayError, RobotShape, Role, Scene};
 use crate::scenario::PullerSlot;
 use geom::{DVec2, Pose};
 use physics::{Drive, Shape, World};
@@ -175,11 +175,14 @@ impl WorldRecorder {
                     box_bodies.push(i);
                 }
                 Shape::Disk { radius } => {
-                    robot_shapes.push(RobotShape::disk(
-                        format!("body {}", i + 1),
-                        *radius,
-                        robot_colour(sources.len()),
-                    ));
+                    robot_shapes.push(
+                        RobotShape::disk(
+                            format!("body {}", i + 1),
+                            *radius,
+                            robot_colour(sources.len()),
+                        )
+                        .with_role(Role::Body),
+                    );
                     sources.push(RobotSource::Body(i));
                 }
             }
@@ -203,11 +206,14 @@ impl WorldRecorder {
                     (radius, RobotSource::PullerBody(b))
                 }
             };
-            robot_shapes.push(RobotShape::disk(
-                format!("puller {}", k + 1),
-                radius,
-                robot_colour(sources.len()),
-            ));
+            robot_shapes.push(
+                RobotShape::disk(
+                    format!("puller {}", k + 1),
+                    radius,
+                    robot_colour(sources.len()),
+                )
+                .with_role(Role::Puller),
+            );
             sources.push(source);
         }
         let rope_segments: Vec<usize> = model.ropes.iter().map(|r| r.segments).collect();
