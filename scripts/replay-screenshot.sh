@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # Screenshots a cordon HTML replay in headless Chromium, or checks that it renders.
 #
-#   scripts/replay-screenshot.sh [--play] [--budget MS] HTML OUT.png [SECONDS]
+#   scripts/replay-screenshot.sh [--play] [--budget MS] [--speed X] [--view group|all] HTML OUT.png [SECONDS]
 #       screenshot of the replay at SECONDS (default 0) into OUT.png (1280x900); with
 #       --play the page is playing (from SECONDS, for about MS of virtual time, default
-#       3000 ms). Runs the check below first and fails like it.
-#   scripts/replay-screenshot.sh --check [--play] [--budget MS] HTML [SECONDS]
+#       3000 ms, at speed X); --view group zooms to the boxes. Runs the check below first
+#       and fails like it.
+#   scripts/replay-screenshot.sh --check [--play] [--budget MS] [--speed X] [--view V] HTML [SECONDS]
 #       dumps the DOM after the page has run and fails (exit 1) unless the viewer has drawn
 #       (<body data-rendered="1">) without a script error (no data-error); prints the time
 #       the page shows (data-time) and whether it is playing.
@@ -16,16 +17,18 @@
 set -euo pipefail
 
 usage() {
-    sed -n '2,14p' "$0" | sed 's/^# \{0,1\}//' >&2
+    sed -n '2,15p' "$0" | sed 's/^# \{0,1\}//' >&2
     exit 2
 }
 
-check=0 play=0 budget=3000
+check=0 play=0 budget=3000 speed="" view=""
 while [[ $# -gt 0 ]]; do
     case "$1" in
         --check) check=1; shift ;;
         --play) play=1; shift ;;
         --budget) [[ $# -ge 2 ]] || usage; budget="$2"; shift 2 ;;
+        --speed) [[ $# -ge 2 ]] || usage; speed="$2"; shift 2 ;;
+        --view) [[ $# -ge 2 ]] || usage; view="$2"; shift 2 ;;
         -h|--help) usage ;;
         --*) echo "unknown option $1" >&2; usage ;;
         *) break ;;
@@ -45,6 +48,8 @@ fi
 [[ -f "$html" ]] || { echo "no such file: $html" >&2; exit 2; }
 [[ "$seconds" =~ ^[0-9]+([.][0-9]+)?$ ]] || { echo "SECONDS must be a number, got $seconds" >&2; exit 2; }
 [[ "$budget" =~ ^[0-9]+$ ]] || { echo "--budget must be whole milliseconds, got $budget" >&2; exit 2; }
+[[ -z "$speed" || "$speed" =~ ^[0-9]+([.][0-9]+)?$ ]] || { echo "--speed must be a number, got $speed" >&2; exit 2; }
+[[ -z "$view" || "$view" == group || "$view" == all ]] || { echo "--view must be group or all, got $view" >&2; exit 2; }
 
 chromium="${CHROMIUM:-$(command -v chromium || command -v chromium-browser || true)}"
 [[ -n "$chromium" && -x "$chromium" ]] || {
@@ -55,6 +60,8 @@ chromium="${CHROMIUM:-$(command -v chromium || command -v chromium-browser || tr
 url="file://$(realpath "$html")"
 if [[ $play -eq 1 ]]; then url="$url?play=1"; fi
 url="$url#t=$seconds"
+if [[ -n "$speed" ]]; then url="$url&speed=$speed"; fi
+if [[ -n "$view" ]]; then url="$url&view=$view"; fi
 
 profile="$(mktemp -d)"
 trap 'rm -rf "$profile"' EXIT

@@ -60,6 +60,10 @@ fn a_short_plan_writes_summary_snapshots_and_replay() {
     );
     let table = String::from_utf8_lossy(&run.stdout);
     assert!(table.contains("ratchet") && table.contains("real-time factor"));
+    assert!(
+        table.contains("act 1 of 1: scenario `prebound`, plan stage,ratchet:1, seed 2"),
+        "the table says which act it is: {table}"
+    );
 
     let whole = summary(&out);
     assert_eq!(whole["acts"].as_array().unwrap().len(), 1);
@@ -102,9 +106,33 @@ fn a_short_plan_writes_summary_snapshots_and_replay() {
             svg.starts_with("<svg") && svg.trim_end().ends_with("</svg>"),
             "{f}"
         );
+        for text in ["x (m)", "y (m)", "rope tension (N)", "Bonnie", "Clyde"] {
+            assert!(svg.contains(text), "{f} lacks {text:?}");
+        }
     }
     let html = std::fs::read_to_string(out.join("replay-1-prebound.html")).unwrap();
     assert!(html.contains("Bonnie") && html.contains("rope taut"));
+    // The last frame shows each robot's state after its last event: a robot whose last
+    // state change went to Done is "done" there.
+    let replay: lab::replay::Replay =
+        serde_json::from_str(lab::replay::embedded_json(&html).unwrap()).unwrap();
+    let last = replay.frames.last().unwrap();
+    let mut done = 0;
+    for (k, robot) in replay.robots.iter().enumerate() {
+        let change = replay
+            .events
+            .iter()
+            .rev()
+            .find(|e| e.robot == robot.name && e.what.starts_with("state: "));
+        if change.is_some_and(|e| e.what.ends_with("→ Done")) {
+            assert_eq!(last.states[k], "done", "{}", robot.name);
+            done += 1;
+        }
+    }
+    assert!(
+        done > 0,
+        "no robot finished with a Done state: nothing checked"
+    );
     // Nothing but the three outputs, and no staging folder left beside them.
     assert_eq!(
         names(&out),

@@ -456,7 +456,9 @@ fn the_last_frame_shows_the_states_after_the_last_event() {
     let frames = rec.frame_count();
     // The run ends at the time of the last frame, its controller now done.
     let moved = [Pose::new(0.01, 0.0, 0.0)];
-    assert!(!rec.force_frame(1.0, &[], &moved, &["done"], &[], &[]).unwrap());
+    assert!(!rec
+        .force_frame(1.0, &[], &moved, &["done"], &[], &[])
+        .unwrap());
     assert_eq!(rec.frame_count(), frames, "replaced, not added");
     // A bad final frame is refused and the frame before it kept.
     assert!(rec.force_frame(1.0, &[], &[], &["done"], &[], &[]).is_err());

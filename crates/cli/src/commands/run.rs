@@ -489,8 +489,9 @@ fn snapshot(path: &Path, rig: &Rig, what: &str, scale_n: f64) -> CliResult<()> {
                     .collect(),
                 robots::RobotKind::B14 => (0..48)
                     .map(|i| {
-                        let p = c + physics::DVec2::from_angle(std::f64::consts::TAU * i as f64 / 48.0)
-                            * r.spec.radius_m;
+                        let p =
+                            c + physics::DVec2::from_angle(std::f64::consts::TAU * i as f64 / 48.0)
+                                * r.spec.radius_m;
                         (p.x, p.y)
                     })
                     .collect(),
@@ -510,7 +511,12 @@ fn snapshot(path: &Path, rig: &Rig, what: &str, scale_n: f64) -> CliResult<()> {
         .rope
         .map(|rope| {
             vec![figures::FloorRope {
-                nodes: rig.world.rope_nodes(rope).iter().map(|v| (v.x, v.y)).collect(),
+                nodes: rig
+                    .world
+                    .rope_nodes(rope)
+                    .iter()
+                    .map(|v| (v.x, v.y))
+                    .collect(),
                 tensions_n: rig.world.segment_tension(rope).to_vec(),
             }]
         })

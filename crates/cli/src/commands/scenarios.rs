@@ -56,7 +56,10 @@ pub fn run(args: ScenariosArgs) -> CliResult<()> {
                     .map(|l| l.trim_start_matches('#').trim())
                     .collect::<Vec<_>>()
                     .join(" ");
-                for (k, line) in wrap(&about, LINE_WIDTH.saturating_sub(width + 2)).iter().enumerate() {
+                for (k, line) in wrap(&about, LINE_WIDTH.saturating_sub(width + 2))
+                    .iter()
+                    .enumerate()
+                {
                     let label = if k == 0 { *name } else { "" };
                     println!("{label:<width$}  {line}");
                 }

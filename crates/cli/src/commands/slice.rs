@@ -206,8 +206,8 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         let b3 = &p.poses[2];
         let pose = Pose::new(b3.x, b3.y, b3.heading_deg.to_radians());
         let (t, s, _) = project(&boxes, &box2, &pose).map_err(slice_error)?;
-        let (below, len) = analysis::slice::below_origin_at(&boxes, &box2, t.to_radians())
-            .map_err(slice_error)?;
+        let (below, len) =
+            analysis::slice::below_origin_at(&boxes, &box2, t.to_radians()).map_err(slice_error)?;
         path.push((analysis::slice::from_below(s, below, len), t));
     }
 
@@ -219,12 +219,7 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         "Perimeter over (p3, θ3), box 2 at θ2 = {:.0}°, p2 = {:.2} m",
         args.theta2_deg, p2
     );
-    let axes6 = Axes::new(
-        &title6,
-        P3_LABEL,
-        "θ3 (deg)",
-        "hull perimeter (m)",
-    );
+    let axes6 = Axes::new(&title6, P3_LABEL, "θ3 (deg)", "hull perimeter (m)");
     // The figures measure p3 from the point below box 1's centre (`Slice::below_m`).
     let min_row = sl
         .theta3_deg

@@ -4,8 +4,8 @@
 
 use super::colormap::tension_colour;
 use super::layout::{
-    self, measure, plot_rect, text, x_ticks, AxesLayout, Frame, Rect, Theme, LABEL_SIZE,
-    MARGIN, SMALL_SIZE, TEXT, TICK_SIZE,
+    self, measure, plot_rect, text, x_ticks, AxesLayout, Frame, Rect, Theme, LABEL_SIZE, MARGIN,
+    SMALL_SIZE, TEXT, TICK_SIZE,
 };
 use super::output::Figure;
 use super::scene::equal_aspect;
@@ -70,7 +70,12 @@ impl Figure for FloorFigure<'_> {
         }
         pts.retain(|p| p.0.is_finite() && p.1.is_finite());
         let (x0, y0, x1, y1) = pts.iter().fold(
-            (f64::INFINITY, f64::INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY),
+            (
+                f64::INFINITY,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::NEG_INFINITY,
+            ),
             |(a, b, c, d), p| (a.min(p.0), b.min(p.1), c.max(p.0), d.max(p.1)),
         );
         let (x0, y0, x1, y1) = if x0.is_finite() {
@@ -140,7 +145,10 @@ impl Figure for FloorFigure<'_> {
                 continue;
             }
             let (cr, cg, cb) = r.colour;
-            root.draw(&Polygon::new(px.clone(), th.fill(RGBColor(cr, cg, cb), 1.0)))?;
+            root.draw(&Polygon::new(
+                px.clone(),
+                th.fill(RGBColor(cr, cg, cb), 1.0),
+            ))?;
             let mut closed = px.clone();
             closed.push(px[0]);
             root.draw(&PathElement::new(closed, th.line(ROBOT_EDGE, 1.2)))?;
@@ -214,6 +222,21 @@ impl Figure for FloorFigure<'_> {
             let Some(tag) = best else { continue };
             taken.push(tag);
             let (cr, cg, cb) = r.colour;
+            // A thin leader from the robot's outline to the nearest point of its tag.
+            let near = (cx.clamp(tag.l, tag.r), cy.clamp(tag.t, tag.b));
+            let (dx, dy) = ((near.0 - cx) as f64, (near.1 - cy) as f64);
+            let dist = dx.hypot(dy);
+            let rim = 0.5 * (own.w().min(own.h()) as f64) - th.s * 4.0;
+            if dist > rim + th.s * 3.0 {
+                let from = (
+                    cx + (dx / dist * rim).round() as i32,
+                    cy + (dy / dist * rim).round() as i32,
+                );
+                root.draw(&PathElement::new(
+                    vec![from, near],
+                    th.line(RGBColor(cr, cg, cb), 1.2),
+                ))?;
+            }
             root.draw(&Rectangle::new(
                 [(tag.l, tag.t), (tag.r, tag.b)],
                 th.fill(WHITE, 0.92),
@@ -252,13 +275,19 @@ impl Figure for FloorFigure<'_> {
                 r: th.snap(rect.r + th.px(BAR_GAP + BAR_W)),
                 b: rect.b,
             };
-            let n = bar.h().max(1);
+            // Bands of 4 device pixels, each overlapping the next so no seam shows.
+            let n = (bar.h() / 4).max(1);
             for j in 0..n {
                 let v = t_max * (1.0 - (j as f64 + 0.5) / n as f64);
                 let (r, g, b) = tension_colour(v, t_max);
+                let (t0, t1) = (bar.t + bar.h() * j / n, bar.t + bar.h() * (j + 1) / n);
                 root.draw(&Rectangle::new(
-                    [(bar.l, bar.t + j), (bar.r, bar.t + j + 1)],
-                    th.fill(RGBColor(r, g, b), 1.0),
+                    [(bar.l, t0), (bar.r, (t1 + 1).min(bar.b))],
+                    ShapeStyle {
+                        color: RGBColor(r, g, b).to_rgba(),
+                        filled: true,
+                        stroke_width: 0,
+                    },
                 ))?;
             }
             layout::border(root, th, bar)?;
@@ -332,14 +361,14 @@ fn box_label<DB: DrawingBackend>(
     let len = ((c[1].0 - c[0].0).powi(2) + (c[1].1 - c[0].1).powi(2)).sqrt();
     let wid = ((c[2].0 - c[1].0).powi(2) + (c[2].1 - c[1].1).powi(2)).sqrt();
     let angle = (c[1].1 - c[0].1).atan2(c[1].0 - c[0].0);
-    let (room_w, room_h) = upright_room(len, wid, angle);
     let number: String = b.label.chars().filter(|c| c.is_ascii_digit()).collect();
     for candidate in [b.label.as_str(), number.as_str()] {
         if candidate.is_empty() {
             continue;
         }
         let (tw, th_) = measure(root, th, candidate, SMALL_SIZE)?;
-        if (tw as f64) <= room_w - th.s * 4.0 && (th_ as f64) <= room_h - th.s * 2.0 {
+        let margin = th.s * 4.0;
+        if fits_upright(tw as f64, th_ as f64, len - margin, wid - margin, angle) {
             return text(
                 root,
                 th,
@@ -355,14 +384,12 @@ fn box_label<DB: DrawingBackend>(
     Ok(())
 }
 
-/// Width and height of the largest upright rectangle of aspect 3:1 centred in a rectangle
-/// `len × wid` turned by `angle` (rad): where an upright label fits.
-pub(crate) fn upright_room(len: f64, wid: f64, angle: f64) -> (f64, f64) {
+/// Whether an upright `w × h` rectangle fits inside a `len × wid` rectangle turned by
+/// `angle` (rad), both centred at the same point: its projections on the turned rectangle's
+/// axes must fit (the replay page's `boxLabel` uses the same rule).
+pub(crate) fn fits_upright(w: f64, h: f64, len: f64, wid: f64, angle: f64) -> bool {
     let (c, s) = (angle.cos().abs(), angle.sin().abs());
-    // An upright w × h rectangle fits when, in the box's frame, its projections do:
-    // w·c + h·s ≤ len and w·s + h·c ≤ wid. With w = 3h:
-    let h = (len / (3.0 * c + s)).min(wid / (3.0 * s + c));
-    (3.0 * h, h)
+    w * c + h * s <= len && w * s + h * c <= wid
 }
 
 #[cfg(test)]
@@ -370,16 +397,26 @@ mod tests {
     use super::*;
 
     #[test]
-    fn upright_room_of_a_turned_box() {
-        // Upright: the whole box, at 3:1.
-        let (w, h) = upright_room(90.0, 30.0, 0.0);
-        assert!((w - 90.0).abs() < 1e-9 && (h - 30.0).abs() < 1e-9);
-        // A quarter turn swaps the sides: a 90 × 30 box standing up holds a 30-wide label.
-        let (w, h) = upright_room(90.0, 30.0, std::f64::consts::FRAC_PI_2);
-        assert!((w - 30.0).abs() < 1e-9 && (h - 10.0).abs() < 1e-9, "{w} × {h}");
-        // At 45° a square holds less than upright.
-        let (w45, _) = upright_room(60.0, 60.0, std::f64::consts::FRAC_PI_4);
-        let (w0, _) = upright_room(60.0, 60.0, 0.0);
-        assert!(w45 < w0);
+    fn labels_fit_upright_in_turned_boxes() {
+        // Upright, a 60 × 20 label fits a 70 × 30 box; a quarter turn and it does not.
+        assert!(fits_upright(60.0, 20.0, 70.0, 30.0, 0.0));
+        assert!(!fits_upright(
+            60.0,
+            20.0,
+            70.0,
+            30.0,
+            std::f64::consts::FRAC_PI_2
+        ));
+        // A 60 × 40 box holds a 50 × 10 label upright but not turned by 45°.
+        assert!(fits_upright(50.0, 10.0, 60.0, 40.0, 0.0));
+        assert!(!fits_upright(
+            50.0,
+            10.0,
+            60.0,
+            40.0,
+            std::f64::consts::FRAC_PI_4
+        ));
+        // A number fits where the whole label does not ("pox 3" is not drawn).
+        assert!(fits_upright(10.0, 13.0, 30.0, 30.0, 0.5));
     }
 }

@@ -118,9 +118,18 @@
     const n = frames * width;
     const out = n <= 0 ? new Float64Array(0) : new Float64Array(n);
     let k = 0, z = 0, mul = 1;
-    for (let i = 0; i < s.length; i++) {
+    const len = s.length;
+    for (let i = 0; i < len; i++) {
       const c = s.charCodeAt(i), d = c < 128 ? B64[c] : -1;
       if (d < 0) throw new Error(`frames.${what}: character ${i} is not base-64`);
+      if (d < 32 && mul === 1) {
+        // One character, the usual case: a delta of -16 to 15.
+        if (k >= n) throw new Error(`frames.${what}: more than ${n} values`);
+        const v = d & 1 ? -((d + 1) >> 1) : d >> 1;
+        out[k] = k >= width ? out[k - width] + v : v;
+        k++;
+        continue;
+      }
       z += (d & 31) * mul;
       if (d & 32) { mul *= 32; continue; }
       if (k >= n) throw new Error(`frames.${what}: more than ${n} values`);
@@ -190,34 +199,43 @@
   /** Bounding box over the whole run, m, of everything (or, with `groupOnly`, of the boxes
    *  and the rope within 0.5 m of them): the two views the fit buttons restore. */
   function runBounds(d, groupOnly) {
-    const b = { xmin: Infinity, ymin: Infinity, xmax: -Infinity, ymax: -Infinity };
-    const add = (x, y) => {
-      b.xmin = Math.min(b.xmin, x); b.xmax = Math.max(b.xmax, x);
-      b.ymin = Math.min(b.ymin, y); b.ymax = Math.max(b.ymax, y);
-    };
+    let xmin = Infinity, ymin = Infinity, xmax = -Infinity, ymax = -Infinity;
     for (const f of d.frames) {
-      f.boxes.forEach((p, k) => {
-        const s = d.boxes[k];
-        for (const c of rectCorners(p[0] / 1000, p[1] / 1000, p[2] / 1000, s.length_m, s.width_m)) add(c[0], c[1]);
-      });
+      for (let k = 0; k < f.boxes.length; k++) {
+        const p = f.boxes[k], s = d.boxes[k], x = p[0] / 1000, y = p[1] / 1000;
+        const c = Math.abs(Math.cos(p[2] / 1000)), sn = Math.abs(Math.sin(p[2] / 1000));
+        const hx = (c * s.length_m + sn * s.width_m) / 2, hy = (sn * s.length_m + c * s.width_m) / 2;
+        if (x - hx < xmin) xmin = x - hx;
+        if (x + hx > xmax) xmax = x + hx;
+        if (y - hy < ymin) ymin = y - hy;
+        if (y + hy > ymax) ymax = y + hy;
+      }
       if (groupOnly) continue;
-      f.robots.forEach((p, k) => {
-        const r = robotRadius(d.robots[k]);
-        add(p[0] / 1000 - r, p[1] / 1000 - r);
-        add(p[0] / 1000 + r, p[1] / 1000 + r);
-      });
-      for (let j = 0; j < f.rope_mm.length; j += 2) add(f.rope_mm[j] / 1000, f.rope_mm[j + 1] / 1000);
+      for (let k = 0; k < f.robots.length; k++) {
+        const p = f.robots[k], r = robotRadius(d.robots[k]), x = p[0] / 1000, y = p[1] / 1000;
+        if (x - r < xmin) xmin = x - r;
+        if (x + r > xmax) xmax = x + r;
+        if (y - r < ymin) ymin = y - r;
+        if (y + r > ymax) ymax = y + r;
+      }
+      const rope = f.rope_mm;
+      for (let j = 0; j < rope.length; j += 2) {
+        const x = rope[j] / 1000, y = rope[j + 1] / 1000;
+        if (x < xmin) xmin = x;
+        if (x > xmax) xmax = x;
+        if (y < ymin) ymin = y;
+        if (y > ymax) ymax = y;
+      }
     }
-    if (groupOnly && isFinite(b.xmin)) {
-      // The group with room for the rope round it and the labels.
-      const g = { xmin: b.xmin - 0.5, ymin: b.ymin - 0.5, xmax: b.xmax + 0.5, ymax: b.ymax + 0.5 };
-      return g;
+    if (groupOnly) {
+      // The group with room for the rope round it and the labels; no box: the whole view.
+      if (!isFinite(xmin)) return runBounds(d, false);
+      return { xmin: xmin - 0.5, ymin: ymin - 0.5, xmax: xmax + 0.5, ymax: ymax + 0.5 };
     }
-    if (groupOnly) return runBounds(d, false); // no box: the group view is the whole view
-    if (!isFinite(b.xmin)) return { xmin: -1, ymin: -1, xmax: 1, ymax: 1 }; // nothing to draw
+    if (!isFinite(xmin)) return { xmin: -1, ymin: -1, xmax: 1, ymax: 1 }; // nothing to draw
     // A margin of 6 % (at least 0.15 m) so outlines and labels at the edge stay in view.
-    const m = Math.max(0.15, 0.06 * Math.max(b.xmax - b.xmin, b.ymax - b.ymin));
-    return { xmin: b.xmin - m, ymin: b.ymin - m, xmax: b.xmax + m, ymax: b.ymax + m };
+    const m = Math.max(0.15, 0.06 * Math.max(xmax - xmin, ymax - ymin));
+    return { xmin: xmin - m, ymin: ymin - m, xmax: xmax + m, ymax: ymax + m };
   }
 
   /** Each robot's states as runs [{state, t0, t1}] (a run lasts until the next one starts). */
@@ -759,8 +777,13 @@
   // ---- putting it together ------------------------------------------------------------------
 
   function main() {
+    const started = performance.now();
     const d = JSON.parse(document.getElementById("replay-data").textContent);
+    const parsed = performance.now();
     const R = prepare(d);
+    // How long opening took, ms: parsing the JSON, then decoding and preparing the frames.
+    body.dataset.parseMs = (parsed - started).toFixed(0);
+    body.dataset.prepareMs = (performance.now() - parsed).toFixed(0);
     R.eventsBy = new Map();
     for (const e of d.events) {
       if (!R.eventsBy.has(e.robot)) R.eventsBy.set(e.robot, []);
@@ -782,8 +805,8 @@
       .filter(([role]) => roleCount(role) > 0).map(([, h]) => h);
     document.getElementById("robots-head").textContent = heads.length ? heads.join(" and ").replace(/ and (?=.* and )/g, ", ") : "Robots";
 
-    // The default speed: the slowest that plays the whole run within WATCH_S seconds.
-    const defaultSpeed = SPEEDS.find((x) => (R.t1 - R.t0) / x <= WATCH_S) || SPEEDS[SPEEDS.length - 1];
+    // The default speed: the slowest from 1x up that plays the whole run within WATCH_S s.
+    const defaultSpeed = SPEEDS.find((x) => x >= 1 && (R.t1 - R.t0) / x <= WATCH_S) || SPEEDS[SPEEDS.length - 1];
     // While playing, the time shown is anchor.t + (wall clock - anchor.wall) x speed: played
     // by the wall clock, however seldom the browser draws.
     const state = { t: R.t0, playing: false, speed: defaultSpeed, anchor: null, cam: null, fit: "all" };
@@ -876,7 +899,7 @@
       cancelAnimationFrame(pending.raf);
       clearTimeout(pending.timer);
       pending.raf = requestAnimationFrame(tick);
-      pending.timer = setTimeout(() => tick(performance.now()), 100);
+      pending.timer = setTimeout(tick, 100);
     }
 
     function togglePlay() {
@@ -886,8 +909,11 @@
     }
 
     // Simulated time follows the wall clock x speed from where playing started.
-    function tick(now) {
+    // The clock is performance.now() for both the timer and the animation frame (whose own
+    // timestamp may run on another time line, as in a headless browser's virtual time).
+    function tick() {
       if (!state.playing) return;
+      const now = performance.now();
       state.t = state.anchor.t + Math.max(0, now - state.anchor.wall) / 1000 * state.speed;
       if (state.t >= R.t1) { state.t = R.t1; setPlaying(false); }
       draw();

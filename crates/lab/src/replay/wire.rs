@@ -58,7 +58,9 @@ pub fn decode_stream(s: &str) -> Result<Vec<i64>, String> {
     for (i, c) in s.bytes().enumerate() {
         let d = digit(c).ok_or_else(|| format!("character {i} ({c:#04x}) is not base-64"))?;
         if shift >= 64 || (shift > 59 && (d & 31) >> (64 - shift) != 0) {
-            return Err(format!("the number ending at character {i} exceeds 64 bits"));
+            return Err(format!(
+                "the number ending at character {i} exceeds 64 bits"
+            ));
         }
         z |= (d & 31) << shift;
         if d & 32 == 0 {
@@ -252,13 +254,17 @@ impl TryFrom<Wire> for Replay {
         let mut states: Vec<Vec<String>> = vec![Vec::with_capacity(nr); n];
         for (k, runs) in fr.states.runs.iter().enumerate() {
             if n > 0 && runs.first().map(|r| r[0]) != Some(0) {
-                return Err(format!("frames.states: robot {} has no label at frame 0", k + 1));
+                return Err(format!(
+                    "frames.states: robot {} has no label at frame 0",
+                    k + 1
+                ));
             }
             for (j, &[start, label]) in runs.iter().enumerate() {
                 let end = runs.get(j + 1).map_or(n, |r| r[0] as usize);
-                let text = fr.states.labels.get(label as usize).ok_or_else(|| {
-                    format!("frames.states: label {label} is not in the table")
-                })?;
+                let text =
+                    fr.states.labels.get(label as usize).ok_or_else(|| {
+                        format!("frames.states: label {label} is not in the table")
+                    })?;
                 if start as usize >= end || end > n {
                     return Err(format!(
                         "frames.states: robot {}'s runs are not increasing frames",
@@ -274,7 +280,13 @@ impl TryFrom<Wire> for Replay {
         for (i, st) in states.into_iter().enumerate() {
             let poses = |v: &[i64], what: &str| -> Result<Vec<QPose>, String> {
                 v.chunks(3)
-                    .map(|c| Ok(QPose::from([small(c[0], what)?, small(c[1], what)?, small(c[2], what)?])))
+                    .map(|c| {
+                        Ok(QPose::from([
+                            small(c[0], what)?,
+                            small(c[1], what)?,
+                            small(c[2], what)?,
+                        ]))
+                    })
                     .collect()
             };
             frames.push(Frame {
@@ -345,6 +357,8 @@ mod tests {
     fn bad_streams_are_errors() {
         assert!(decode_stream("A!").unwrap_err().contains("not base-64"));
         assert!(decode_stream("g").unwrap_err().contains("ends inside"));
-        assert!(decode_stream(&"_".repeat(14)).unwrap_err().contains("64 bits"));
+        assert!(decode_stream(&"_".repeat(14))
+            .unwrap_err()
+            .contains("64 bits"));
     }
 }
