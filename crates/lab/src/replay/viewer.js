@@ -343,7 +343,7 @@
     };
   }
 
-  /** Grid lines (minor, metre-scale major, the axes) and major tick labels in metres. */
+  /** Grid lines: minor, metre-scale major, and the axes. */
   function drawGrid(ctx, v) {
     const [wx0, wy1] = v.toWorld(0, 0), [wx1, wy0] = v.toWorld(v.w, v.h);
     // Major lines at least 56 px apart: 1 m on a room-sized floor, coarser when zoomed out.
@@ -367,7 +367,12 @@
     const [ox, oy] = v.toScreen(0, 0);
     ctx.strokeStyle = "#9d988a"; ctx.lineWidth = 1.2; ctx.beginPath();
     ctx.moveTo(ox, 0); ctx.lineTo(ox, v.h); ctx.moveTo(0, oy); ctx.lineTo(v.w, oy); ctx.stroke();
+  }
 
+  /** Tick labels in metres and the axis names, drawn over everything else on the floor. */
+  function drawAxisLabels(ctx, v) {
+    const [wx0, wy1] = v.toWorld(0, 0), [wx1, wy0] = v.toWorld(v.w, v.h);
+    const major = niceCeil(56 / v.s);
     ctx.font = "11px system-ui, 'DejaVu Sans', sans-serif";
     ctx.fillStyle = "#6b675c";
     // Axis names with the unit, in the corners; a tick label that would touch one is left
@@ -559,6 +564,8 @@
       ctx.font = "11px system-ui, 'DejaVu Sans', sans-serif";
       W = Math.max(W, ctx.measureText(state).width) + 14;
       const { px, py, r } = discs[k];
+      // A robot out of view (zoomed or panned away) gets no tag at the canvas edge.
+      if (px + r < 0 || px - r > v.w || py + r < 0 || py - r > v.h) return;
       const candidates = [];
       for (const g of [r + 4, r + 22, r + 48]) {
         const q = 0.72 * g;
@@ -621,6 +628,7 @@
     drawRope(ctx, v, R, S);
     drawRobots(ctx, v, R, S, t);
     drawRobotLabels(ctx, v, R, S);
+    drawAxisLabels(ctx, v);
     drawScaleBar(ctx, v);
     drawClock(ctx, R, S, t);
   }
@@ -947,7 +955,7 @@
     let drag = null;
     ui.floor.canvas.addEventListener("pointerdown", (e) => {
       drag = { p: floorPoint(e), cam: state.cam };
-      ui.floor.canvas.setPointerCapture(e.pointerId);
+      try { ui.floor.canvas.setPointerCapture(e.pointerId); } catch (_) { /* a synthetic pointer */ }
       ui.floor.canvas.classList.add("dragging");
     });
     ui.floor.canvas.addEventListener("pointermove", (e) => {
