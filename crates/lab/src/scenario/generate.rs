@@ -75,7 +75,7 @@ pub const SEGMENTS_PER_M: f64 = 140.0 / 5.5;
 const PLACE_TRIES: usize = 500;
 
 /// What a generated scene is: the draws, in a form for a trial's JSON line.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct SceneSummary {
     /// The generator's seed.
     pub seed: u64,
