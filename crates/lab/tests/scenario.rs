@@ -53,6 +53,43 @@ fn overrides_change_the_scenario() {
     assert!(s.file.world.rope_drift_projection);
 }
 
+/// A box's corner radius is the box's own (default sharp), reaches the physics body, and
+/// the rope sees the larger of it and the world's `rope_corner_radius`.
+#[test]
+fn a_box_corner_radius_is_a_property_of_the_box() {
+    let s = load(tightening(), &[]).unwrap();
+    assert!(s.file.boxes.iter().all(|b| b.corner_radius == 0.0));
+    let s = load(
+        tightening(),
+        &[
+            "box.1.corner_radius=0.1".into(),
+            "world.rope_corner_radius=0".into(),
+            "world.rope_segment_contact=true".into(),
+        ],
+    )
+    .unwrap();
+    let w = s.build_world().unwrap();
+    let m = w.model();
+    assert!(m.params.rope_segment_contact);
+    assert_eq!(m.bodies[0].corner_radius, 0.1);
+    assert_eq!(
+        m.bodies[0].rope_corner_radius(m.params.rope_corner_radius),
+        0.1
+    );
+    assert_eq!(
+        m.bodies[1].rope_corner_radius(m.params.rope_corner_radius),
+        0.0
+    );
+    let s = load(tightening(), &["box.1.corner_radius=0.01".into()]).unwrap();
+    let w = s.build_world().unwrap();
+    let m = w.model();
+    assert_eq!(
+        m.bodies[0].rope_corner_radius(m.params.rope_corner_radius),
+        0.078,
+        "the world's radius is the least the rope sees"
+    );
+}
+
 #[test]
 fn bad_input_names_the_field() {
     refused(&["rope.frction=0.2"], "frction"); // a typo is not silently ignored
@@ -82,6 +119,13 @@ fn bad_input_names_the_field() {
     refused(
         &["world.rope_drift_projection=0"],
         "world.rope_drift_projection",
+    );
+    refused(&["box.1.corner_radius=-0.01"], "box.1.corner_radius");
+    refused(&["box.1.corner_radius=nan"], "box.1.corner_radius");
+    refused(&["box.2.corner_radius=1.0"], "box.2.corner_radius"); // over a quarter side
+    refused(
+        &["world.rope_segment_contact=1"],
+        "world.rope_segment_contact",
     );
     refused(&["world.rope_drift_rate=0"], "world.rope_drift_rate");
     refused(&["world.rope_drift_rate=1.5"], "world.rope_drift_rate");

@@ -360,6 +360,7 @@ impl WorldBuilder {
             ));
         }
         non_negative(&f("contact_friction"), d.contact_friction)?;
+        non_negative(&f("corner_radius"), d.corner_radius)?;
         let m = match d.mass {
             MassSpec::Density(rho) => Some(positive(&f("mass.density"), rho)? * shape.area()),
             MassSpec::Mass(m) => Some(positive(&f("mass.mass"), m)?),
@@ -388,6 +389,7 @@ impl WorldBuilder {
             floor_friction: ff,
             contact_friction: d.contact_friction,
             rope_contact: d.rope_contact,
+            corner_radius: d.corner_radius,
             support_points,
             support_loads,
             support_steps,

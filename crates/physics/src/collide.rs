@@ -54,6 +54,47 @@ impl Collider {
         }
     }
 
+    /// The corners a rope segment meets on this rope collider of corner radius `rho` (m),
+    /// appended to `out` as (centre in the body frame, m; outward unit direction): a
+    /// rectangle's four (the shrunk rectangle's, each a disk of radius `rho`), a polygon's
+    /// vertices (radius 0), a disk's centre (its radius, no outward direction). Returns
+    /// the corners' radius, m.
+    pub fn rope_corners(&self, rho: f64, out: &mut Vec<(DVec2, DVec2)>) -> f64 {
+        match self {
+            Collider::Cuboid(c) => {
+                let h = c.half_extents;
+                for s in [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)] {
+                    let d = DVec2::new(s.0, s.1);
+                    out.push((d * h, d.normalize()));
+                }
+                rho
+            }
+            Collider::Polygon(p) => {
+                for &v in p.points() {
+                    out.push((v, v.normalize_or_zero()));
+                }
+                0.0
+            }
+            Collider::Ball(b) => {
+                out.push((DVec2::ZERO, DVec2::ZERO));
+                b.radius
+            }
+        }
+    }
+
+    /// Whether the point `p` (m, body frame) lies inside this collider (its outline
+    /// included).
+    pub fn contains_local(&self, p: DVec2) -> bool {
+        match self {
+            Collider::Cuboid(c) => p.x.abs() <= c.half_extents.x && p.y.abs() <= c.half_extents.y,
+            Collider::Ball(b) => p.length_squared() <= b.radius * b.radius,
+            Collider::Polygon(poly) => {
+                let v = poly.points();
+                (0..v.len()).all(|i| geom::cross(v[(i + 1) % v.len()] - v[i], p - v[i]) >= 0.0)
+            }
+        }
+    }
+
     fn shape(&self) -> &dyn ParryShape {
         match self {
             Collider::Cuboid(c) => c,
@@ -463,6 +504,34 @@ fn ball_on_cuboid(half: DVec2, p: DVec2, radius: f64) -> Option<Option<LocalCont
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn rope_corners_and_containment() {
+        let rect = Shape::Rectangle {
+            length: 0.8,
+            width: 0.4,
+        };
+        let (c, rho) = Collider::for_rope(&rect, 0.05);
+        let mut out = Vec::new();
+        assert_eq!(c.rope_corners(rho, &mut out), 0.05);
+        assert_eq!(out.len(), 4);
+        for (v, o) in &out {
+            let d = v.abs() - DVec2::new(0.35, 0.15);
+            assert!(d.length() < 1e-12, "the shrunk rectangle's corner: {v}");
+            assert!(
+                (o.length() - 1.0).abs() < 1e-12 && o.dot(*v) > 0.0,
+                "outward"
+            );
+        }
+        assert!(c.contains_local(DVec2::new(0.34, 0.14)));
+        assert!(!c.contains_local(DVec2::new(0.36, 0.0)));
+        let disk = Collider::new(&Shape::Disk { radius: 0.3 });
+        out.clear();
+        assert_eq!(disk.rope_corners(0.0, &mut out), 0.3);
+        assert_eq!(out, vec![(DVec2::ZERO, DVec2::ZERO)]);
+        assert!(disk.contains_local(DVec2::new(0.2, 0.2)));
+        assert!(!disk.contains_local(DVec2::new(0.25, 0.2)));
+    }
     use proptest::prelude::*;
 
     proptest! {

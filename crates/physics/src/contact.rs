@@ -278,6 +278,29 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
     }
 }
 
+/// The *segments* rope contact's pass (`SolverParams::rope_segment_contact`): every
+/// segment of every rope against the corners of every body the rope meets
+/// ([`RopePass::segment_body`]), after the particles' own contacts.
+pub(crate) fn solve_segment_contacts(model: &Model, state: &mut State, scratch: &mut Scratch) {
+    for (ri, r) in model.ropes.iter().enumerate() {
+        let rope = RopePass {
+            r,
+            margin: REST_MARGIN * r.radius,
+            s0: scratch.segment_first[ri],
+            tied: [r.start, r.end].map(|end| match end {
+                RopeEnd::Body { body, .. } => Some(body),
+                _ => None,
+            }),
+        };
+        for k in 0..r.segments {
+            for j in 0..scratch.rope_bodies.len() {
+                let b = scratch.rope_bodies[j];
+                rope.segment_body(model, state, scratch, k, b);
+            }
+        }
+    }
+}
+
 /// One rope's constants in [`solve_particle_contacts`].
 struct RopePass<'a> {
     r: &'a RopeModel,
@@ -395,6 +418,122 @@ impl RopePass<'_> {
             });
         } else {
             scratch.dropped_contacts += 1;
+        }
+    }
+}
+
+impl RopePass<'_> {
+    /// The contact of segment `k` (nodes `k`, `k + 1`) with the corners of body `b`
+    /// (`SolverParams::rope_segment_contact`): the segment is a capsule of the rope's
+    /// radius, a corner a disk (`Scratch::rope_corners`). Where the closest point of the
+    /// segment to a corner lies strictly inside the segment (an end is the particle's own
+    /// contact) and the capsule overlaps the corner, the segment is pushed out along the
+    /// normal, its two particles by the barycentric weights (1 − t, t) of that point, the
+    /// body back at the corner. The particles either side of a corner within the resting
+    /// margin rest on the body there (unless they rest on something already), so the
+    /// rope's turn at them carries friction. One corner per segment and body per substep.
+    #[inline(always)]
+    fn segment_body(
+        &self,
+        model: &Model,
+        state: &mut State,
+        scratch: &mut Scratch,
+        k: usize,
+        b: usize,
+    ) {
+        if self.tie_skips(k, b) || self.tie_skips(k + 1, b) {
+            return;
+        }
+        let (r, margin) = (self.r, self.margin);
+        let (ia, ib) = (r.first + k, r.first + k + 1);
+        let (wa, wb) = (
+            if model.particle_inv_mass[ia] > 0.0 {
+                scratch.chain.particle_w(ia)
+            } else {
+                0.0
+            },
+            if model.particle_inv_mass[ib] > 0.0 {
+                scratch.chain.particle_w(ib)
+            } else {
+                0.0
+            },
+        );
+        if wa == 0.0 && wb == 0.0 {
+            return;
+        }
+        let bm = &model.bodies[b];
+        let xb = state.body_position[b];
+        let (pa, pb) = (state.particle_position[ia], state.particle_position[ib]);
+        let (lo, hi, rho) = scratch.rope_corner_span[b];
+        let reach = bm.bounding_radius + 0.5 * r.segment_length + r.radius + margin;
+        let reach = reach + 0.5 * (pa.distance(pb) - r.segment_length).max(0.0);
+        if (0.5 * (pa + pb)).distance_squared(xb) > reach * reach {
+            return;
+        }
+        if bm.rope_contact == RopeContact::WhenTaut {
+            let ch = &scratch.chain;
+            let taut = ch.tension_prev[self.s0 + k] >= RopeContact::TAUT_TENSION;
+            if !taut || ch.under_body[ia] == b || ch.under_body[ib] == b {
+                return;
+            }
+        }
+        let rot = scratch.rotations.of(b, state.body_angle[b]);
+        let to_local = |p: DVec2| DVec2::new(rot.x, -rot.y).rotate(p - xb);
+        let (la, lb) = (to_local(pa), to_local(pb));
+        let d = lb - la;
+        let len2 = d.length_squared();
+        if len2 < 1e-24 {
+            return;
+        }
+        let reach = r.radius + rho;
+        for c in lo..hi {
+            let (v, outward) = scratch.rope_corners[c];
+            let t = (v - la).dot(d) / len2;
+            if !(1e-9..=1.0 - 1e-9).contains(&t) {
+                continue;
+            }
+            let q = la + d * t;
+            let diff = q - v;
+            let dist = diff.length();
+            // The normal from the corner to the segment, flipped when the segment cuts
+            // the corner (its point nearest the corner lies inside the body; the corner
+            // then lies beyond it).
+            let (mut nrm, mut gap) = if dist > 1e-12 {
+                (diff / dist, dist)
+            } else {
+                (perp(d).normalize(), 0.0)
+            };
+            if outward != DVec2::ZERO && nrm.dot(outward) < 0.0 {
+                if !scratch.rope_colliders[b].0.contains_local(q) {
+                    continue;
+                }
+                nrm = -nrm;
+                gap = -gap;
+            }
+            let sep = gap - reach;
+            if sep >= margin {
+                continue;
+            }
+            let point = v + nrm * rho;
+            let (nw, off) = (rot.rotate(nrm), rot.rotate(point));
+            let ch = &mut scratch.chain;
+            for (i, w) in [(ia, wa), (ib, wb)] {
+                if w > 0.0 && ch.rest_normal[i] == DVec2::ZERO {
+                    ch.rest_normal[i] = nw;
+                    ch.rest_body[i] = b;
+                    ch.rest_local[i] = point;
+                }
+            }
+            if sep < 0.0 {
+                let w = (1.0 - t) * (1.0 - t) * wa + t * t * wb + body_mobility(bm, off, nw);
+                let lambda = -sep / w;
+                state.particle_position[ia] += nw * (lambda * (1.0 - t) * wa);
+                state.particle_position[ib] += nw * (lambda * t * wb);
+                if !bm.is_fixed() {
+                    body_shift(model, state, b, -nw * lambda, off);
+                }
+            }
+            return;
         }
     }
 }

@@ -130,6 +130,10 @@ pub struct BodyDef {
     pub contact_friction: f64,
     /// When rope particles collide with this body. Default [`RopeContact::Always`].
     pub rope_contact: RopeContact,
+    /// Radius, m, ≥ 0, of a rectangle's rounded corners as the rope meets them (at most a
+    /// quarter of its shorter side; ignored for disks and polygons). Default 0: sharp. The
+    /// rope sees the larger of this and `SolverParams::rope_corner_radius`.
+    pub corner_radius: f64,
 }
 
 impl BodyDef {
@@ -146,6 +150,7 @@ impl BodyDef {
             floor_friction: FloorFriction::default(),
             contact_friction: 0.4,
             rope_contact: RopeContact::Always,
+            corner_radius: 0.0,
         }
     }
 
@@ -395,6 +400,20 @@ pub struct SolverParams {
     /// neither happens; 1 over-reacts, and the chain and the contacts excite each other.
     #[serde(default = "default_rope_drift_rate")]
     pub rope_drift_rate: f64,
+    /// Whether the rope's *segments* meet bodies, not only its particles (the *segments*
+    /// rope contact, [`RopeModelOptions::SEGMENTS`]). Default false. On: each segment is a
+    /// capsule of the rope's radius, tested against every corner of the bodies it passes
+    /// (a rectangle's corners, rounded by their corner radius; a polygon's vertices; a
+    /// disk's centre with its radius), pushed out of it with the push shared between its
+    /// two particles by the contact point's barycentric weight, and the particles either
+    /// side of such a contact rest on the body. Every resting particle then carries the
+    /// *capstan* friction of its own turn: where the rope turns by Δθ at a particle
+    /// between tensions T₋ and T₊, friction holds |T₊ − T₋| up to (T₋ + T₊)·tanh(μ·Δθ/2),
+    /// which is T₊/T₋ ≤ e^(μ·Δθ) exactly, so the ratio over a whole wrap is e^(μφ) at any
+    /// segment length (the turn of a polyline lies at its nodes). Off: particles alone
+    /// meet bodies, with Coulomb friction μ·N on the chain's push N into the body.
+    #[serde(default)]
+    pub rope_segment_contact: bool,
 }
 
 fn default_rope_drift_rate() -> f64 {
@@ -417,6 +436,7 @@ impl Default for SolverParams {
             rope_corner_radius: RopeModelOptions::DEFAULT.corner_radius,
             rope_drift_projection: RopeModelOptions::DEFAULT.drift_projection,
             rope_drift_rate: RopeModelOptions::DEFAULT.drift_rate,
+            rope_segment_contact: RopeModelOptions::DEFAULT.segment_contact,
         }
     }
 }
@@ -432,6 +452,8 @@ pub struct RopeModelOptions {
     pub drift_projection: bool,
     /// `SolverParams::rope_drift_rate`, fraction.
     pub drift_rate: f64,
+    /// `SolverParams::rope_segment_contact`.
+    pub segment_contact: bool,
 }
 
 impl RopeModelOptions {
@@ -444,6 +466,7 @@ impl RopeModelOptions {
         corner_radius: 0.078,
         drift_projection: false,
         drift_rate: 0.4,
+        segment_contact: false,
     };
     /// [`Self::DEFAULT`] with the chain closing 0.2 of the stretch per substep: the wrap
     /// laws hold, but the rope breathes (a robot takes a taut rope 5.0 cm inside).
@@ -460,6 +483,17 @@ impl RopeModelOptions {
         corner_radius: 0.0,
         drift_projection: true,
         drift_rate: 0.2,
+        segment_contact: false,
+    };
+    /// The *segments* rope contact (`SolverParams::rope_segment_contact`): the rope's
+    /// segments meet the bodies' corners and every resting particle carries the capstan
+    /// friction of its own turn; corners sharp unless a body rounds its own
+    /// ([`BodyDef::corner_radius`]), the chain closing 0.4 of the stretch per substep.
+    pub const SEGMENTS: Self = Self {
+        corner_radius: 0.0,
+        drift_projection: false,
+        drift_rate: 0.4,
+        segment_contact: true,
     };
 }
 
@@ -470,6 +504,7 @@ impl SolverParams {
             rope_corner_radius: rope.corner_radius,
             rope_drift_projection: rope.drift_projection,
             rope_drift_rate: rope.drift_rate,
+            rope_segment_contact: rope.segment_contact,
             ..self
         }
     }
@@ -494,6 +529,8 @@ pub struct BodyModel {
     pub contact_friction: f64,
     /// When rope particles collide with it.
     pub rope_contact: RopeContact,
+    /// Its own corner radius for the rope, m ([`BodyDef::corner_radius`]).
+    pub corner_radius: f64,
     /// Radius of the smallest centred disk holding the shape, m (broad phase).
     pub bounding_radius: f64,
     /// Floor support points, body frame, m (empty for a fixed body).
@@ -508,6 +545,14 @@ pub struct BodyModel {
 }
 
 impl BodyModel {
+    /// The radius, m, to which the rope sees this body's corners rounded when the solver's
+    /// `SolverParams::rope_corner_radius` is `solver` m: the larger of that and the body's
+    /// own, through [`Shape::rope_corner_radius`].
+    pub fn rope_corner_radius(&self, solver: f64) -> f64 {
+        self.shape
+            .rope_corner_radius(solver.max(self.corner_radius))
+    }
+
     /// Whether the body never moves.
     pub fn is_fixed(&self) -> bool {
         self.inv_mass == 0.0

@@ -478,12 +478,47 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
                 .rotations
                 .of(b, state.body_angle[b])
                 .rotate(ch.rest_local[i]);
+            let (t, bound) = if model.params.rope_segment_contact {
+                capstan_bound(ch, s0 + k, r.body_friction, load, t, inv_h)
+            } else {
+                (t, r.body_friction * load)
+            };
             let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
             // The pair's effective mass along the tangent.
             let m = 1.0 / (ch.node_w[i] + body_mobility(bm, off, t));
-            let bound = r.body_friction * load;
             let f = (state.particle_friction[i].dot(t) - vt * m * inv_h).clamp(-bound, bound);
             state.particle_friction[i] = t * f;
         }
     }
+}
+
+/// The capstan friction of the particle between segments `row − 1` and `row` (the
+/// *segments* rope contact, `SolverParams::rope_segment_contact`): the direction it acts
+/// along, the rope's own tangent there (the bisector of the two segments; `fallback` when
+/// the rope folds back on itself), and its bound, N. Where the rope turns by Δθ at the
+/// particle between tensions T₋ and T₊ (both ≥ 0), friction holds |T₊ − T₋| up to
+/// (T₋ + T₊)·tanh(μ·Δθ/2), i.e. T₊/T₋ ≤ e^(μ·Δθ): the capstan law over the turn the rope
+/// takes at that node, exact for any turn, where Coulomb's μ·N with N = (T₋ + T₊)·sin(Δθ/2)
+/// (for T₋ ≈ T₊) falls short at a corner (1.54 against e^(0.3·π/2) = 1.60 over a 90°
+/// corner at μ = 0.3). Zero when the chain does not press the particle on the body
+/// (`load`, N, ≤ 0).
+fn capstan_bound(
+    ch: &ChainScratch,
+    row: usize,
+    mu: f64,
+    load: f64,
+    fallback: DVec2,
+    inv_h: f64,
+) -> (DVec2, f64) {
+    let (u0, u1) = (ch.dir[row - 1], ch.dir[row]);
+    let tangent = (u0 + u1).try_normalize().unwrap_or(fallback);
+    if load <= 0.0 {
+        return (tangent, 0.0);
+    }
+    let (t0, t1) = (
+        (-ch.lambda[row - 1] * inv_h).max(0.0),
+        (-ch.lambda[row] * inv_h).max(0.0),
+    );
+    let turn = geom::cross(u0, u1).abs().atan2(u0.dot(u1));
+    (tangent, (t0 + t1) * (0.5 * mu * turn).tanh())
 }

@@ -24,6 +24,12 @@ pub(crate) struct Scratch {
     /// What the rope meets of each body: its collider with the corners rounded, and the
     /// rounding radius, m (see [`Collider::for_rope`]).
     pub rope_colliders: Vec<(Collider, f64)>,
+    /// The corners the rope's segments meet (`SolverParams::rope_segment_contact`), flat
+    /// over bodies: each a disk centre in the body's frame, m, and its outward direction
+    /// (zero for a disk's centre); see [`Collider::rope_corners`].
+    pub rope_corners: Vec<(DVec2, DVec2)>,
+    /// Per body: its range in `rope_corners` and the corners' radius, m.
+    pub rope_corner_span: Vec<(usize, usize, f64)>,
     pub narrowphase: Narrowphase,
     /// Positions and angles at the start of the substep.
     pub body_prev_position: Vec<DVec2>,
@@ -160,17 +166,32 @@ impl World {
             np * rope_bodies.len().min(4) + 1,
             nb * nb.saturating_sub(1) / 2 + 1,
         ];
+        let rope_colliders: Vec<(Collider, f64)> = model
+            .bodies
+            .iter()
+            .map(|b| {
+                Collider::for_rope(
+                    &b.shape,
+                    b.rope_corner_radius(model.params.rope_corner_radius),
+                )
+            })
+            .collect();
+        let mut rope_corners = Vec::new();
+        let mut rope_corner_span = Vec::with_capacity(nb);
+        for c in &rope_colliders {
+            let from = rope_corners.len();
+            let radius = c.0.rope_corners(c.1, &mut rope_corners);
+            rope_corner_span.push((from, rope_corners.len(), radius));
+        }
         let scratch = Scratch {
+            rope_corners,
+            rope_corner_span,
             colliders: model
                 .bodies
                 .iter()
                 .map(|b| Collider::new(&b.shape))
                 .collect(),
-            rope_colliders: model
-                .bodies
-                .iter()
-                .map(|b| Collider::for_rope(&b.shape, model.params.rope_corner_radius))
-                .collect(),
+            rope_colliders,
             narrowphase: Narrowphase::new(),
             body_prev_position: state.body_position.clone(),
             body_prev_angle: state.body_angle.clone(),
@@ -343,6 +364,9 @@ impl World {
             }
             contact::solve_body_contacts(&self.model, &mut self.state, &mut self.scratch);
             contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch);
+            if self.model.params.rope_segment_contact {
+                contact::solve_segment_contacts(&self.model, &mut self.state, &mut self.scratch);
+            }
             self.update_velocities(h);
             self.solve_drives(h);
             // Body-pair friction before and after the floor's: a box pressed against

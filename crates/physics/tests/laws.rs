@@ -493,6 +493,14 @@ fn invalid_input_names_the_field() {
         err.contains("bodies[0].floor_friction.kinetic_coeff"),
         "{err}"
     );
+    for radius in [-0.01, f64::NAN] {
+        let mut b = WorldBuilder::new();
+        let mut def = BodyDef::rectangle(0.5, 0.4, 1.0, DVec2::ZERO, 0.0);
+        def.corner_radius = radius;
+        b.add_body(def);
+        let err = b.build().unwrap_err().to_string();
+        assert!(err.contains("bodies[0].corner_radius"), "{radius}: {err}");
+    }
     let mut b = WorldBuilder::new();
     b.add_rope(
         RopeDef::new(vec![DVec2::ZERO, DVec2::X], 10).with_ends(RopeEnd::Puller(3), RopeEnd::Free),

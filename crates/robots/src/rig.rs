@@ -266,9 +266,7 @@ impl Rig {
         let model = self.world.model();
         Some(self.boxes.iter().all(|&b| {
             // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
-            let rho = model.bodies[b]
-                .shape
-                .rope_corner_radius(model.params.rope_corner_radius);
+            let rho = model.bodies[b].rope_corner_radius(model.params.rope_corner_radius);
             let tol = 0.5 * rm.segment_length + rm.radius + (std::f64::consts::SQRT_2 - 1.0) * rho;
             crate::metrics::encloses(&self.world, &lp, b, tol)
         }))

@@ -232,6 +232,7 @@ impl Scenario {
             rope_corner_radius: f.world.rope_corner_radius,
             rope_drift_projection: f.world.rope_drift_projection,
             rope_drift_rate: f.world.rope_drift_rate,
+            rope_segment_contact: f.world.rope_segment_contact,
             ..SolverParams::default()
         });
         for bx in &f.boxes {
@@ -248,6 +249,7 @@ impl Scenario {
                     .unwrap_or(f.world.floor_kinetic_friction),
             );
             def.contact_friction = bx.contact_friction;
+            def.corner_radius = bx.corner_radius;
             if bx.fixed {
                 def.mass = MassSpec::Fixed;
             }

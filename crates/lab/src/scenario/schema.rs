@@ -150,6 +150,10 @@ pub struct WorldSection {
     /// Fraction of a rope segment's remaining stretch the chain solve closes each substep,
     /// in (0, 1]. Default 0.4 (`physics::SolverParams::rope_drift_rate`).
     pub rope_drift_rate: f64,
+    /// Whether the rope's segments meet the bodies' corners, with the capstan friction at
+    /// every resting particle (`physics::SolverParams::rope_segment_contact`; experimental,
+    /// see docs/physics-rope-contact.md). Default false.
+    pub rope_segment_contact: bool,
 }
 
 impl Default for WorldSection {
@@ -164,6 +168,7 @@ impl Default for WorldSection {
             rope_corner_radius: physics::RopeModelOptions::DEFAULT.corner_radius,
             rope_drift_projection: physics::RopeModelOptions::DEFAULT.drift_projection,
             rope_drift_rate: physics::RopeModelOptions::DEFAULT.drift_rate,
+            rope_segment_contact: physics::RopeModelOptions::DEFAULT.segment_contact,
         }
     }
 }
@@ -191,6 +196,11 @@ pub struct BoxSection {
     /// Held still (a wall or a post). Default false.
     #[serde(default)]
     pub fixed: bool,
+    /// Radius of the box's rounded corners as the rope meets them, m, in [0, a quarter of
+    /// the shorter side]. Default 0: sharp. The rope sees the larger of this and
+    /// `world.rope_corner_radius` (`physics::BodyDef::corner_radius`).
+    #[serde(default)]
+    pub corner_radius: f64,
 }
 
 fn default_contact_friction() -> f64 {
@@ -386,6 +396,13 @@ impl ScenarioFile {
             finite_in(&f("kinetic_friction"), mu_k, 0.0, mu_s)
                 .map_err(|e| err(e.field, format!("{} (μk may not exceed μs)", e.reason)))?;
             finite_in(&f("contact_friction"), b.contact_friction, 0.0, 10.0)?;
+            let quarter = 0.25 * b.size[0].min(b.size[1]);
+            finite_in(&f("corner_radius"), b.corner_radius, 0.0, quarter).map_err(|e| {
+                err(
+                    e.field,
+                    format!("{} (at most a quarter of the shorter side)", e.reason),
+                )
+            })?;
         }
         self.check_overlaps()?;
         for (k, p) in self.pullers.iter().enumerate() {
