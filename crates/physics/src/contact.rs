@@ -486,8 +486,7 @@ impl RopePass<'_> {
             return;
         }
         let reach = r.radius + rho;
-        for c in lo..hi {
-            let (v, outward) = scratch.rope_corners[c];
+        for &(v, outward) in &scratch.rope_corners[lo..hi] {
             let t = (v - la).dot(d) / len2;
             if !(1e-9..=1.0 - 1e-9).contains(&t) {
                 continue;

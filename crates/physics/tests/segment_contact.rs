@@ -172,12 +172,11 @@ fn corner_poke(w: &World) -> f64 {
 /// before. Also the worst strain while it held.
 fn onset(rig: &Rig) -> Result<(f64, Strain, f64), String> {
     let f_high = 50.0;
-    let (mut w, lo, hi, exit) = rig_world(
+    let (mut w, lo, hi, _) = rig_world(
         rig,
         Drive::Force(DVec2::new(-f_high, 0.0)),
         Drive::Force(exit_force(rig.phi_deg, f_high)),
     );
-    let _ = exit;
     let mut strain = Strain::default();
     let mut poke: f64 = 0.0;
     for _ in 0..60 {
