@@ -276,9 +276,7 @@ impl Rig {
                 .enumerate()
                 .filter(|&(_, &b)| {
                     // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
-                    let rho = model.bodies[b]
-                        .shape
-                        .rope_corner_radius(model.params.rope_corner_radius);
+                    let rho = model.bodies[b].rope_corner_radius(model.params.rope_corner_radius);
                     let tol = 0.5 * rm.segment_length
                         + rm.radius
                         + (std::f64::consts::SQRT_2 - 1.0) * rho;
