@@ -4,11 +4,12 @@
 //! lasso-against-settle experiment; [`figures`] writes publication-quality plots (heat maps
 //! of potential slices, line plots, scenes of box arrangements) as SVG or PNG, with an
 //! embedded font so PNG text renders on a machine without any system font; [`replay`] writes
-//! self-contained HTML replays.
+//! self-contained HTML replays; [`atomic`] writes every output through a temporary file
+//! beside it, all of a command's outputs or none.
 
 #![warn(missing_docs)]
 
-mod atomic;
+pub mod atomic;
 pub mod figures;
 pub mod replay;
 pub mod scenario;

@@ -85,7 +85,8 @@ pub fn puller_positions(slots: &[PullerSlot], world: &physics::World) -> Vec<geo
 pub const REPLAY_FRAME_RATE_HZ: f64 = 30.0;
 
 /// Runs `scenario` for its duration. With `trace`, writes a JSON line every `trace_every`
-/// steps to a temporary file that replaces `trace` only when the run succeeds.
+/// steps to a temporary file that replaces `trace` only when the run succeeds
+/// ([`crate::atomic::OutputFile`]; inside a [`crate::atomic::Batch`], when it commits).
 pub fn run(
     scenario: &Scenario,
     trace: Option<&std::path::Path>,
@@ -124,15 +125,12 @@ pub fn run_with_replay(
     let dt = scenario.file.world.dt;
     let steps = (scenario.duration() / dt).round().max(1.0) as u64;
     let rest = world.model().ropes.first().map(|r| r.length);
+    let trace_error = |e: crate::atomic::AtomicWriteError| SimError::Trace {
+        path: e.path,
+        source: e.source,
+    };
     let mut writer = match trace {
-        Some(path) => {
-            let tmp = path.with_extension("partial");
-            let f = std::fs::File::create(&tmp).map_err(|source| SimError::Trace {
-                path: tmp.clone(),
-                source,
-            })?;
-            Some((std::io::BufWriter::new(f), tmp, path.to_path_buf()))
-        }
+        Some(path) => Some(crate::atomic::OutputFile::create(path).map_err(trace_error)?),
         None => None,
     };
     let mut max_stretch = 0.0f64;
@@ -146,7 +144,7 @@ pub fn run_with_replay(
             if let Some(rest) = rest {
                 max_stretch = max_stretch.max(world.rope_length(0) / rest - 1.0);
             }
-            if let Some((w, tmp, _)) = writer.as_mut() {
+            if let Some(w) = writer.as_mut() {
                 if step % trace_every.max(1) == 0 {
                     let s = world.state();
                     let line = TraceLine {
@@ -166,7 +164,7 @@ pub fn run_with_replay(
                     };
                     let text = serde_json::to_string(&line).expect("trace lines encode");
                     writeln!(w, "{text}").map_err(|source| SimError::Trace {
-                        path: tmp.clone(),
+                        path: w.target().to_path_buf(),
                         source,
                     })?;
                 }
@@ -175,16 +173,11 @@ pub fn run_with_replay(
         Ok(())
     })();
     let wall = started.elapsed().as_secs_f64();
-    if let Some((w, tmp, path)) = writer {
-        let finished = result.is_ok();
-        drop(w);
-        if finished {
-            std::fs::rename(&tmp, &path).map_err(|source| SimError::Trace { path, source })?;
-        } else {
-            let _ = std::fs::remove_file(&tmp);
-        }
-    }
+    // Dropped unfinished on an error: the temporary file goes, the target stays as it was.
     result?;
+    if let Some(w) = writer {
+        w.finish().map_err(trace_error)?;
+    }
     if let (Some(r), Some(path)) = (recorder, html) {
         let replay = r.finish(&world)?;
         crate::replay::write_html(&replay, path)?;

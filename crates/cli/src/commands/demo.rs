@@ -8,8 +8,8 @@
 //! it is ratcheted; README, *Findings*). `--scenario` or `--plan` runs one act.
 //!
 //! Each act is `cordon run`'s ([`run::prepare`], [`run::execute`]); the folder appears
-//! complete or not at all: everything is written into a staging folder next to it first and
-//! moved in only once every act has ended.
+//! complete or not at all: everything is written into a staging folder inside it first and
+//! moved in only once every act has ended ([`Staging`]).
 
 use crate::commands::run::{self, Outputs, RunSummary};
 use crate::error::{CliError, CliResult};
@@ -74,12 +74,7 @@ pub struct DemoSummary {
 
 /// Runs `demo`.
 pub fn run(args: DemoArgs) -> CliResult<()> {
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(CliError::input(
-            "--out",
-            format!("{} is not a folder", args.out.display()),
-        ));
-    }
+    crate::output::check_out_dir("--out", &args.out)?;
     let acts: Vec<(String, Option<String>)> = match (&args.scenario, &args.plan) {
         (None, None) => DEFAULT_ACTS
             .iter()
@@ -178,9 +173,9 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     if !world_failed {
         let text = serde_json::to_string_pretty(&demo)
             .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
-        std::fs::write(staging.path.join("summary.json"), text + "\n")
+        lab::atomic::write_atomic(&staging.path.join("summary.json"), (text + "\n").as_bytes())
             .map_err(|e| CliError::Failed(format!("cannot write summary.json: {e}")))?;
-        staging.commit(&args.out)?;
+        staging.commit()?;
     }
     if args.json {
         print_json(&demo)?;
@@ -212,73 +207,107 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// A hidden folder next to the output folder that the run writes into; removed on drop
-/// (an error or a panic) unless [`Staging::commit`] moved its contents into place.
+/// A hidden staging folder inside the output folder that the run writes into (inside, so
+/// that it is on the same filesystem as the files it replaces, even when the output folder
+/// is a mount point); removed on drop (an error, a panic, or a signal through
+/// [`lab::atomic::remove_live_outputs`]) unless [`Staging::commit`] moved its contents in.
 struct Staging {
     path: PathBuf,
+    /// The outermost folder this run created for `out`, removed again if the run fails.
+    created: Option<PathBuf>,
+    out: PathBuf,
+}
+
+/// The names in an output folder that belong to a demo: an earlier run's are replaced whole.
+fn is_demo_entry(name: &str) -> bool {
+    name == "summary.json"
+        || name == "snapshots"
+        || (name.starts_with("replay-") && name.ends_with(".html"))
 }
 
 impl Staging {
-    /// Creates `.<name>.<pid>.staging` beside `out` (same filesystem, so moves are renames).
+    /// Creates `out` if needed and `.demo.cordon-<pid>-<nonce>.staging` in it; removes the
+    /// staging folders of demos killed earlier (in `out`, and beside it where older versions
+    /// staged).
     fn new(out: &Path) -> CliResult<Self> {
-        let parent = match out.parent() {
-            Some(p) if !p.as_os_str().is_empty() => p.to_path_buf(),
-            _ => PathBuf::from("."),
-        };
-        let name = out
-            .file_name()
-            .map(|n| n.to_string_lossy().into_owned())
-            .unwrap_or_else(|| "demo".to_string());
-        std::fs::create_dir_all(&parent)
-            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", parent.display())))?;
-        let path = parent.join(format!(".{name}.{}.staging", std::process::id()));
-        let _ = std::fs::remove_dir_all(&path);
-        std::fs::create_dir(&path)
-            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", path.display())))?;
-        Ok(Self { path })
+        crate::output::check_out_dir("--out", out)?;
+        lab::atomic::remove_stale(&lab::atomic::parent_of(out));
+        let created = crate::output::create_out_dir("--out", out)?;
+        let path = lab::atomic::create_staging(out, "demo").map_err(|e| {
+            if let Some(c) = &created {
+                crate::output::remove_created_dirs(out, c);
+            }
+            CliError::Failed(format!("cannot create a staging folder: {e}"))
+        })?;
+        Ok(Self {
+            path,
+            created,
+            out: out.to_path_buf(),
+        })
     }
 
-    /// Moves the staged files into `out`. The old `summary.json` goes first and the new one
-    /// comes last, so a folder with a `summary.json` always holds one whole run.
-    fn commit(self, out: &Path) -> CliResult<()> {
+    /// Moves the staged files into `out`, complete or not at all: the earlier demo's files
+    /// are first moved aside into the staging folder, then the new ones in (the summary
+    /// last, so a folder with a `summary.json` holds one whole run); if a move fails, the
+    /// new files are taken out again and the earlier ones put back.
+    fn commit(mut self) -> CliResult<()> {
+        let out = self.out.clone();
         let io = |what: &Path, e: std::io::Error| {
             CliError::Failed(format!("cannot move into {}: {e}", what.display()))
         };
-        std::fs::create_dir_all(out).map_err(|e| io(out, e))?;
-        let summary = out.join("summary.json");
-        if summary.exists() {
-            std::fs::remove_file(&summary).map_err(|e| io(&summary, e))?;
-        }
-        // An earlier demo's snapshots may name other phases: replace the folder whole.
-        let snapshots = out.join("snapshots");
-        if snapshots.exists() {
-            std::fs::remove_dir_all(&snapshots).map_err(|e| io(&snapshots, e))?;
-        }
-        // Earlier replays, then every staged file but the summary, then the summary.
-        for e in std::fs::read_dir(out).map_err(|e| io(out, e))? {
-            let p = e.map_err(|e| io(out, e))?.path();
-            let name = p.file_name().map(|n| n.to_string_lossy().into_owned());
-            if name.is_some_and(|n| n.starts_with("replay-") && n.ends_with(".html")) {
-                std::fs::remove_file(&p).map_err(|e| io(&p, e))?;
-            }
-        }
-        let mut staged: Vec<PathBuf> = std::fs::read_dir(&self.path)
+        let aside = self.path.join("earlier");
+        std::fs::create_dir(&aside).map_err(|e| io(&aside, e))?;
+        let mut staged: Vec<std::ffi::OsString> = std::fs::read_dir(&self.path)
             .map_err(|e| io(&self.path, e))?
-            .map(|e| e.map(|e| e.path()))
+            .map(|e| e.map(|e| e.file_name()))
             .collect::<Result<_, _>>()
             .map_err(|e| io(&self.path, e))?;
-        staged.sort_by_key(|p| p.file_name() == Some(std::ffi::OsStr::new("summary.json")));
-        for from in staged {
-            let to = out.join(from.file_name().expect("a staged file has a name"));
-            std::fs::rename(&from, &to).map_err(|e| io(&to, e))?;
+        staged.retain(|n| n != "earlier");
+        staged.sort_by_key(|n| n == "summary.json");
+        let earlier: Vec<std::ffi::OsString> = std::fs::read_dir(&out)
+            .map_err(|e| io(&out, e))?
+            .filter_map(|e| e.ok().map(|e| e.file_name()))
+            .filter(|n| is_demo_entry(&n.to_string_lossy()))
+            .collect();
+        // Undoes `moved` (pairs of from, to), newest first.
+        let undo = |moved: &mut Vec<(PathBuf, PathBuf)>| {
+            while let Some((from, to)) = moved.pop() {
+                let _ = std::fs::rename(&to, &from);
+            }
+        };
+        let mut moved_aside = Vec::new();
+        // The summary first, so that a reader never sees a summary over half a folder.
+        let mut earlier = earlier;
+        earlier.sort_by_key(|n| n != "summary.json");
+        for n in &earlier {
+            let (from, to) = (out.join(n), aside.join(n));
+            if let Err(e) = std::fs::rename(&from, &to) {
+                undo(&mut moved_aside);
+                return Err(io(&from, e));
+            }
+            moved_aside.push((from, to));
         }
+        let mut moved_in = Vec::new();
+        for n in &staged {
+            let (from, to) = (self.path.join(n), out.join(n));
+            if let Err(e) = std::fs::rename(&from, &to) {
+                undo(&mut moved_in);
+                undo(&mut moved_aside);
+                return Err(io(&to, e));
+            }
+            moved_in.push((from, to));
+        }
+        self.created = None;
         Ok(())
     }
 }
 
 impl Drop for Staging {
     fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.path);
+        lab::atomic::release_staging(&self.path);
+        if let Some(c) = &self.created {
+            crate::output::remove_created_dirs(&self.out, c);
+        }
     }
 }
 

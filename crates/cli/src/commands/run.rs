@@ -1,6 +1,6 @@
 //! `cordon run`: a scenario's robots carry out a task plan (bind, stage, ratchet:N, floss:N).
 
-use crate::commands::sim::load;
+use crate::commands::sim::{read, validate};
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
 use lab::figures::{self, Shape};
@@ -27,8 +27,8 @@ pub struct RunArgs {
     /// `robot.1.battery=0.3`). Repeatable.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
-    /// Seed of the robots' sensor noise (replaces the scenario's `seed`).
-    #[arg(long, value_name = "N")]
+    /// Seed of the robots' sensor noise (replaces the scenario's `seed`), in 0..=2⁶⁴ − 1.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Print the report as JSON on stdout.
     #[arg(long)]
@@ -124,18 +124,16 @@ pub fn prepare(
     set: &[String],
     seed: Option<u64>,
 ) -> CliResult<Prepared> {
-    let mut set = set.to_vec();
+    // The seed and plan are set on the file as read, not as `--set` text: a seed above
+    // 2⁶³ − 1 has no TOML spelling, and a plan's errors quote the items the user typed.
+    let mut file = read(scenario, set)?;
     if let Some(seed) = seed {
-        set.push(format!("seed={seed}"));
+        file.seed = seed;
     }
     if let Some(plan) = plan {
-        let items: Vec<String> = plan
-            .split(',')
-            .map(|s| format!("\"{}\"", s.trim()))
-            .collect();
-        set.push(format!("plan=[{}]", items.join(", ")));
+        file.plan = plan.split(',').map(|s| s.trim().to_string()).collect();
     }
-    let sc = load(scenario, &set).map_err(|e| match (e, plan) {
+    let sc = validate(scenario, file).map_err(|e| match (e, plan) {
         (CliError::Input { field, reason }, Some(_)) if field.ends_with(": plan") => {
             CliError::input("--plan", reason)
         }
@@ -425,17 +423,34 @@ impl RunSummary {
 pub fn run(args: RunArgs) -> CliResult<()> {
     let p = prepare(&args.scenario, args.plan.as_deref(), &args.set, args.seed)?;
     let sc = p.scenario.clone();
+    crate::output::check_outputs(&[("--html", args.html.as_deref())])?;
     if let Some(dir) = &args.svg_dir {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+        crate::output::check_out_dir("--svg-dir", dir)?;
     }
+    let created = match &args.svg_dir {
+        Some(dir) => crate::output::create_out_dir("--svg-dir", dir)?,
+        None => None,
+    };
+    // Every output waits in the batch until the plan has run (a failed task still writes
+    // them; an output that cannot be written writes none).
+    let batch = lab::atomic::Batch::begin();
     let report = execute(
         p,
         Outputs {
             svg_dir: args.svg_dir.as_deref(),
             html: args.html.as_deref(),
         },
-    )?;
+    );
+    let report = match report.and_then(|r| crate::output::commit(batch).map(|()| r)) {
+        Ok(r) => r,
+        Err(e) => {
+            if let (Some(dir), Some(created)) = (&args.svg_dir, created) {
+                // Made by this run and left empty: gone again.
+                crate::output::remove_created_dirs(dir, &created);
+            }
+            return Err(e);
+        }
+    };
     let summary = RunSummary::new(&sc, report);
     if args.json {
         print_json(&summary)?;

@@ -38,6 +38,17 @@ pub struct SimArgs {
 
 /// Reads a scenario from a file or the built-ins, with overrides; errors name the field.
 pub fn load(name_or_path: &str, set: &[String]) -> CliResult<Scenario> {
+    validate(name_or_path, read(name_or_path, set)?)
+}
+
+/// Validates a scenario read by [`read`]; errors name the field (`paper: box.2.mass`).
+pub fn validate(name_or_path: &str, file: scenario::ScenarioFile) -> CliResult<Scenario> {
+    file.validate()
+        .map_err(|e| CliError::input(format!("{name_or_path}: {}", e.field), e.reason))
+}
+
+/// Reads a scenario from a file or the built-ins, with overrides, not yet validated.
+pub fn read(name_or_path: &str, set: &[String]) -> CliResult<scenario::ScenarioFile> {
     let text = match scenario::built_in(name_or_path) {
         Some(t) => t.to_string(),
         None => std::fs::read_to_string(name_or_path).map_err(|e| {
@@ -47,13 +58,12 @@ pub fn load(name_or_path: &str, set: &[String]) -> CliResult<Scenario> {
             )
         })?,
     };
-    scenario::load(&text, set).map_err(|e| {
-        let field = if e.field == "--set" {
-            "--set".to_string()
+    scenario::parse(&text, set).map_err(|e| {
+        if e.field == "--set" {
+            CliError::input("--set", e.reason)
         } else {
-            e.field.clone()
-        };
-        CliError::input(format!("{name_or_path}: {field}"), e.reason)
+            CliError::input(format!("{name_or_path}: {}", e.field), e.reason)
+        }
     })
 }
 
@@ -74,6 +84,13 @@ pub fn run(args: SimArgs) -> CliResult<()> {
     if args.trace_every == 0 {
         return Err(CliError::input("--trace-every", "must be at least 1"));
     }
+    crate::output::check_outputs(&[
+        ("--trace", args.trace.as_deref()),
+        ("--svg", args.svg.as_deref()),
+        ("--html", args.html.as_deref()),
+    ])?;
+    // Every output waits in the batch until the whole command has succeeded.
+    let batch = lab::atomic::Batch::begin();
     let (report, world) = simulate(
         &sc,
         args.trace.as_deref(),
@@ -89,6 +106,7 @@ pub fn run(args: SimArgs) -> CliResult<()> {
     if let Some(p) = &args.svg {
         draw(p, &sc, &world)?;
     }
+    crate::output::commit(batch)?;
     if args.json {
         return print_json(&report);
     }

@@ -11,8 +11,8 @@ mod schema;
 
 pub use overrides::apply_overrides;
 pub use schema::{
-    BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection, RopeSection, ScenarioFile,
-    WorldSection, PULLER_RADIUS_RANGE_M,
+    check_name, BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection, RopeSection,
+    ScenarioFile, WorldSection, MAX_NAME_BYTES, PULLER_RADIUS_RANGE_M,
 };
 
 use analysis::boxes::{hull_perimeter, BoxDims};
@@ -65,20 +65,25 @@ pub fn built_in(name: &str) -> Option<&'static str> {
 
 /// Parses TOML text with `--set` overrides (each `FIELD=VALUE`) and validates it.
 pub fn load(text: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
+    parse(text, overrides)?.validate()
+}
+
+/// Parses TOML text with `--set` overrides into a [`ScenarioFile`], not yet validated: a
+/// caller that sets fields TOML cannot spell (a seed above 2⁶³ − 1) sets them here, then
+/// calls [`ScenarioFile::validate`].
+pub fn parse(text: &str, overrides: &[String]) -> Result<ScenarioFile, ScenarioError> {
     let mut table: toml::Table =
         toml::from_str(text).map_err(|e| err("file", format!("not valid TOML: {e}")))?;
     apply_overrides(&mut table, overrides)?;
-    let file: ScenarioFile =
-        serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
-            let field = dotted_path(e.path());
-            let reason = e.into_inner().message().to_string();
-            if field.is_empty() {
-                err("file", reason)
-            } else {
-                err(&field, reason)
-            }
-        })?;
-    file.validate()
+    serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
+        let field = dotted_path(e.path());
+        let reason = e.into_inner().message().to_string();
+        if field.is_empty() {
+            err("file", reason)
+        } else {
+            err(&field, reason)
+        }
+    })
 }
 
 /// A deserializer's path in the scenario's own spelling: dotted, arrays of tables counted

@@ -6,9 +6,16 @@ use toml::{Table, Value};
 
 /// Applies `FIELD=VALUE` overrides in order. FIELD is a dotted path (`rope.friction`,
 /// `box.2.mass`: arrays of tables are numbered from 1); VALUE is a TOML value (`8`, `0.3`,
-/// `[0.2, 0.0]`, `true`, `"free"`), or else taken as a string.
+/// `[0.2, 0.0]`, `true`, `"free"`), or else taken as a string. An override holding a line
+/// break is refused (a TOML value is one line; the rest would be silently dropped).
 pub fn apply_overrides(table: &mut Table, overrides: &[String]) -> Result<(), ScenarioError> {
     for o in overrides {
+        if o.contains(['\n', '\r']) {
+            return Err(err(
+                "--set",
+                format!("{o:?} holds a line break; give one FIELD=VALUE per --set"),
+            ));
+        }
         let (path, value) = o
             .split_once('=')
             .ok_or_else(|| err("--set", format!("`{o}` is not FIELD=VALUE")))?;
@@ -23,9 +30,12 @@ pub fn apply_overrides(table: &mut Table, overrides: &[String]) -> Result<(), Sc
     Ok(())
 }
 
+/// The TOML value `text` spells, or else `text` as a string; only a text that is exactly
+/// one value counts as one (`1 w = 2` is a string, not the value 1).
 fn parse_value(text: &str) -> Value {
     toml::from_str::<Table>(&format!("v = {text}"))
         .ok()
+        .filter(|t| t.len() == 1)
         .and_then(|mut t| t.remove("v"))
         .unwrap_or_else(|| Value::String(text.to_string()))
 }

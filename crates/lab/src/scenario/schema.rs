@@ -8,7 +8,9 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ScenarioFile {
-    /// Name, for reports.
+    /// Name, for reports and output file names (`cordon demo` names folders after it): 1 to
+    /// [`MAX_NAME_BYTES`] bytes, not starting with `.`, without `/`, `\`, control characters
+    /// (line breaks, NUL) or any of `<>:"|?*` ([`check_name`]).
     pub name: String,
     /// Seed of every random draw of a run (none in the physics yet), default 0.
     #[serde(default)]
@@ -236,7 +238,7 @@ pub struct RopeSection {
     /// Radius, m, in (0, 0.1]. Default 0.003.
     #[serde(default = "default_radius")]
     pub radius: f64,
-    /// Axial stiffness EA, N, > 0. Default 2e4 (0.35 % strain at 70 N).
+    /// Axial stiffness EA, N, in (0, 1e12]. Default 2e4 (0.35 % strain at 70 N).
     #[serde(default = "default_stiffness")]
     pub stiffness: f64,
     /// The initial path, [[x, y], ...] in m, at least 2 points, from the start end.
@@ -322,6 +324,36 @@ impl PullerSection {
     }
 }
 
+/// Longest scenario name, bytes.
+pub const MAX_NAME_BYTES: usize = 100;
+
+/// A scenario name is safe to use as (part of) a file name on every common filesystem: 1 to
+/// [`MAX_NAME_BYTES`] bytes, not starting with `.` (no `..`, no hidden files), without path
+/// separators (`/`, `\`), control characters (NUL, line breaks) or the characters Windows
+/// refuses in names (`<>:"|?*`). Names are refused rather than rewritten, so a name in a
+/// report is the name in the file.
+pub fn check_name(name: &str) -> Result<(), ScenarioError> {
+    let refuse = |why: String| Err(err("name", format!("{name:?} {why}")));
+    if name.trim().is_empty() {
+        return refuse("is empty".into());
+    }
+    if name.len() > MAX_NAME_BYTES {
+        return refuse(format!("is longer than {MAX_NAME_BYTES} bytes"));
+    }
+    if name.starts_with('.') {
+        return refuse("starts with `.` (names become file names)".into());
+    }
+    if let Some(c) = name
+        .chars()
+        .find(|&c| c.is_control() || "/\\<>:\"|?*".contains(c))
+    {
+        return refuse(format!(
+            "contains {c:?}, which a file name may not (names become file names)"
+        ));
+    }
+    Ok(())
+}
+
 fn finite_in(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
     if !v.is_finite() {
         return Err(err(field, format!("must be a finite number, got {v}")));
@@ -344,6 +376,7 @@ impl ScenarioFile {
     /// Checks every field and the scene as a whole (no overlapping boxes, a rope path no
     /// longer than the rope, every puller holding a rope end, ends naming things that exist).
     pub fn validate(self) -> Result<Scenario, ScenarioError> {
+        check_name(&self.name)?;
         let w = &self.world;
         finite_in("world.gravity", w.gravity, 0.0, 100.0)?;
         positive_le("world.dt", w.dt, 0.1)?;
@@ -461,12 +494,7 @@ impl ScenarioFile {
             finite_in("rope.floor_friction", r.floor_friction, 0.0, 10.0)?;
             positive_le("rope.linear_density", r.linear_density, 10.0)?;
             positive_le("rope.radius", r.radius, 0.1)?;
-            if r.stiffness.is_nan() || r.stiffness <= 0.0 {
-                return Err(err(
-                    "rope.stiffness",
-                    format!("must be positive, got {}", r.stiffness),
-                ));
-            }
+            positive_le("rope.stiffness", r.stiffness, 1e12)?;
             if r.path.len() < 2 {
                 return Err(err("rope.path", "needs at least 2 points"));
             }
@@ -563,6 +591,7 @@ impl ScenarioFile {
                 finite_in(&f("pose"), v, -1e4, 1e4)?;
             }
             finite_in(&f("battery"), r.battery, 0.0, 1.0)?;
+            finite_in(&f("tie_deg"), r.tie_deg, -360.0, 360.0)?;
             if r.holds != HoldSpec::None {
                 let Some(rope) = &self.rope else {
                     return Err(err(f("holds"), "there is no rope"));
@@ -580,7 +609,6 @@ impl ScenarioFile {
                 if self.robots[..k].iter().any(|o| o.holds == r.holds) {
                     return Err(err(f("holds"), "an earlier robot holds that end"));
                 }
-                finite_in(&f("tie_deg"), r.tie_deg, -360.0, 360.0)?;
                 let rim = robots::RobotSpec::of(r.kind).rim_at(r.tie_deg.to_radians());
                 let h = r.pose[2].to_radians();
                 let want = [
@@ -597,6 +625,56 @@ impl ScenarioFile {
                             r.name,
                             want[0],
                             want[1]
+                        ),
+                    ));
+                }
+            }
+        }
+        self.check_robot_overlaps()
+    }
+
+    /// Robots may not start overlapping a box, a puller body or an earlier robot (the contact
+    /// solve would fling them apart on the first step). Poses checked.
+    fn check_robot_overlaps(&self) -> Result<(), ScenarioError> {
+        let corners = self.box_corners();
+        let outlines: Vec<Outline> = self.robots.iter().map(Outline::of_robot).collect();
+        for (k, (r, o)) in self.robots.iter().zip(&outlines).enumerate() {
+            let field = format!("robot.{}.pose", k + 1);
+            let who = format!("robot {} ({}, {})", k + 1, r.name, kind_name(r.kind));
+            for (j, box_corners) in corners.iter().enumerate() {
+                let gap = o.gap(&Outline::Polygon(*box_corners));
+                if gap < -1e-9 {
+                    return Err(err(
+                        field,
+                        format!("{who} overlaps box {} by {:.4} m at the start", j + 1, -gap),
+                    ));
+                }
+            }
+            for (j, p) in self.pullers.iter().enumerate() {
+                let Some(radius) = p.radius else { continue };
+                let gap = o.gap(&Outline::Disk(geom::DVec2::from(p.position), radius));
+                if gap < -1e-9 {
+                    return Err(err(
+                        field,
+                        format!(
+                            "{who} overlaps puller {}'s body by {:.4} m at the start",
+                            j + 1,
+                            -gap
+                        ),
+                    ));
+                }
+            }
+            for (j, (q, oq)) in self.robots[..k].iter().zip(&outlines).enumerate() {
+                let gap = o.gap(oq);
+                if gap < -1e-9 {
+                    return Err(err(
+                        field,
+                        format!(
+                            "{who} overlaps robot {} ({}, {}) by {:.4} m at the start",
+                            j + 1,
+                            q.name,
+                            kind_name(q.kind),
+                            -gap
                         ),
                     ));
                 }
@@ -681,6 +759,48 @@ impl ScenarioFile {
             }
         }
         Ok(())
+    }
+}
+
+/// A body's outline at its start pose, for the overlap checks.
+enum Outline {
+    /// Centre and radius, m.
+    Disk(geom::DVec2, f64),
+    /// Corners in order, m.
+    Polygon([geom::DVec2; 4]),
+}
+
+impl Outline {
+    fn of_robot(r: &RobotSection) -> Self {
+        let spec = robots::RobotSpec::of(r.kind);
+        let c = geom::DVec2::new(r.pose[0], r.pose[1]);
+        match r.kind {
+            robots::RobotKind::B14 => Self::Disk(c, spec.radius_m),
+            robots::RobotKind::Pioneer => Self::Polygon(
+                analysis::boxes::BoxDims::new(spec.size_m[0], spec.size_m[1])
+                    .expect("the Pioneer's outline is a valid rectangle")
+                    .corners(&geom::Pose::new(c.x, c.y, r.pose[2].to_radians())),
+            ),
+        }
+    }
+
+    /// Signed gap between two outlines, m: negative when they overlap.
+    fn gap(&self, other: &Outline) -> f64 {
+        match (self, other) {
+            (Self::Disk(a, ra), Self::Disk(b, rb)) => a.distance(*b) - ra - rb,
+            (Self::Disk(c, r), Self::Polygon(p)) | (Self::Polygon(p), Self::Disk(c, r)) => {
+                disk_box_gap(*c, *r, p)
+            }
+            (Self::Polygon(a), Self::Polygon(b)) => analysis::contact::sat_gap(a, b),
+        }
+    }
+}
+
+/// The kind's name as a scenario file spells it.
+fn kind_name(kind: robots::RobotKind) -> &'static str {
+    match kind {
+        robots::RobotKind::B14 => "b14",
+        robots::RobotKind::Pioneer => "pioneer",
     }
 }
 
