@@ -83,6 +83,8 @@ fn main() {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
+    #[cfg(unix)]
+    clean_up_on_signals();
     let cli = Cli::parse();
     // A panic is a crash, exit 1 like any failure (not Rust's 101); the hook has printed it.
     let result = std::panic::catch_unwind(|| dispatch(cli)).unwrap_or_else(|_| {
@@ -93,6 +95,41 @@ fn main() {
     if let Err(e) = result {
         eprintln!("error: {e}");
         std::process::exit(e.exit_code());
+    }
+}
+
+/// SIGINT, SIGTERM and SIGHUP end the process through one thread of its own, which first
+/// removes this run's temporary files and staging folders ([`lab::atomic::remove_live_outputs`]):
+/// an interrupted command leaves the earlier outputs as they were and nothing of its own.
+/// Exit status 128 + the signal's number, as a shell reports a signal.
+#[cfg(unix)]
+fn clean_up_on_signals() {
+    // SAFETY: plain libc calls on a zeroed, then initialised, signal set owned by this frame;
+    // called before any other thread exists, so every later thread inherits the mask and
+    // the signals reach only `sigwait` below.
+    unsafe {
+        let mut set: libc::sigset_t = std::mem::zeroed();
+        libc::sigemptyset(&mut set);
+        for sig in [libc::SIGINT, libc::SIGTERM, libc::SIGHUP] {
+            libc::sigaddset(&mut set, sig);
+        }
+        if libc::pthread_sigmask(libc::SIG_BLOCK, &set, std::ptr::null_mut()) != 0 {
+            return;
+        }
+        let spawned = std::thread::Builder::new()
+            .name("signals".into())
+            .spawn(move || {
+                let mut sig: libc::c_int = 0;
+                if libc::sigwait(&set, &mut sig) == 0 {
+                    lab::atomic::remove_live_outputs();
+                    eprintln!("cordon: interrupted (signal {sig}); its partial outputs removed");
+                    std::process::exit(128 + sig);
+                }
+            });
+        if spawned.is_err() {
+            // No watcher: let the signals end the process as they would have.
+            libc::pthread_sigmask(libc::SIG_UNBLOCK, &set, std::ptr::null_mut());
+        }
     }
 }
 

@@ -36,6 +36,13 @@ use std::f64::consts::PI;
 /// Most boxes an enumeration accepts (the count grows as (Δθ⁻¹·res⁻¹)^(N−1)).
 pub const MAX_BOXES: usize = 6;
 
+/// Most orientations per box (Δθ ≥ 0.005°): each is a boundary held in memory at once.
+pub const MAX_ORIENTATIONS: usize = 36_000;
+
+/// Most values of the last box's (θ, p) slice, which each worker thread holds at once
+/// (8 bytes each: 200 MB).
+pub const MAX_SLICE_VALUES: f64 = 2.5e7;
+
 /// Why an enumeration was refused.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum EnumerateError {
@@ -47,11 +54,18 @@ pub enum EnumerateError {
         /// Why.
         reason: String,
     },
-    /// The estimated number of arrangements exceeds the allowed maximum.
-    #[error("estimated {estimate:.3e} arrangements exceeds the limit of {limit:.3e}")]
+    /// The estimated work ([`Estimate::work`]) exceeds the allowed maximum.
+    #[error(
+        "estimated {estimate:.3e} arrangements and {boundaries:.3e} boundaries, work {work:.3e} \
+         arrangement-equivalents, exceeds the limit of {limit:.3e}"
+    )]
     TooMany {
         /// Estimated arrangement count.
         estimate: f64,
+        /// Estimated union boundaries.
+        boundaries: f64,
+        /// Estimated work, arrangements plus weighted boundaries ([`Estimate::work`]).
+        work: f64,
         /// The limit in force.
         limit: f64,
     },
@@ -101,6 +115,19 @@ impl Spec {
             return Err(invalid(
                 "res",
                 format!("{res} m is below 1e-6 of the largest box side ({largest} m)"),
+            ));
+        }
+        // Counted before anything is allocated: a tiny step would ask for billions.
+        let count = ((PI - 1e-12) / dtheta).ceil();
+        if count > MAX_ORIENTATIONS as f64 {
+            return Err(invalid(
+                "dtheta",
+                format!(
+                    "{}° gives {count:.3e} orientations per box, more than {MAX_ORIENTATIONS} \
+                     (a step of at least {:.4}°)",
+                    dtheta.to_degrees(),
+                    180.0 / MAX_ORIENTATIONS as f64
+                ),
             ));
         }
         let orientations = (0..)
@@ -172,6 +199,13 @@ pub struct Enumeration {
     pub arrangements: u64,
     /// The count estimated before starting ([`estimate_arrangements`], 256 descents).
     pub estimated_arrangements: f64,
+    /// The union boundaries estimated before starting ([`Estimate::boundaries`]).
+    pub estimated_boundaries: f64,
+    /// The candidates estimated before starting ([`Estimate::candidates`]).
+    pub estimated_candidates: f64,
+    /// The work estimated before starting, arrangement-equivalents ([`Estimate::work`]):
+    /// what `max_arrangements` limits.
+    pub estimated_work: f64,
     /// Wall-clock time of the enumeration, seconds.
     pub seconds: f64,
     /// `arrangements / seconds`.
@@ -464,15 +498,77 @@ impl Run<'_> {
 /// Estimates the number of arrangements by Knuth's tree-size estimator: random descents
 /// through the loops, multiplying the branching factors (unbiased; `probes` descents).
 pub fn estimate_arrangements(spec: &Spec, probes: usize, seed: u64) -> Result<f64, EnumerateError> {
+    estimate(spec, probes, seed).map(|e| e.arrangements)
+}
+
+/// What [`estimate`] predicts of an enumeration, before it runs (in memory bounded by the
+/// box count and one slice of the last box, itself checked against [`MAX_SLICE_VALUES`]).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Estimate {
+    /// Arrangements evaluated (the leaves of the loops).
+    pub arrangements: f64,
+    /// Union boundaries built while enumerating: one per orientation of every box below
+    /// each placed prefix.
+    pub boundaries: f64,
+    /// Candidates for a local minimum (minima within their slice of the last box), each
+    /// checked against its neighbours by rebuilding boundaries.
+    pub candidates: f64,
+    /// Work in units of one arrangement ([`work`]): what `Options::max_arrangements` limits.
+    pub work: f64,
+    /// Largest (θ, p) slice of the last box met by the probes, values.
+    pub largest_slice: f64,
+}
+
+/// Cost of one obstacle of a union boundary, in arrangements: with many boxes and coarse
+/// steps the boundaries and the candidates' checks, not the arrangements, set the run time.
+pub const BOUNDARY_COST: f64 = 150.0;
+
+/// Boundaries rebuilt per candidate and per box after the first, on average, to check it
+/// against its neighbours.
+pub const CANDIDATE_BOUNDARIES: f64 = 4.0;
+
+/// The work model of [`Estimate::work`], in arrangement-equivalents, for `n` boxes:
+/// `arrangements + BOUNDARY_COST · (n − 1) · (boundaries + CANDIDATE_BOUNDARIES · (n − 1) ·
+/// candidates)`. It predicts the wall time within a factor of about 3 from 3 to 5 boxes
+/// (`estimated_work` against `seconds` in `cordon analyze enumerate --json`).
+pub fn work(n: usize, arrangements: f64, boundaries: f64, candidates: f64) -> f64 {
+    let k = n.saturating_sub(1) as f64;
+    arrangements + BOUNDARY_COST * k * (boundaries + CANDIDATE_BOUNDARIES * k * candidates)
+}
+
+/// Knuth's estimator ([`estimate_arrangements`]) extended: `probes` random descents through
+/// the loops above the last box, each ending with the last box's whole slice, evaluated as
+/// the enumeration does (its arrangements and its candidates, exactly), every count weighted
+/// by the product of the branching factors above it. Refuses a slice larger than
+/// [`MAX_SLICE_VALUES`] before building it (the error names `res` or `dtheta`, the finer).
+pub fn estimate(spec: &Spec, probes: usize, seed: u64) -> Result<Estimate, EnumerateError> {
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
-    let mut ws = Workspace::default();
+    let n = spec.boxes.len();
+    let mut ws = Workspace {
+        boundaries: vec![ClosedBoundary::default(); n],
+        ..Workspace::default()
+    };
     let mut b = ClosedBoundary::default();
     let n_theta = spec.orientations.len();
-    let mut total = 0.0;
+    let run = Run { spec };
+    let (mut arrangements, mut boundaries, mut candidates) = (0.0, 0.0, 0.0);
+    let mut largest = 0.0f64;
+    let idx = vec![0u32; 2 * n];
+    // With two boxes every descent is the same one; with large slices, a few descents past
+    // 2e7 evaluated values are enough (the estimate stays unbiased: each probe is).
+    let probes = if n == 2 { 1 } else { probes.max(1) };
+    let mut done = 0usize;
+    let mut evaluated = 0u64;
     for _ in 0..probes {
+        if done >= 16 && evaluated > 20_000_000 {
+            break;
+        }
+        done += 1;
         let mut poses = vec![Pose::default()];
         let mut product = 1.0;
-        for level in 1..spec.boxes.len() {
+        for level in 1..n {
+            // Every node at this level builds one boundary per orientation.
+            boundaries += product * n_theta as f64;
             let theta = spec.orientations[rng.gen_range(0..n_theta)];
             boundary_for(
                 &mut ws,
@@ -482,23 +578,50 @@ pub fn estimate_arrangements(spec: &Spec, probes: usize, seed: u64) -> Result<f6
                 theta,
                 &mut b,
             )?;
-            let n = b.sample_count(spec.res);
-            product *= (n_theta * n) as f64;
-            let i = rng.gen_range(0..n);
+            let samples = b.sample_count(spec.res);
+            if level == n - 1 {
+                let slice = (n_theta * samples) as f64;
+                largest = largest.max(slice);
+                if slice > MAX_SLICE_VALUES {
+                    return Err(EnumerateError::Invalid {
+                        field: if samples > n_theta { "res" } else { "dtheta" },
+                        reason: format!(
+                            "the last box's slice would hold about {slice:.3e} values per \
+                             thread ({n_theta} orientations × {samples} positions), more than \
+                             {MAX_SLICE_VALUES:.1e}"
+                        ),
+                    });
+                }
+                let mut tally = Tally::default();
+                run.last_level(&poses, &idx[..2 * (n - 2)], &mut ws, &mut tally)?;
+                evaluated += tally.count;
+                arrangements += product * tally.count as f64;
+                candidates += product * tally.candidates.len() as f64;
+                break;
+            }
+            product *= (n_theta * samples) as f64;
+            let i = rng.gen_range(0..samples);
             poses.push(Pose {
                 position: sample_point(&b, spec.res, i),
                 heading: theta,
             });
         }
-        total += product;
     }
-    Ok(total / probes as f64)
+    let p = done as f64;
+    let (arrangements, boundaries, candidates) = (arrangements / p, boundaries / p, candidates / p);
+    Ok(Estimate {
+        arrangements,
+        boundaries,
+        candidates,
+        work: work(n, arrangements, boundaries, candidates),
+        largest_slice: largest,
+    })
 }
 
 /// Options of [`enumerate`].
 #[derive(Debug, Clone, Copy)]
 pub struct Options {
-    /// Refuse when the estimated arrangement count exceeds this.
+    /// Refuse when the estimated work ([`Estimate::work`], in arrangements) exceeds this.
     pub max_arrangements: f64,
     /// Report at most this many distinct local minima.
     pub max_minima: usize,
@@ -515,13 +638,16 @@ impl Default for Options {
 
 /// Runs the exhaustive enumeration on the current rayon pool.
 pub fn enumerate(spec: &Spec, options: Options) -> Result<Enumeration, EnumerateError> {
-    let estimate = estimate_arrangements(spec, 256, 1)?;
-    if estimate > options.max_arrangements {
+    let predicted = estimate(spec, 256, 1)?;
+    if predicted.work > options.max_arrangements {
         return Err(EnumerateError::TooMany {
-            estimate,
+            estimate: predicted.arrangements,
+            boundaries: predicted.boundaries,
+            work: predicted.work,
             limit: options.max_arrangements,
         });
     }
+    let estimate = predicted.arrangements;
     let started = std::time::Instant::now();
     let run = Run { spec };
     let n = spec.boxes.len();
@@ -573,6 +699,9 @@ pub fn enumerate(spec: &Spec, options: Options) -> Result<Enumeration, Enumerate
         },
         arrangements: tally.count,
         estimated_arrangements: estimate,
+        estimated_boundaries: predicted.boundaries,
+        estimated_candidates: predicted.candidates,
+        estimated_work: predicted.work,
         seconds,
         arrangements_per_second: tally.count as f64 / seconds_enumerating.max(1e-9),
         threads: rayon::current_num_threads(),

@@ -24,6 +24,10 @@ pub const CENSUS_DIM_MAX: f64 = 20.0;
 /// Samples per deterministic chunk (one RNG stream each).
 pub const CENSUS_CHUNK: u64 = 8192;
 
+/// Most samples a census takes (its memory does not grow with them; its time does, about
+/// 2 s per 10⁶ samples on two cores).
+pub const MAX_CENSUS_SAMPLES: u64 = 1_000_000_000;
+
 /// What to sample: how many arrangements, the seed, and the largest angle.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct CensusOptions {
@@ -39,6 +43,12 @@ impl CensusOptions {
     pub fn new(samples: u64, seed: u64, theta_max: f64) -> Result<Self, TwoBoxError> {
         if samples == 0 {
             return Err(TwoBoxError::invalid("samples", "must be at least 1, got 0"));
+        }
+        if samples > MAX_CENSUS_SAMPLES {
+            return Err(TwoBoxError::invalid(
+                "samples",
+                format!("must be at most {MAX_CENSUS_SAMPLES}, got {samples}"),
+            ));
         }
         if !theta_max.is_finite() || theta_max <= 0.0 || theta_max > FRAC_PI_2 {
             return Err(TwoBoxError::invalid(
@@ -241,24 +251,26 @@ fn run_chunk(opts: &CensusOptions, chunk: u64) -> Tally {
 /// chunks in parallel with rayon.
 pub fn census(opts: &CensusOptions) -> Census {
     let chunks = opts.samples.div_ceil(CENSUS_CHUNK);
-    let tallies: Vec<Tally> = (0..chunks)
+    // Reduced as the chunks finish, in chunk order (rayon's reduce keeps the order of an
+    // indexed iterator), so memory does not grow with the samples and the example of each
+    // class is its first in chunk order, whatever the thread count.
+    let total = (0..chunks)
         .into_par_iter()
         .map(|k| run_chunk(opts, k))
-        .collect();
-    let mut total = Tally::new();
-    for tally in tallies {
-        for (class, (count, sample, ranges)) in tally {
-            match total.get_mut(&class) {
-                Some((c, _, r)) => {
-                    *c += count;
-                    r.merge(&ranges);
-                }
-                None => {
-                    total.insert(class, (count, sample, ranges));
+        .reduce(Tally::new, |mut total, tally| {
+            for (class, (count, sample, ranges)) in tally {
+                match total.get_mut(&class) {
+                    Some((c, _, r)) => {
+                        *c += count;
+                        r.merge(&ranges);
+                    }
+                    None => {
+                        total.insert(class, (count, sample, ranges));
+                    }
                 }
             }
-        }
-    }
+            total
+        });
     let mut classes: Vec<ClassCount> = total
         .into_iter()
         .map(|(hull, (count, example, ranges))| ClassCount {

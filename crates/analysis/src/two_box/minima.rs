@@ -536,6 +536,10 @@ fn describe(
     }
 }
 
+/// Most dimension triples a sweep tests (it holds every triple's minima; each takes about
+/// 50 ms of one core).
+pub const MAX_SWEEP: u64 = 100_000;
+
 /// Settings of [`sweep_minima`].
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct SweepOptions {
@@ -559,6 +563,12 @@ impl SweepOptions {
             return Err(TwoBoxError::invalid(
                 "sweep",
                 "must test at least 1 dimension triple, got 0",
+            ));
+        }
+        if dims > MAX_SWEEP {
+            return Err(TwoBoxError::invalid(
+                "sweep",
+                format!("must test at most {MAX_SWEEP} dimension triples, got {dims}"),
             ));
         }
         Ok(Self {

@@ -41,11 +41,13 @@ pub mod minima;
 pub mod params;
 pub mod rigid;
 
-pub use census::{census, Census, CensusOptions, ClassCount, Range, Sample, SampleRanges};
+pub use census::{
+    census, Census, CensusOptions, ClassCount, Range, Sample, SampleRanges, MAX_CENSUS_SAMPLES,
+};
 pub use classes::{ArrangementClass, BoxEdge, Bridge, ClosedForm, Gradient, PaperClass};
 pub use minima::{
     find_minima, sweep_minima, ContactKind, LocalMinimum, MinimaOptions, Sweep, SweepExample,
-    SweepOptions,
+    SweepOptions, MAX_SWEEP,
 };
 pub use params::{Contact, Name, TwoBoxDims, TwoBoxError, Vertices, MAX_DIM, MIN_DIM};
 pub use rigid::{rigid_check, RigidCheck, RigidOptions};

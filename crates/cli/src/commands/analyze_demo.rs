@@ -4,11 +4,11 @@
 //! settling run from a start with gaps, all written to one output folder with a JSON summary.
 //! (`cordon demo` runs the paper's experiment with the robots instead.)
 
-use crate::commands::slice::{make_figures, SliceArgs, DEFAULT_BOXES};
+use crate::commands::slice::{make_figures_in, SliceArgs, DEFAULT_BOXES};
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
 use analysis::boxes::parse_boxes;
-use analysis::enumerate::{enumerate, Options, Spec};
+use analysis::enumerate::{enumerate, EnumerateError, Options, Spec};
 use serde::Serialize;
 use std::path::PathBuf;
 
@@ -61,18 +61,24 @@ pub fn run(args: AnalyzeDemoArgs) -> CliResult<()> {
     let dtheta = crate::error::positive("--dtheta-deg", args.dtheta_deg)?;
     let res = crate::error::positive("--res", args.res)?;
     let boxes = parse_boxes(DEFAULT_BOXES).expect("built-in boxes are valid");
-    if args.out.exists() && !args.out.is_dir() {
-        return Err(CliError::input(
-            "--out",
-            format!("{} is not a folder", args.out.display()),
-        ));
-    }
-    let spec = Spec::new(boxes, dtheta.to_radians(), res)
-        .map_err(|e| CliError::input("--res", e.to_string()))?;
+    crate::output::check_out_dir("--out", &args.out)?;
+    // The enumeration's refusals name the flag at fault; a refusal of its size names the
+    // step made finer than the default (this command has no --max-arrangements).
+    let refusal = |e: EnumerateError| match e {
+        EnumerateError::TooMany { .. } => CliError::input(
+            if dtheta < 5.0 {
+                "--dtheta-deg"
+            } else {
+                "--res"
+            },
+            format!("{e}; coarsen --dtheta-deg / --res"),
+        ),
+        e => crate::commands::enumerate::spec_error(e),
+    };
+    let spec = Spec::new(boxes, dtheta.to_radians(), res).map_err(refusal)?;
     eprintln!("cordon analyze demo: the paper's analysis (section 3) on boxes {DEFAULT_BOXES} (m)");
     eprintln!("  enumerating three-box arrangements at {dtheta}° / {res} m ...");
-    let enumeration = enumerate(&spec, Options::default())
-        .map_err(|e| CliError::input("--res", e.to_string()))?;
+    let enumeration = enumerate(&spec, Options::default()).map_err(refusal)?;
     eprintln!(
         "  {} arrangements in {:.2} s ({:.2e}/s); min perimeter {:.4} m; {} distinct local minima ({} flush)",
         enumeration.arrangements,
@@ -117,7 +123,20 @@ pub fn run(args: AnalyzeDemoArgs) -> CliResult<()> {
         json: false,
     };
     eprintln!("  slice figures (paper Figures 6-8) ...");
-    let slice = make_figures(&slice_args)?;
+    // Every file waits in the batch until the summary is written too.
+    let batch = lab::atomic::Batch::begin();
+    let out_created = crate::output::create_out_dir("--out", &args.out)?;
+    let figures_created = std::cell::Cell::<Option<PathBuf>>::new(None);
+    let fail = |e: CliError| {
+        if let Some(c) = figures_created.take() {
+            crate::output::remove_created_dirs(&slice_args.out, &c);
+        }
+        if let Some(c) = &out_created {
+            crate::output::remove_created_dirs(&args.out, c);
+        }
+        e
+    };
+    let slice = make_figures_in(&slice_args, &figures_created).map_err(fail)?;
     let summary = DemoSummary {
         boxes: DEFAULT_BOXES.to_string(),
         two_box: TwoBoxPart {
@@ -131,8 +150,10 @@ pub fn run(args: AnalyzeDemoArgs) -> CliResult<()> {
     let summary_path = args.out.join("summary.json");
     let text = serde_json::to_string_pretty(&summary)
         .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
-    std::fs::write(&summary_path, text)
-        .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", summary_path.display())))?;
+    lab::atomic::write_atomic(&summary_path, text.as_bytes())
+        .map_err(|e| CliError::Failed(format!("cannot write {e}")))
+        .and_then(|()| crate::output::commit(batch))
+        .map_err(fail)?;
     for f in &summary.slice.files {
         eprintln!("  wrote {}", f.display());
     }

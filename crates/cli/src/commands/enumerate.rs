@@ -22,7 +22,9 @@ pub struct EnumerateArgs {
     /// Worker threads (default: all cores).
     #[arg(long, value_name = "J")]
     pub jobs: Option<usize>,
-    /// Refuse, before starting, when the estimated number of arrangements exceeds this.
+    /// Refuse, before starting, when the estimated work exceeds this many arrangements: the
+    /// arrangements plus each union boundary weighted by its cost (`estimated_work` in
+    /// the JSON; a boundary of k obstacles counts as 150·k arrangements).
     #[arg(
         long,
         allow_negative_numbers = true,
@@ -47,7 +49,8 @@ struct Report<'a> {
     result: &'a analysis::enumerate::Enumeration,
 }
 
-fn spec_error(e: EnumerateError) -> CliError {
+/// Maps an enumeration's refusal to the flag the user typed.
+pub fn spec_error(e: EnumerateError) -> CliError {
     match e {
         EnumerateError::Invalid { field, reason } => {
             let flag = match field {
@@ -57,11 +60,18 @@ fn spec_error(e: EnumerateError) -> CliError {
             };
             CliError::input(flag, reason)
         }
-        EnumerateError::TooMany { estimate, limit } => CliError::input(
+        EnumerateError::TooMany {
+            estimate,
+            boundaries,
+            work,
+            limit,
+        } => CliError::input(
             "--max-arrangements",
             format!(
-                "the enumeration would evaluate about {estimate:.3e} arrangements, more than \
-                 the limit {limit:.3e}; coarsen --dtheta-deg / --res or raise --max-arrangements"
+                "the enumeration would evaluate about {estimate:.3e} arrangements and build \
+                 {boundaries:.3e} boundaries, {work:.3e} arrangement-equivalents of work, more \
+                 than the limit {limit:.3e}; coarsen --dtheta-deg / --res or raise \
+                 --max-arrangements"
             ),
         ),
         EnumerateError::Geometry(g) => CliError::Failed(format!("geometry failed: {g}")),

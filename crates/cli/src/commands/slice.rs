@@ -64,6 +64,12 @@ pub struct SliceArgs {
     pub json: bool,
 }
 
+/// Most rows (orientations of box 3) of a slice: Δθ ≥ 0.01°.
+pub const MAX_SLICE_ROWS: f64 = 18_000.0;
+
+/// Most values of a slice (rows × positions; 8 bytes each, 160 MB).
+pub const MAX_SLICE_VALUES: f64 = 2e7;
+
 /// The demo's three boxes (m).
 pub const DEFAULT_BOXES: &str = "1.0x0.5,0.8x0.4,0.6x0.6";
 
@@ -120,7 +126,23 @@ fn slice_error(e: SliceError) -> CliError {
 
 /// Runs `analyze slice`.
 pub fn run(args: SliceArgs) -> CliResult<()> {
-    let report = make_figures(&args)?;
+    crate::output::check_out_dir("--out", &args.out)?;
+    // The figures wait in the batch until all of them are written.
+    let batch = lab::atomic::Batch::begin();
+    let created = std::cell::Cell::new(None);
+    let report = make_figures_in(&args, &created).and_then(|r| {
+        crate::output::commit(batch)?;
+        Ok(r)
+    });
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => {
+            if let Some(c) = created.take() {
+                crate::output::remove_created_dirs(&args.out, &c);
+            }
+            return Err(e);
+        }
+    };
     if args.json {
         return print_json(&report);
     }
@@ -141,8 +163,13 @@ pub fn run(args: SliceArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// Computes the slice, profile and path and writes the figures; used by `demo` too.
-pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
+/// Computes the slice, profile and path and writes the figures (into the open batch, if
+/// any); used by `analyze demo` too. `created` receives the outermost folder made for
+/// `args.out`, for the caller to remove if the command fails.
+pub fn make_figures_in(
+    args: &SliceArgs,
+    created: &std::cell::Cell<Option<PathBuf>>,
+) -> CliResult<SliceReport> {
     let boxes = parse_boxes(&args.boxes).map_err(|e| CliError::input("--boxes", e.to_string()))?;
     if boxes.len() != 3 {
         return Err(CliError::input(
@@ -167,6 +194,38 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         return Err(CliError::input(
             "--res",
             format!("{res} m is outside [1e-4, 1] × the largest box side ({largest} m)"),
+        ));
+    }
+    // The slice holds rows × positions values and the figures a grid as tall as the rows:
+    // both are counted before anything is allocated.
+    let rows = (180.0 / dtheta).ceil();
+    if rows > MAX_SLICE_ROWS {
+        return Err(CliError::input(
+            "--dtheta-deg",
+            format!(
+                "{dtheta}° gives {rows:.3e} rows of the slice, more than {MAX_SLICE_ROWS} (a step \
+                 of at least {}°)",
+                180.0 / MAX_SLICE_ROWS
+            ),
+        ));
+    }
+    // The outer boundary is no longer than the obstacles' perimeters together.
+    let obstacle = |b: &BoxDims| 2.0 * (b.length + b.width + boxes[2].length + boxes[2].width);
+    let longest = obstacle(&boxes[0]) + obstacle(&boxes[1]);
+    let values = rows * (longest / res).ceil();
+    if values > MAX_SLICE_VALUES {
+        let (flag, finer) = if rows > longest / res {
+            ("--dtheta-deg", "the orientation step")
+        } else {
+            ("--res", "the resolution")
+        };
+        return Err(CliError::input(
+            flag,
+            format!(
+                "the slice would hold up to {values:.3e} values ({rows} rows × {:.0} positions), \
+                 more than {MAX_SLICE_VALUES:.1e}: coarsen {finer}",
+                (longest / res).ceil()
+            ),
         ));
     }
     let theta3_override = args
@@ -209,8 +268,7 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         path.push((s, t));
     }
 
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", args.out.display())))?;
+    created.set(crate::output::create_out_dir("--out", &args.out)?);
     let mut files = Vec::new();
     let grid = slice_grid(&sl, res);
     let title6 = format!(
