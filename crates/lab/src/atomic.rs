@@ -8,7 +8,8 @@
 //!   command whose run fails leaves none of its outputs, and earlier files stay as they were.
 //! - A path that names a symlink is written through: the link's final target is replaced,
 //!   the link stays. A path that names a device or a FIFO (`/dev/null`) is written to
-//!   directly; nothing is renamed over it. A folder, a dangling link or a missing parent
+//!   directly (an [`OutputFile`] as it goes, [`write_atomic`]'s bytes when the batch
+//!   commits); nothing is renamed over it. A folder, a dangling link or a missing parent
 //!   folder is refused by [`check_output`] before anything runs.
 //! - Every temporary file and staging folder is registered while it exists, so a signal
 //!   handler can remove them ([`remove_live_outputs`]); and [`remove_stale`] removes the ones
@@ -75,7 +76,12 @@ pub fn remove_live_outputs() {
     let mut live = lock(&LIVE);
     for p in live.drain(..) {
         if p.is_dir() {
-            let _ = fs::remove_dir_all(&p);
+            // A worker may be creating a file in it at this moment: try again then.
+            for _ in 0..3 {
+                if fs::remove_dir_all(&p).is_ok() || !p.exists() {
+                    break;
+                }
+            }
         } else {
             let _ = fs::remove_file(&p);
         }
@@ -399,6 +405,16 @@ impl Drop for Batch {
 /// `path` names, renamed over it now, or when the open [`Batch`] commits; a device gets the
 /// bytes directly. On error nothing is left and `path` is untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), AtomicWriteError> {
+    if let Ok(Target::Device(target)) = check_output(path) {
+        let p = Pending::Device {
+            target,
+            bytes: bytes.to_vec(),
+        };
+        return match enqueue(p) {
+            None => Ok(()),
+            Some(p) => complete(p),
+        };
+    }
     let mut f = OutputFile::create(path)?;
     f.write_all(bytes).map_err(io_err(path))?;
     f.finish()
@@ -406,14 +422,12 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<(), AtomicWriteError> {
 
 /// An output written as it goes (a trace): to a temporary file next to its target, renamed
 /// over it by [`OutputFile::finish`] (or when the open [`Batch`] commits); removed if dropped
-/// unfinished. A device target is written to directly.
+/// unfinished. A device target is written to directly, as it goes, even in a batch.
 pub struct OutputFile {
     writer: Option<BufWriter<fs::File>>,
     /// The temporary file, for a regular target.
     tmp: Option<PathBuf>,
     target: PathBuf,
-    /// With a device target: the bytes, held for the batch's commit (None outside a batch).
-    device_bytes: Option<Vec<u8>>,
 }
 
 impl OutputFile {
@@ -431,18 +445,11 @@ impl OutputFile {
                     writer: Some(BufWriter::new(f)),
                     tmp: Some(tmp),
                     target,
-                    device_bytes: None,
                 })
             }
+            // Streamed as it goes, batch or not: a device has no "none" to keep, and a trace
+            // to /dev/null should not be held in memory.
             Target::Device(target) => {
-                if lock(&BATCH).is_some() {
-                    return Ok(Self {
-                        writer: None,
-                        tmp: None,
-                        target,
-                        device_bytes: Some(Vec::new()),
-                    });
-                }
                 let f = fs::OpenOptions::new()
                     .write(true)
                     .open(&target)
@@ -451,7 +458,6 @@ impl OutputFile {
                     writer: Some(BufWriter::new(f)),
                     tmp: None,
                     target,
-                    device_bytes: None,
                 })
             }
         }
@@ -466,16 +472,6 @@ impl OutputFile {
     /// Every I/O error, the last write's included, is returned.
     pub fn finish(mut self) -> Result<(), AtomicWriteError> {
         let at = self.tmp.clone().unwrap_or_else(|| self.target.clone());
-        if let Some(bytes) = self.device_bytes.take() {
-            let p = Pending::Device {
-                target: self.target.clone(),
-                bytes,
-            };
-            return match enqueue(p) {
-                None => Ok(()),
-                Some(p) => complete(p),
-            };
-        }
         let w = self
             .writer
             .take()
@@ -507,13 +503,9 @@ impl OutputFile {
 
 impl Write for OutputFile {
     fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
-        match (&mut self.writer, &mut self.device_bytes) {
-            (_, Some(bytes)) => {
-                bytes.extend_from_slice(buf);
-                Ok(buf.len())
-            }
-            (Some(w), None) => w.write(buf),
-            (None, None) => Err(std::io::Error::other("the output is finished")),
+        match &mut self.writer {
+            Some(w) => w.write(buf),
+            None => Err(std::io::Error::other("the output is finished")),
         }
     }
 
