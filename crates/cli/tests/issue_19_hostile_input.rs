@@ -507,7 +507,7 @@ fn demo_out_on_another_filesystem_keeps_the_folder_complete() {
 
 /// Starts `demo` on the default acts into `out` and waits until its staging folder exists.
 fn start_demo(out: &Path) -> std::process::Child {
-    let child = Command::new(env!("CARGO_BIN_EXE_cordon"))
+    let mut child = Command::new(env!("CARGO_BIN_EXE_cordon"))
         .args(["demo", "--out", out.to_str().unwrap()])
         .stdout(Stdio::null())
         .stderr(Stdio::piped())
@@ -520,6 +520,8 @@ fn start_demo(out: &Path) -> std::process::Child {
         }
         std::thread::sleep(Duration::from_millis(20));
     }
+    let _ = child.kill();
+    let _ = child.wait();
     panic!("no staging folder appeared");
 }
 
