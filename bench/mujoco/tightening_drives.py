@@ -244,7 +244,7 @@ def main():
     for seg, c, m in rows:
         for name, r in (("cordon", c), ("MuJoCo", m)):
             hd = ", ".join(f"{h:.1f}" for h in r["headings_deg"])
-            table.append(f"| {seg} | {name} | {r['real_time_factor']:.1f} | "
+            table.append(f"| {seg} | {name} | {r['real_time_factor']:.3g} | "
                          f"{r['hull_perimeter_end']:.3f} | {hd} |")
         table.append(f"| {seg} | ratio cordon / MuJoCo | "
                      f"{c['real_time_factor'] / m['real_time_factor']:.2f} | | |")
@@ -262,7 +262,7 @@ def main():
             "",
             f"Machine: {platform.processor() or platform.machine()}, Python "
             f"{platform.python_version()}, MuJoCo {mujoco.__version__}. Each engine ran "
-            f"{a.repeat} times back to back per row; the fastest run of each is shown "
+            f"{a.repeat} time(s) back to back per row; the fastest run of each is shown "
             "(the machine is shared, so the factors are lower bounds). Simulated "
             f"{sc['world']['duration']} s; the hull perimeter at the start is {start} m.",
             "",
