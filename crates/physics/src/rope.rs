@@ -10,8 +10,9 @@
 //! Along a chain J M̃⁻¹ Jᵀ is tridiagonal: row k couples to rows k ± 1 through the shared
 //! particle, with off-diagonal −wₖ₊₁ (dₖ · dₖ₊₁). The end nodes may be a body point (inverse
 //! effective mass 1/m + (r × d)²/I), a puller (1/M) or a fixed anchor (0), so the mass
-//! ratio enters the matrix, not the iteration count. M̃ is the particle mass plus a lumped
-//! geometric stiffness h²·(T₋ + T₊)/L, which keeps the tension's transverse pull stable.
+//! ratio enters the matrix, not the iteration count. M̃ is the particle mass plus at least a
+//! lumped geometric stiffness h²·(T₋ + T₊)/L, which keeps the tension's transverse pull
+//! stable, smoothed along the rope (see `set_chain_masses`).
 //! Slack segments (shorter than their rest length) are left out: a rope does not push.
 //! The softness β·α/h² with the bias β·C/h is Catto's soft constraint for the spring EA/L
 //! with damping 4h·EA/L: at rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T.
@@ -211,18 +212,11 @@ pub(crate) fn solve_chain_velocities(
         let alpha = beta * r.segment_compliance * inv_h * inv_h;
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
-        // weighs m + h²·(T₋ + T₊)/L, which makes the tension's transverse pull implicit.
-        // Without it a zig-zag grows whenever T·h²/(m·L) > 1 (transverse waves faster than
-        // a segment per substep); with it the chain is stable at any tension.
-        for k in 1..n {
-            let i = first + k;
-            let t = ch.tension_prev[s0 + k - 1] + ch.tension_prev[s0 + k];
-            let m = model.particle_mass[i] + h * h * t / r.segment_length;
-            ch.node_w[i] = if m > 0.0 { 1.0 / m } else { 0.0 };
-        }
-        for k in [0, n] {
-            ch.node_w[first + k] = model.particle_inv_mass[first + k];
-        }
+        // weighs its mass times 1 + γ, γ ≥ h²·(T₋ + T₊)/(L·m), which makes the tension's
+        // transverse pull implicit. Without it a zig-zag grows whenever T·h²/(m·L) > 1
+        // (transverse waves faster than a segment per substep). See [`set_chain_masses`]
+        // for why γ is smoothed along the rope.
+        set_chain_masses(model, ch, r, s0, h, |_, t| t);
         // The friction each resting particle carries (see [`update_rope_friction`]) acts in
         // this substep's solve, so that the chain's tensions feel it: T changes across the
         // particle by as much as its friction holds. Its reaction goes to the body.
@@ -252,91 +246,11 @@ pub(crate) fn solve_chain_velocities(
         for k in 0..=n {
             ch.impulse[first + k] = DVec2::ZERO;
         }
-        // Directions, diagonal and right-hand side. The interior nodes are particles, read
-        // from their arrays as slices; only the two ends go through `Node`.
         let (start, end) = (node(0), node(n));
-        let nodes = first..first + n + 1;
-        let (pos, vel) = (
-            &state.particle_position[nodes.clone()],
-            &state.particle_velocity[nodes.clone()],
-        );
-        let w = &ch.node_w[nodes];
+        solve_chain_system(model, state, ch, r, s0, start, end, alpha, beta, inv_h);
         let rows = s0..s0 + n;
-        let dir = &mut ch.dir[rows.clone()];
-        let active = &mut ch.active[rows.clone()];
-        let diag = &mut ch.diag[rows.clone()];
-        let dp = &mut ch.dp[rows.clone()];
-        let cp = &mut ch.cp[rows.clone()];
-        let mut pa = node_position(state, start);
-        let mut va = node_velocity(state, start);
-        let mut prev_u = DVec2::X;
-        for k in 0..n {
-            let (pb, vb) = if k + 1 < n {
-                (pos[k + 1], vel[k + 1])
-            } else {
-                (node_position(state, end), node_velocity(state, end))
-            };
-            let d = pb - pa;
-            let len = d.length();
-            let u = if len > 1e-12 { d / len } else { prev_u };
-            dir[k] = u;
-            prev_u = u;
-            // A rope pulls, it does not push: a segment is in the solve only when taut
-            // (within rounding of its length or longer).
-            let on = len - r.segment_length > -1e-9 * r.segment_length;
-            active[k] = on;
-            if on {
-                let wa = if k == 0 {
-                    node_mobility(model, w, first, start, u)
-                } else {
-                    w[k]
-                };
-                let wb = if k + 1 == n {
-                    node_mobility(model, w, first, end, u)
-                } else {
-                    w[k + 1]
-                };
-                diag[k] = wa + wb + alpha;
-                // Velocity error plus the position error it must close within the substep;
-                // with the compliance on the diagonal the steady state is C = α·T (elastic).
-                dp[k] = -u.dot(vb - va) - beta * (len - r.segment_length) * inv_h;
-            } else {
-                diag[k] = 1.0;
-                dp[k] = 0.0;
-            }
-            pa = pb;
-            va = vb;
-        }
-        // Thomas forward sweep. Off-diagonal between rows k and k+1: −dₖ·W(k+1)·dₖ₊₁,
-        // always through an interior particle.
-        let mut prev_c = 0.0;
-        let mut prev_d = 0.0;
-        let mut prev_off = 0.0;
-        for k in 0..n {
-            let m = diag[k] - prev_off * prev_c;
-            let off = if k + 1 < n && active[k] && active[k + 1] {
-                -w[k + 1] * dir[k].dot(dir[k + 1])
-            } else {
-                0.0
-            };
-            let c = off / m;
-            let d = (dp[k] - prev_off * prev_d) / m;
-            cp[k] = c;
-            dp[k] = d;
-            prev_c = c;
-            prev_d = d;
-            prev_off = off;
-        }
-        // Back substitution: dp becomes λ (the row below carried in a register, not
-        // reloaded from the store just made).
-        if n > 0 {
-            let mut below = dp[n - 1];
-            for k in (0..n - 1).rev() {
-                let l = dp[k] - cp[k] * below;
-                dp[k] = l;
-                below = l;
-            }
-        }
+        let dp = &ch.dp[rows.clone()];
+        let dir = &ch.dir[rows.clone()];
         // Apply: row k kicks node k by −dₖλₖ and node k+1 by +dₖλₖ.
         let impulse = &mut ch.impulse[first..first + n + 1];
         let lambda = &mut ch.lambda[rows.clone()];
@@ -362,6 +276,174 @@ pub(crate) fn solve_chain_velocities(
         scratch.start_force_sum[ri] -= ch.dir[s0] * (ch.dp[s0] * inv_h);
         scratch.end_force_sum[ri] += ch.dir[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
         apply_particle_impulses(model, state, scratch, first, n);
+    }
+}
+
+/// Most difference of the stabilised mass factors 1 + γ of two neighbouring particles
+/// (dimensionless; see [`set_chain_masses`]). Below it the smoothing changes nothing: the
+/// bound groups' wraps (γ ≤ 0.5 at 40 N on 6.4 cm segments) keep each particle's own
+/// factor, while a whipping rope's (γ of 10-100 at the hundreds of newtons of a jerk)
+/// are smoothed.
+pub const GEOMETRIC_MASS_GRADIENT: f64 = 0.5;
+
+/// Sets the inverse stabilised mass of each interior particle of rope `r` (segments from
+/// `s0`): its mass times 1 + γₖ, where γₖ is the geometric stiffness of its two segments'
+/// tensions `t(segment, previous tension)`, h²·(T₋ + T₊)/(L·mₖ), raised where needed so
+/// that neighbours' factors differ by at most [`GEOMETRIC_MASS_GRADIENT`]. The ends keep
+/// their own inverse masses.
+///
+/// Why smoothed: the solve projects the velocities in the metric of the masses it uses,
+/// and masses not proportional to the true ones let that projection raise the true kinetic
+/// energy (a segment's impulse ±p changes its two particles' momentum by
+/// p·(mₐ/m̃ₐ − m_b/m̃_b)). Factors following each particle's own tension jump from
+/// neighbour to neighbour in a whipping rope, and it fed on that energy until it exploded:
+/// a 2 m rope of 1-1.5 cm segments bent 90° in free space, one end pulled at 20 N and the
+/// other moved away at 5 mm/s, within 2 s; the tightening loop at 1000 segments at 0.53 s.
+/// One factor for the whole rope (the largest) also holds them, but it makes the slack
+/// parts of a wrap as heavy as the taut ones and the 8 kg bound group then creeps 0.22 m
+/// in 20 s; a limit on the factors' ratio (1.02-1.1) rather than their difference made it
+/// creep 4 mm at 1.02 and held the bent ropes only up to about 1.1.
+#[inline(always)]
+fn set_chain_masses(
+    model: &Model,
+    ch: &mut ChainScratch,
+    r: &RopeModel,
+    s0: usize,
+    h: f64,
+    t: impl Fn(usize, f64) -> f64,
+) {
+    let (n, first) = (r.segments, r.first);
+    let g = h * h / r.segment_length;
+    // node_w holds the factors 1 + γ first, then their inverse masses.
+    let mut t_prev = t(0, ch.tension_prev[s0]);
+    for k in 1..n {
+        let i = first + k;
+        let t_next = t(k, ch.tension_prev[s0 + k]);
+        let m = model.particle_mass[i];
+        ch.node_w[i] = 1.0
+            + if m > 0.0 {
+                g * (t_prev + t_next) / m
+            } else {
+                0.0
+            };
+        t_prev = t_next;
+    }
+    let step = GEOMETRIC_MASS_GRADIENT;
+    for i in first + 2..first + n {
+        ch.node_w[i] = ch.node_w[i].max(ch.node_w[i - 1] - step);
+    }
+    for i in (first + 1..(first + n).saturating_sub(1)).rev() {
+        ch.node_w[i] = ch.node_w[i].max(ch.node_w[i + 1] - step);
+    }
+    for i in first + 1..first + n {
+        ch.node_w[i] = model.particle_inv_mass[i] / ch.node_w[i];
+    }
+    for i in [first, first + n] {
+        ch.node_w[i] = model.particle_inv_mass[i];
+    }
+}
+
+/// One solve of rope `r`'s chain (rows `s0..s0 + n`) with the particles' current
+/// stabilised masses: directions, active rows, diagonal and right-hand side from the
+/// current positions and velocities, then the Thomas sweep. Leaves λ (N·s) in `ch.dp`.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn solve_chain_system(
+    model: &Model,
+    state: &State,
+    ch: &mut ChainScratch,
+    r: &RopeModel,
+    s0: usize,
+    start: Node,
+    end: Node,
+    alpha: f64,
+    beta: f64,
+    inv_h: f64,
+) {
+    let (n, first) = (r.segments, r.first);
+    // Directions, diagonal and right-hand side. The interior nodes are particles, read
+    // from their arrays as slices; only the two ends go through `Node`.
+    let nodes = first..first + n + 1;
+    let (pos, vel) = (
+        &state.particle_position[nodes.clone()],
+        &state.particle_velocity[nodes.clone()],
+    );
+    let w = &ch.node_w[nodes];
+    let rows = s0..s0 + n;
+    let dir = &mut ch.dir[rows.clone()];
+    let active = &mut ch.active[rows.clone()];
+    let diag = &mut ch.diag[rows.clone()];
+    let dp = &mut ch.dp[rows.clone()];
+    let cp = &mut ch.cp[rows];
+    let mut pa = node_position(state, start);
+    let mut va = node_velocity(state, start);
+    let mut prev_u = DVec2::X;
+    for k in 0..n {
+        let (pb, vb) = if k + 1 < n {
+            (pos[k + 1], vel[k + 1])
+        } else {
+            (node_position(state, end), node_velocity(state, end))
+        };
+        let d = pb - pa;
+        let len = d.length();
+        let u = if len > 1e-12 { d / len } else { prev_u };
+        dir[k] = u;
+        prev_u = u;
+        // A rope pulls, it does not push: a segment is in the solve only when taut
+        // (within rounding of its length or longer).
+        let on = len - r.segment_length > -1e-9 * r.segment_length;
+        active[k] = on;
+        if on {
+            let wa = if k == 0 {
+                node_mobility(model, w, first, start, u)
+            } else {
+                w[k]
+            };
+            let wb = if k + 1 == n {
+                node_mobility(model, w, first, end, u)
+            } else {
+                w[k + 1]
+            };
+            diag[k] = wa + wb + alpha;
+            // Velocity error plus the position error it must close within the substep;
+            // with the compliance on the diagonal the steady state is C = α·T (elastic).
+            dp[k] = -u.dot(vb - va) - beta * (len - r.segment_length) * inv_h;
+        } else {
+            diag[k] = 1.0;
+            dp[k] = 0.0;
+        }
+        pa = pb;
+        va = vb;
+    }
+    // Thomas forward sweep. Off-diagonal between rows k and k+1: −dₖ·W(k+1)·dₖ₊₁,
+    // always through an interior particle.
+    let mut prev_c = 0.0;
+    let mut prev_d = 0.0;
+    let mut prev_off = 0.0;
+    for k in 0..n {
+        let m = diag[k] - prev_off * prev_c;
+        let off = if k + 1 < n && active[k] && active[k + 1] {
+            -w[k + 1] * dir[k].dot(dir[k + 1])
+        } else {
+            0.0
+        };
+        let c = off / m;
+        let d = (dp[k] - prev_off * prev_d) / m;
+        cp[k] = c;
+        dp[k] = d;
+        prev_c = c;
+        prev_d = d;
+        prev_off = off;
+    }
+    // Back substitution: dp becomes λ (the row below carried in a register, not
+    // reloaded from the store just made).
+    if n > 0 {
+        let mut below = dp[n - 1];
+        for k in (0..n - 1).rev() {
+            let l = dp[k] - cp[k] * below;
+            dp[k] = l;
+            below = l;
+        }
     }
 }
 
