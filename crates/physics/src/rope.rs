@@ -280,7 +280,7 @@ pub(crate) fn solve_chain_velocities(
 }
 
 /// Most difference of the stabilised mass factors 1 + γ of two neighbouring particles
-/// (dimensionless; see [`set_chain_masses`]). Below it the smoothing changes nothing: the
+/// (dimensionless; see `set_chain_masses`). Below it the smoothing changes nothing: the
 /// bound groups' wraps (γ ≤ 0.5 at 40 N on 6.4 cm segments) keep each particle's own
 /// factor, while a whipping rope's (γ of 10-100 at the hundreds of newtons of a jerk)
 /// are smoothed.
