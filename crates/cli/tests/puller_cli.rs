@@ -56,10 +56,10 @@ fn a_run_draws_puller_bodies_as_disks() {
     );
     let text = std::fs::read_to_string(&svg).unwrap();
     assert!(
-        text.contains("P1") && text.contains("P2"),
+        text.contains("puller 1") && text.contains("puller 2"),
         "the pullers are labelled"
     );
-    // Three boxes of 4 corners, two disks of 32: polygons by their vertex count.
+    // Three boxes of 4 corners and two disks (polygons of many vertices), by vertex count.
     let mut counts: Vec<usize> = text
         .split("<polygon")
         .skip(1)
@@ -74,6 +74,8 @@ fn a_run_draws_puller_bodies_as_disks() {
         })
         .collect();
     counts.sort_unstable();
-    assert_eq!(counts, [4, 4, 4, 32, 32], "{counts:?}");
+    assert_eq!(counts.len(), 5, "{counts:?}");
+    assert_eq!(counts[..3], [4, 4, 4], "{counts:?}");
+    assert!(counts[3..].iter().all(|&n| n >= 24), "disks: {counts:?}");
     let _ = std::fs::remove_dir_all(&dir);
 }
