@@ -7,6 +7,7 @@
 
 #![warn(missing_docs)]
 
+pub mod battery;
 pub mod metrics;
 pub mod model;
 pub mod plan;

@@ -5,6 +5,7 @@
 //! becomes the body's [`BodyDrive`] plus a turning bias torque (see [`drive_for`]). Events
 //! go to the rig's [`EventLog`], stamped with the robot's name and the time.
 
+use crate::battery::{motor_work_j, Drain};
 use crate::model::RobotSpec;
 use crate::sense::Sensors;
 use control::{Axis, Command, Controller, EventLog, Observation};
@@ -21,6 +22,12 @@ pub struct Robot {
     pub body: usize,
     /// Battery level, 0–1: scales the drive's force and torque limits.
     pub battery: f64,
+    /// How the battery drains with the motors' work (`None`: it does not).
+    pub drain: Option<Drain>,
+    /// Motor work done so far, J ([`crate::battery::motor_work_j`], summed every step).
+    pub motor_work_j: f64,
+    /// The turning bias torque now applied, N·m.
+    bias_nm: f64,
     /// Its sensors.
     pub sensors: Sensors,
     /// Its last observation.
@@ -47,10 +54,34 @@ impl Robot {
             spec,
             body,
             battery,
+            drain: None,
+            motor_work_j: 0.0,
+            bias_nm: 0.0,
             sensors: Sensors::new(seed, index),
             obs: Default::default(),
             cmd: Command::DORMANT,
             state: "dormant",
+        }
+    }
+}
+
+impl Robot {
+    /// Adds the motor work of the step just taken (of `dt` s) and drains the battery by it.
+    fn spend(&mut self, world: &World, dt: f64) {
+        let s = world.state();
+        let a = s.body_angle[self.body];
+        let v = s.body_velocity[self.body];
+        let w = motor_work_j(
+            s.body_drive_force[self.body].x,
+            v.x * a.cos() + v.y * a.sin(),
+            s.body_drive_torque[self.body],
+            self.bias_nm,
+            s.body_angular_velocity[self.body],
+            dt,
+        );
+        self.motor_work_j += w;
+        if let Some(d) = self.drain {
+            self.battery = d.after(self.battery, w);
         }
     }
 }
@@ -164,6 +195,7 @@ impl Rig {
         let r = &mut self.robots[i];
         let (drive, bias) = drive_for(&r.spec, r.battery, &cmd);
         r.cmd = cmd;
+        r.bias_nm = bias;
         self.world.set_body_drive(r.body, Some(drive));
         self.world.set_body_wrench(r.body, DVec2::ZERO, bias);
     }
@@ -236,6 +268,7 @@ impl Rig {
             self.world.step()?;
             for r in &mut self.robots {
                 r.sensors.integrate(&self.world, r.body, dt);
+                r.spend(&self.world, dt);
             }
             frame(self);
         }

@@ -29,10 +29,28 @@ const TURN_NOISE_RADPS: f64 = 0.005;
 const FORWARD_SCALE_SIGMA: f64 = 0.01;
 const TURN_SCALE_SIGMA: f64 = 0.02;
 
+/// Scale factors of the default encoder noise (1: the defaults above; 0: none), each ≥ 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NoiseScale {
+    /// Of the odometry drift: the σ of the per-robot scale errors (1 % forward, 2 % turning).
+    pub odometry_drift: f64,
+    /// Of the white noise per reading (σ 5 mm/s forward, 0.005 rad/s turning).
+    pub velocity_noise: f64,
+}
+
+impl NoiseScale {
+    /// The defaults.
+    pub const DEFAULT: NoiseScale = NoiseScale {
+        odometry_drift: 1.0,
+        velocity_noise: 1.0,
+    };
+}
+
 /// One robot's sensor state: its odometry integrator and noise stream.
 #[derive(Debug, Clone)]
 pub struct Sensors {
     rng: ChaCha8Rng,
+    noise: NoiseScale,
     forward_scale: f64,
     turn_scale: f64,
     pose: OdoPose,
@@ -56,13 +74,20 @@ fn normal(rng: &mut ChaCha8Rng) -> f64 {
 impl Sensors {
     /// Sensors for robot number `index` of a run seeded with `seed`.
     pub fn new(seed: u64, index: usize) -> Self {
+        Self::with_noise(seed, index, NoiseScale::DEFAULT)
+    }
+
+    /// Sensors for robot number `index` of a run seeded with `seed`, their noise scaled by
+    /// `noise` (the same draws as [`Sensors::new`], scaled).
+    pub fn with_noise(seed: u64, index: usize, noise: NoiseScale) -> Self {
         let mut rng = ChaCha8Rng::seed_from_u64(
             seed ^ (0x9e37_79b9_7f4a_7c15u64.wrapping_mul(index as u64 + 1)),
         );
-        let forward_scale = 1.0 + FORWARD_SCALE_SIGMA * normal(&mut rng);
-        let turn_scale = 1.0 + TURN_SCALE_SIGMA * normal(&mut rng);
+        let forward_scale = 1.0 + FORWARD_SCALE_SIGMA * noise.odometry_drift * normal(&mut rng);
+        let turn_scale = 1.0 + TURN_SCALE_SIGMA * noise.odometry_drift * normal(&mut rng);
         Self {
             rng,
+            noise,
             forward_scale,
             turn_scale,
             pose: OdoPose::default(),
@@ -86,9 +111,10 @@ impl Sensors {
         let a = s.body_angle[body];
         let v = s.body_velocity[body];
         let forward = v.x * a.cos() + v.y * a.sin();
-        let f = forward * self.forward_scale + FORWARD_NOISE_MPS * normal(&mut self.rng);
+        let vn = self.noise.velocity_noise;
+        let f = forward * self.forward_scale + FORWARD_NOISE_MPS * vn * normal(&mut self.rng);
         let w = s.body_angular_velocity[body] * self.turn_scale
-            + TURN_NOISE_RADPS * normal(&mut self.rng);
+            + TURN_NOISE_RADPS * vn * normal(&mut self.rng);
         let mid = self.pose.heading + 0.5 * w * dt;
         self.pose.x += f * dt * mid.cos();
         self.pose.y += f * dt * mid.sin();
