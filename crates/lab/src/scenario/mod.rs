@@ -6,6 +6,7 @@
 //! validated is one the physics can build. Every error names the field by its dotted path
 //! (`box.2.mass`, `rope.segments`; boxes and pullers are numbered from 1).
 
+pub mod faults;
 mod overrides;
 mod schema;
 
@@ -177,6 +178,52 @@ impl Scenario {
         self.file.boxes.len() + self.file.robots.len()
     }
 
+    /// The faults this scenario's trial (its `seed`) draws; `None` without `[faults]`.
+    pub fn fault_draw(&self) -> Option<faults::FaultDraw> {
+        let f = &self.file;
+        let names: Vec<String> = f.robots.iter().map(|r| r.name.clone()).collect();
+        f.faults
+            .as_ref()
+            .map(|fa| fa.draw(f.seed, &names, f.boxes.len()))
+    }
+
+    /// The file with its drawn faults applied: robot batteries, box floor friction (μk kept
+    /// at the box's μk/μs ratio), rope friction.
+    fn faulted_file(&self) -> std::borrow::Cow<'_, ScenarioFile> {
+        let Some(d) = self.fault_draw() else {
+            return std::borrow::Cow::Borrowed(&self.file);
+        };
+        let mut f = self.file.clone();
+        if let Some(levels) = &d.battery_start {
+            for r in &mut f.robots {
+                if let Some(&l) = levels.get(&r.name) {
+                    r.battery = l;
+                }
+            }
+        }
+        if let Some(mus) = &d.box_floor_static_friction {
+            let (ws, wk) = (
+                f.world.floor_static_friction,
+                f.world.floor_kinetic_friction,
+            );
+            for (b, &mu) in f.boxes.iter_mut().zip(mus) {
+                let s = b.static_friction.unwrap_or(ws);
+                let k = b.kinetic_friction.unwrap_or(wk);
+                let ratio = if s > 0.0 {
+                    (k / s).clamp(0.0, 1.0)
+                } else {
+                    1.0
+                };
+                b.static_friction = Some(mu);
+                b.kinetic_friction = Some(mu * ratio);
+            }
+        }
+        if let (Some(mu), Some(rope)) = (d.rope_friction, f.rope.as_mut()) {
+            rope.friction = mu;
+        }
+        std::borrow::Cow::Owned(f)
+    }
+
     /// Builds the physics world.
     pub fn build_world(&self) -> Result<World, ScenarioError> {
         self.build_parts().map(|(w, _, _)| w)
@@ -187,21 +234,41 @@ impl Scenario {
     /// number.
     pub fn build_rig(&self) -> Result<robots::Rig, ScenarioError> {
         let (world, bodies, rope) = self.build_parts()?;
-        let f = &self.file;
+        let faulted = self.faulted_file();
+        let f: &ScenarioFile = &faulted;
+        let battery = f.faults.as_ref().and_then(|fa| fa.battery);
+        let noise = f.faults.as_ref().and_then(|fa| fa.sensors);
         let rigs = f
             .robots
             .iter()
             .zip(&bodies)
             .enumerate()
             .map(|(k, (r, &body))| {
-                robots::Robot::new(
+                let mut robot = robots::Robot::new(
                     r.name.clone(),
                     robots::RobotSpec::of(r.kind),
                     body,
                     r.battery,
                     f.seed,
                     k,
-                )
+                );
+                if let Some(b) = battery.filter(|b| b.drain > 0.0) {
+                    robot.drain = Some(robots::battery::Drain {
+                        capacity_j: b.capacity_j,
+                        drain: b.drain,
+                    });
+                }
+                if let Some(n) = noise {
+                    robot.sensors = robots::sense::Sensors::with_noise(
+                        f.seed,
+                        k,
+                        robots::sense::NoiseScale {
+                            odometry_drift: n.odometry_drift,
+                            velocity_noise: n.velocity_noise,
+                        },
+                    );
+                }
+                robot
             })
             .collect();
         Ok(robots::Rig::new(
@@ -224,7 +291,8 @@ impl Scenario {
 
     /// The world, the robots' body indices and the rope's index.
     fn build_parts(&self) -> Result<(World, Vec<usize>, Option<usize>), ScenarioError> {
-        let f = &self.file;
+        let faulted = self.faulted_file();
+        let f: &ScenarioFile = &faulted;
         let mut b = WorldBuilder::new().params(SolverParams {
             timestep: f.world.dt,
             substeps: f.world.substeps,

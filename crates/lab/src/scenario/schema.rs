@@ -44,6 +44,10 @@ pub struct ScenarioFile {
     /// `[floss]`: the flossing protocol's numbers, as `[ratchet]`.
     #[serde(default)]
     pub floss: control::floss::FlossParams,
+    /// `[faults]`: fault models drawn per trial, all off when absent
+    /// ([`super::faults`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub faults: Option<super::faults::FaultsSection>,
 }
 
 /// Checks a protocol section field by field, by the unit its name ends in: `_power` a
@@ -322,7 +326,7 @@ impl PullerSection {
     }
 }
 
-fn finite_in(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
+pub(super) fn finite_in(field: &str, v: f64, lo: f64, hi: f64) -> Result<(), ScenarioError> {
     if !v.is_finite() {
         return Err(err(field, format!("must be a finite number, got {v}")));
     }
@@ -519,6 +523,9 @@ impl ScenarioFile {
             }
         }
         self.check_robots()?;
+        if let Some(fa) = &self.faults {
+            fa.validate()?;
+        }
         if let Some(k) = held.iter().position(|h| !h) {
             return Err(err(
                 format!("puller.{}", k + 1),
