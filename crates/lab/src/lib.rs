@@ -13,4 +13,5 @@ pub mod figures;
 pub mod replay;
 pub mod scenario;
 pub mod sim;
+pub mod stats;
 pub mod tightening;

@@ -349,6 +349,9 @@ pub struct RunSummary {
     pub report: PlanReport,
     /// Per skill: attempts, successes, its real-time factor.
     pub skills: Vec<SkillTally>,
+    /// The faults the run drew (`[faults]`); absent when the scenario has none.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub faults: Option<lab::scenario::faults::FaultDraw>,
 }
 
 impl RunSummary {
@@ -362,6 +365,7 @@ impl RunSummary {
             seed: sc.file.seed,
             report,
             skills,
+            faults: sc.fault_draw(),
         }
     }
 

@@ -2,6 +2,7 @@
 //! `trials merge` deal in, and the identity (scenario hash, plan, seed range) that says which
 //! experiment a line belongs to.
 
+use lab::scenario::faults::FaultDraw;
 use lab::scenario::Scenario;
 use robots::plan::PlanReport;
 use serde::{Deserialize, Serialize};
@@ -133,11 +134,15 @@ pub struct TrialLine {
     pub wall_seconds: f64,
     /// Simulated seconds per wall second (measures the machine).
     pub real_time_factor: f64,
+    /// The faults the trial drew (`[faults]`); absent from the line when the scenario has
+    /// none, so lines of scenes without faults are unchanged.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub faults: Option<FaultDraw>,
 }
 
 impl TrialLine {
-    /// The line of the trial `seed` of the experiment `id`.
-    pub fn new(id: &Identity, seed: u64, r: &PlanReport) -> Self {
+    /// The line of the trial `seed` of the experiment `id`, which drew `faults`.
+    pub fn new(id: &Identity, seed: u64, r: &PlanReport, faults: Option<FaultDraw>) -> Self {
         Self {
             schema_version: SCHEMA_VERSION,
             scenario: id.scenario.clone(),
@@ -164,6 +169,7 @@ impl TrialLine {
             sim_seconds: r.sim_seconds,
             wall_seconds: r.wall_seconds,
             real_time_factor: r.real_time_factor,
+            faults,
         }
     }
 

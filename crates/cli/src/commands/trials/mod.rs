@@ -375,7 +375,8 @@ fn run_seeds(
         .num_threads(plan.jobs)
         .build()
         .map_err(|e| CliError::Failed(format!("cannot start {} threads: {e}", plan.jobs)))?;
-    let (tx, rx) = mpsc::channel::<(u64, CliResult<PlanReport>)>();
+    type Ran = (PlanReport, Option<lab::scenario::faults::FaultDraw>);
+    let (tx, rx) = mpsc::channel::<(u64, CliResult<Ran>)>();
     let input = Arc::new((args.scenario.clone(), args.plan.clone(), args.set.clone()));
     for &seed in todo {
         let (tx, input) = (tx.clone(), Arc::clone(&input));
@@ -383,8 +384,10 @@ fn run_seeds(
         pool.spawn_fifo(move || {
             let (scenario, plan, set) = &*input;
             let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                run::prepare(scenario, plan.as_deref(), set, Some(seed))
-                    .and_then(|p| run::execute(p, Outputs::default()))
+                run::prepare(scenario, plan.as_deref(), set, Some(seed)).and_then(|p| {
+                    let faults = p.scenario.fault_draw();
+                    run::execute(p, Outputs::default()).map(|r| (r, faults))
+                })
             }))
             .unwrap_or_else(|_| Err(CliError::Failed(format!("trial {seed} panicked"))));
             let _ = tx.send((seed, r));
@@ -393,7 +396,7 @@ fn run_seeds(
     drop(tx);
     let mut ran = BTreeMap::new();
     for (seed, r) in rx {
-        let r = r.map(|report| TrialLine::new(&plan.id, seed, &report));
+        let r = r.map(|(report, faults)| TrialLine::new(&plan.id, seed, &report, faults));
         match &r {
             Ok(l) => sink.put(seed, Some(l), todo)?,
             Err(e) => {
