@@ -44,6 +44,10 @@ enum Command {
     /// or appended to `--out` and resumed), then each skill's successes out of attempts (the
     /// paper's Figure 9); `--shard I/N` for a cluster, `trials merge` to combine the shards.
     Trials(commands::trials::TrialsCommand),
+    /// The paper's experiments as one command each: `reliability` (Figure 9 against the
+    /// robots' starting battery level, with Wilson 95 % intervals).
+    #[command(subcommand)]
+    Experiment(commands::experiment::ExperimentCommand),
     /// Run a scenario's planar world (boxes, rope, pullers) for its duration and report it.
     Sim(commands::sim::SimArgs),
     /// Run a task plan (bind, stage, ratchet:N, floss:N) with a scenario's robots, signalling only
@@ -110,6 +114,7 @@ fn dispatch(cli: Cli) -> error::CliResult<()> {
         },
         Command::Demo(args) => commands::demo::run(args),
         Command::Trials(cmd) => commands::trials::dispatch(cmd),
+        Command::Experiment(cmd) => commands::experiment::dispatch(cmd),
         Command::Sim(args) => commands::sim::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Scenarios(args) => commands::scenarios::run(args),

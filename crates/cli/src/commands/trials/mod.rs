@@ -53,7 +53,7 @@ pub enum TrialsSubcommand {
 }
 
 /// Flags of `trials`.
-#[derive(clap::Args, Debug)]
+#[derive(clap::Args, Debug, Clone)]
 pub struct TrialsArgs {
     /// A scenario TOML file, or the name of a built-in scenario (`cordon scenarios` lists
     /// them). Default: `paper`.
@@ -175,6 +175,11 @@ fn validate(args: &TrialsArgs) -> CliResult<Plan> {
     })
 }
 
+/// Checks the flags and scenario of a run without running it.
+pub fn check(args: &TrialsArgs) -> CliResult<()> {
+    validate(args).map(|_| ())
+}
+
 /// The cores this process may use.
 fn cores() -> usize {
     std::thread::available_parallelism().map_or(1, |n| n.get())
@@ -272,6 +277,33 @@ fn open_sink(args: &TrialsArgs, id: &Identity) -> CliResult<(Sink, BTreeMap<u64,
 
 /// Runs `trials`.
 pub fn run(args: TrialsArgs) -> CliResult<()> {
+    let done = collect(&args)?;
+    if args.json {
+        done.summary.write_json(&mut std::io::stdout().lock())?;
+    } else {
+        eprint!("{}", done.summary.table());
+    }
+    if let Some(e) = done.fault {
+        return Err(e);
+    }
+    done.summary.verdict()
+}
+
+/// What a run of trials gave: its summary, every line of the experiment it holds (read back
+/// or run), and the first error that kept a trial from having a line.
+pub struct Collected {
+    /// The closing summary.
+    pub summary: TrialsSummary,
+    /// The lines, by seed.
+    pub lines: BTreeMap<u64, TrialLine>,
+    /// The first trial that failed to run, if any.
+    pub fault: Option<CliError>,
+}
+
+/// Runs the trials of `args` (resuming `--out`) and collects them, printing nothing on
+/// stdout but the lines when there is no `--out`: the loop `trials` and `experiment` share.
+pub fn collect(args: &TrialsArgs) -> CliResult<Collected> {
+    let args = args.clone();
     let plan = validate(&args)?;
     let id = &plan.id;
     let (mut sink, mut done) = open_sink(&args, id)?;
@@ -351,15 +383,11 @@ pub fn run(args: TrialsArgs) -> CliResult<()> {
         missing,
         throughput,
     );
-    if args.json {
-        summary.write_json(&mut std::io::stdout().lock())?;
-    } else {
-        eprint!("{}", summary.table());
-    }
-    if let Some(e) = fault {
-        return Err(e);
-    }
-    summary.verdict()
+    Ok(Collected {
+        summary,
+        lines: done,
+        fault,
+    })
 }
 
 /// Runs the trials `todo` on `plan.jobs` threads, handing each line to `sink` as it finishes;

@@ -1,0 +1,498 @@
+//! `cordon experiment reliability`: the paper's Figure 9 under a battery fault. For each
+//! starting battery level of a sweep, the scenario's plan runs once per seed through the
+//! trials loop ([`crate::commands::trials::collect`], with `[faults.battery]` set by
+//! `--set`), each level's lines in a file of their own in the output folder (so a killed run
+//! resumes); then per level and skill the successes out of attempts with their Wilson 95 %
+//! interval, the failures by reason, a summary (`summary.json`, `summary.md`) and a figure of
+//! each skill's reliability against the starting level with the paper's rates marked
+//! (`reliability.svg`, `reliability.png`).
+
+use crate::commands::trials::{self, line::TrialLine, progress::ProgressMode, TrialsArgs};
+use crate::error::{CliError, CliResult};
+use lab::figures::{line_plot, Axes, Series};
+use lab::stats::wilson95;
+use serde::Serialize;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// `experiment`'s subcommands.
+#[derive(clap::Subcommand, Debug)]
+pub enum ExperimentCommand {
+    /// Each skill's reliability against the robots' starting battery level (Figure 9), with
+    /// Wilson 95 % intervals, failures by reason and the paper's rates marked.
+    Reliability(ReliabilityArgs),
+}
+
+/// Flags of `experiment reliability`.
+#[derive(clap::Args, Debug)]
+pub struct ReliabilityArgs {
+    /// A scenario TOML file or a built-in name. Default: `prebound`.
+    #[arg(value_name = "SCENARIO", default_value = "prebound")]
+    pub scenario: String,
+    /// Trials per battery level, in 1..=1000000 (seeds S..S+N-1 at every level).
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
+    pub runs: u64,
+    /// Starting battery levels of every robot, comma-separated fractions in [0, 1].
+    #[arg(
+        long,
+        value_name = "L,L,...",
+        default_value = "0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0"
+    )]
+    pub battery_levels: String,
+    /// J drawn from the battery per J of motor work, in [0, 1000] (0: the level stays at its
+    /// start).
+    #[arg(
+        long,
+        value_name = "J/J",
+        default_value_t = 0.0,
+        allow_negative_numbers = true
+    )]
+    pub drain: f64,
+    /// Energy of a full battery, J, in (0, 1e9].
+    #[arg(
+        long,
+        value_name = "J",
+        default_value_t = 20_000.0,
+        allow_negative_numbers = true
+    )]
+    pub capacity_j: f64,
+    /// The task plan, replacing the scenario's (as `trials --plan`).
+    #[arg(long, value_name = "PLAN")]
+    pub plan: Option<String>,
+    /// The first seed, S.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed_start: u64,
+    /// Override a scenario field (as `trials --set`). Repeatable.
+    #[arg(long = "set", value_name = "FIELD=VALUE")]
+    pub set: Vec<String>,
+    /// Trials at once, in 1..=1024. Default: the machine's cores.
+    #[arg(long, value_name = "J")]
+    pub jobs: Option<usize>,
+    /// Folder for the trial lines, summary and figures (created if absent; rerun with the
+    /// same flags to resume).
+    #[arg(long, value_name = "DIR")]
+    pub out_dir: PathBuf,
+    /// Progress on stderr, as `trials --progress`.
+    #[arg(long, value_enum, value_name = "HOW", default_value_t = ProgressMode::Auto)]
+    pub progress: ProgressMode,
+}
+
+/// Runs an `experiment` subcommand.
+pub fn dispatch(cmd: ExperimentCommand) -> CliResult<()> {
+    match cmd {
+        ExperimentCommand::Reliability(a) => reliability(a),
+    }
+}
+
+/// The paper's measured rates (section 4, Figure 9): (skill, successes, attempts).
+pub const PAPER: [(&str, u64, u64); 2] = [("floss", 17, 18), ("ratchet", 13, 20)];
+
+/// Successes out of attempts with the Wilson 95 % interval.
+#[derive(Debug, Clone, Serialize)]
+pub struct Rate {
+    /// The skill.
+    pub skill: String,
+    /// Tasks of the skill run.
+    pub attempts: u64,
+    /// Of those, the ones that met the skill's success definition.
+    pub successes: u64,
+    /// successes / attempts (0 when none).
+    pub rate: f64,
+    /// Wilson 95 % interval [lower, upper] of the rate.
+    pub wilson95: [f64; 2],
+}
+
+impl Rate {
+    fn new(skill: &str, successes: u64, attempts: u64) -> Self {
+        let (lo, hi) = wilson95(successes, attempts);
+        Self {
+            skill: skill.to_string(),
+            attempts,
+            successes,
+            rate: if attempts > 0 {
+                successes as f64 / attempts as f64
+            } else {
+                0.0
+            },
+            wilson95: [lo, hi],
+        }
+    }
+}
+
+/// Failed tasks of one skill for one reason.
+#[derive(Debug, Clone, Serialize)]
+pub struct Failures {
+    /// The skill.
+    pub skill: String,
+    /// The task's `failure` when its line has one; otherwise `world error: ...` when the
+    /// world failed, else `missed success definition`.
+    pub reason: String,
+    /// How many tasks.
+    pub count: u64,
+}
+
+/// One battery level's outcome.
+#[derive(Debug, Clone, Serialize)]
+pub struct Level {
+    /// Every robot's starting battery level, fraction.
+    pub battery_start: f64,
+    /// The file of this level's trial lines, relative to the output folder.
+    pub trials_file: String,
+    /// Trials with a line.
+    pub trials: u64,
+    /// Per skill, in order of first appearance.
+    pub skills: Vec<Rate>,
+    /// Per skill, the successes of the k-th task of the skill in a trial (k from 1): how the
+    /// rate changes from the first iteration to the last as the battery drains.
+    pub by_iteration: Vec<Vec<Rate>>,
+    /// Failed tasks grouped by skill and reason.
+    pub failures: Vec<Failures>,
+}
+
+/// `summary.json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct ReliabilitySummary {
+    /// `reliability`.
+    pub experiment: &'static str,
+    /// The scenario as given.
+    pub scenario: String,
+    /// The plan's items.
+    pub plan: Vec<String>,
+    /// First seed.
+    pub seed_start: u64,
+    /// Trials per level.
+    pub runs: u64,
+    /// J per J of motor work.
+    pub drain: f64,
+    /// A full battery, J.
+    pub capacity_j: f64,
+    /// The levels, in the order given.
+    pub levels: Vec<Level>,
+    /// The paper's rates with their intervals.
+    pub paper: Vec<Rate>,
+}
+
+fn parse_levels(text: &str) -> CliResult<Vec<f64>> {
+    let mut out = Vec::new();
+    for item in text.split(',') {
+        let v: f64 = item.trim().parse().map_err(|_| {
+            CliError::input("--battery-levels", format!("`{item}` is not a number"))
+        })?;
+        if !(0.0..=1.0).contains(&v) {
+            return Err(CliError::input(
+                "--battery-levels",
+                format!("{v} is outside [0, 1]"),
+            ));
+        }
+        if out.contains(&v) {
+            return Err(CliError::input(
+                "--battery-levels",
+                format!("{v} is given twice"),
+            ));
+        }
+        out.push(v);
+    }
+    Ok(out)
+}
+
+fn trials_args(a: &ReliabilityArgs, level: f64, out: PathBuf) -> TrialsArgs {
+    let mut set = a.set.clone();
+    set.push(format!("faults.battery.start={level:?}"));
+    set.push(format!("faults.battery.drain={:?}", a.drain));
+    set.push(format!("faults.battery.capacity_j={:?}", a.capacity_j));
+    TrialsArgs {
+        scenario: a.scenario.clone(),
+        runs: Some(a.runs),
+        seed_start: a.seed_start,
+        plan: a.plan.clone(),
+        set,
+        jobs: a.jobs,
+        shard: None,
+        out: Some(out),
+        progress: a.progress,
+        json: false,
+    }
+}
+
+/// The outcome of one level's lines.
+pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Level {
+    let mut skills: Vec<(String, u64, u64)> = Vec::new();
+    let mut iters: BTreeMap<String, Vec<(u64, u64)>> = BTreeMap::new();
+    let mut fails: BTreeMap<(String, String), u64> = BTreeMap::new();
+    for l in lines {
+        let mut seen: BTreeMap<&str, usize> = BTreeMap::new();
+        for t in &l.tasks {
+            let k = match skills.iter().position(|s| s.0 == t.skill) {
+                Some(k) => k,
+                None => {
+                    skills.push((t.skill.clone(), 0, 0));
+                    skills.len() - 1
+                }
+            };
+            skills[k].1 += u64::from(t.success);
+            skills[k].2 += 1;
+            let i = seen.entry(&t.skill).or_insert(0);
+            let it = iters.entry(t.skill.clone()).or_default();
+            if it.len() <= *i {
+                it.push((0, 0));
+            }
+            it[*i].0 += u64::from(t.success);
+            it[*i].1 += 1;
+            *i += 1;
+            if !t.success {
+                let reason = match &l.error {
+                    Some(e) => format!("world error: {e}"),
+                    None => "missed success definition".to_string(),
+                };
+                *fails.entry((t.skill.clone(), reason)).or_insert(0) += 1;
+            }
+        }
+    }
+    Level {
+        battery_start,
+        trials_file: file.to_string(),
+        trials: lines.len() as u64,
+        by_iteration: skills
+            .iter()
+            .map(|(s, _, _)| iters[s].iter().map(|&(k, n)| Rate::new(s, k, n)).collect())
+            .collect(),
+        skills: skills
+            .iter()
+            .map(|(s, k, n)| Rate::new(s, *k, *n))
+            .collect(),
+        failures: fails
+            .into_iter()
+            .map(|((skill, reason), count)| Failures {
+                skill,
+                reason,
+                count,
+            })
+            .collect(),
+    }
+}
+
+fn reliability(a: ReliabilityArgs) -> CliResult<()> {
+    let levels = parse_levels(&a.battery_levels)?;
+    if !(a.drain.is_finite() && (0.0..=1000.0).contains(&a.drain)) {
+        return Err(CliError::input(
+            "--drain",
+            format!("must be in [0, 1000], got {}", a.drain),
+        ));
+    }
+    if !(a.capacity_j.is_finite() && a.capacity_j > 0.0 && a.capacity_j <= 1e9) {
+        return Err(CliError::input(
+            "--capacity-j",
+            format!("must be in (0, 1e9], got {}", a.capacity_j),
+        ));
+    }
+    if a.out_dir.exists() && !a.out_dir.is_dir() {
+        return Err(CliError::input(
+            "--out-dir",
+            format!("{} is a file, not a folder", a.out_dir.display()),
+        ));
+    }
+    // Every level's flags are checked (by a trials run's own validation) before any runs.
+    for &l in &levels {
+        trials::check(&trials_args(&a, l, a.out_dir.join("check.jsonl")))?;
+    }
+    std::fs::create_dir_all(&a.out_dir)
+        .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", a.out_dir.display())))?;
+    let mut out = Vec::new();
+    let mut plan = Vec::new();
+    let mut fault = None;
+    for &l in &levels {
+        let file = format!("trials-battery-{:03}.jsonl", (l * 100.0).round() as u32);
+        eprintln!("cordon experiment reliability: battery {l}: {file}");
+        let done = trials::collect(&trials_args(&a, l, a.out_dir.join(&file)))?;
+        plan = done.summary.plan.clone();
+        let lines: Vec<&TrialLine> = done.lines.values().collect();
+        out.push(level_outcome(l, &file, &lines));
+        if fault.is_none() {
+            fault = done.fault;
+        }
+    }
+    let summary = ReliabilitySummary {
+        experiment: "reliability",
+        scenario: a.scenario.clone(),
+        plan,
+        seed_start: a.seed_start,
+        runs: a.runs,
+        drain: a.drain,
+        capacity_j: a.capacity_j,
+        levels: out,
+        paper: PAPER.iter().map(|&(s, k, n)| Rate::new(s, k, n)).collect(),
+    };
+    write(&a.out_dir.join("summary.json"), &{
+        let mut s = serde_json::to_string_pretty(&summary)
+            .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
+        s.push('\n');
+        s
+    })?;
+    let table = markdown(&summary);
+    write(&a.out_dir.join("summary.md"), &table)?;
+    eprint!("{table}");
+    for ext in ["svg", "png"] {
+        figure(&a.out_dir.join(format!("reliability.{ext}")), &summary)?;
+    }
+    match fault {
+        Some(e) => Err(e),
+        None => Ok(()),
+    }
+}
+
+fn write(path: &Path, text: &str) -> CliResult<()> {
+    std::fs::write(path, text.as_bytes())
+        .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))
+}
+
+/// The summary as a Markdown table: per level and skill, successes/attempts, rate and
+/// interval, and the failures by reason.
+pub fn markdown(s: &ReliabilitySummary) -> String {
+    let pct = |r: &Rate| {
+        format!(
+            "{}/{} ({:.1} %, {:.1}–{:.1} %)",
+            r.successes,
+            r.attempts,
+            100.0 * r.rate,
+            100.0 * r.wilson95[0],
+            100.0 * r.wilson95[1]
+        )
+    };
+    let skills: Vec<String> = {
+        let mut v: Vec<String> = Vec::new();
+        for l in &s.levels {
+            for r in &l.skills {
+                if !v.contains(&r.skill) {
+                    v.push(r.skill.clone());
+                }
+            }
+        }
+        v
+    };
+    let mut t = format!(
+        "Scenario `{}`, plan `{}`, {} trials per level (seeds {}..={}), drain {} J/J, capacity {} J. \
+         Successes/attempts (rate, Wilson 95 % interval).\n\n| battery start |",
+        s.scenario,
+        s.plan.join(","),
+        s.runs,
+        s.seed_start,
+        s.seed_start + s.runs.saturating_sub(1),
+        s.drain,
+        s.capacity_j
+    );
+    for k in &skills {
+        t += &format!(" {k} |");
+    }
+    t += " failures |\n|---|";
+    t += &"---|".repeat(skills.len() + 1);
+    t.push('\n');
+    for l in &s.levels {
+        t += &format!("| {:.0} % |", 100.0 * l.battery_start);
+        for k in &skills {
+            match l.skills.iter().find(|r| &r.skill == k) {
+                Some(r) => t += &format!(" {} |", pct(r)),
+                None => t += " – |",
+            }
+        }
+        let f: Vec<String> = l
+            .failures
+            .iter()
+            .map(|f| format!("{} {}: {}", f.skill, f.reason, f.count))
+            .collect();
+        t += &format!(
+            " {} |\n",
+            if f.is_empty() {
+                "none".into()
+            } else {
+                f.join("; ")
+            }
+        );
+    }
+    t += "| paper |";
+    for k in &skills {
+        match s.paper.iter().find(|r| &r.skill == k) {
+            Some(r) => t += &format!(" {} |", pct(r)),
+            None => t += " – |",
+        }
+    }
+    t += " |\n";
+    t
+}
+
+fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
+    let xs: Vec<f64> = s.levels.iter().map(|l| 100.0 * l.battery_start).collect();
+    let (x0, x1) = xs
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
+    let mut series = Vec::new();
+    for p in &s.paper {
+        if !s
+            .levels
+            .iter()
+            .any(|l| l.skills.iter().any(|r| r.skill == p.skill))
+        {
+            continue;
+        }
+        let flat = |y: f64| vec![(x0, 100.0 * y), (x1.max(x0 + 1e-9), 100.0 * y)];
+        series.push(Series {
+            name: p.skill.clone(),
+            points: s
+                .levels
+                .iter()
+                .map(|l| {
+                    let r = l.skills.iter().find(|r| r.skill == p.skill);
+                    (
+                        100.0 * l.battery_start,
+                        r.map_or(f64::NAN, |r| 100.0 * r.rate),
+                    )
+                })
+                .collect(),
+        });
+        series.push(Series {
+            name: format!("{} 95 % interval", p.skill),
+            points: s
+                .levels
+                .iter()
+                .flat_map(|l| {
+                    let r = l.skills.iter().find(|r| r.skill == p.skill);
+                    let x = 100.0 * l.battery_start;
+                    [
+                        (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[0])),
+                        (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[1])),
+                        (f64::NAN, f64::NAN),
+                    ]
+                })
+                .collect(),
+        });
+        series.push(Series {
+            name: format!(
+                "paper {} {}/{} ({:.1} %)",
+                p.skill,
+                p.successes,
+                p.attempts,
+                100.0 * p.rate
+            ),
+            points: flat(p.rate),
+        });
+        let mut band = flat(p.wilson95[0]);
+        band.push((f64::NAN, f64::NAN));
+        band.extend(flat(p.wilson95[1]));
+        series.push(Series {
+            name: format!("paper {} 95 % interval", p.skill),
+            points: band,
+        });
+    }
+    let axes = Axes::new(
+        &format!(
+            "Reliability against starting battery ({}, drain {} J/J)",
+            s.scenario, s.drain
+        ),
+        "starting battery level (%)",
+        "tasks succeeded (%)",
+        "",
+    );
+    line_plot(path, &series, &axes, &[])
+        .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))
+}
