@@ -22,7 +22,7 @@ impl Drain {
     /// The level after `work_j` J of motor work from `level`: never below 0, never above
     /// `level`.
     pub fn after(&self, level: f64, work_j: f64) -> f64 {
-        if !(self.capacity_j > 0.0) || !work_j.is_finite() {
+        if self.capacity_j.is_nan() || self.capacity_j <= 0.0 || !work_j.is_finite() {
             return level;
         }
         (level - self.drain * work_j.abs() / self.capacity_j).clamp(0.0, level.max(0.0))
