@@ -211,6 +211,8 @@ fn trials_args(a: &ReliabilityArgs, level: f64, out: PathBuf) -> TrialsArgs {
         out: Some(out),
         progress: a.progress,
         json: false,
+        generated: false,
+        scene: Default::default(),
     }
 }
 
@@ -240,9 +242,10 @@ pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Le
             it[*i].1 += 1;
             *i += 1;
             if !t.success {
-                let reason = match &l.error {
-                    Some(e) => format!("world error: {e}"),
-                    None => "missed success definition".to_string(),
+                let reason = match (&l.error, &t.failure) {
+                    (Some(e), _) => format!("world error: {e}"),
+                    (None, Some(f)) => f.clone(),
+                    (None, None) => "missed success definition".to_string(),
                 };
                 *fails.entry((t.skill.clone(), reason)).or_insert(0) += 1;
             }

@@ -1,9 +1,9 @@
 //! `cordon run`: a scenario's robots carry out a task plan (bind, stage, ratchet:N, floss:N).
 
-use crate::commands::sim::load;
+use crate::commands::sim::{read, validate};
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
-use lab::figures::{self, Shape};
+use lab::figures;
 use lab::replay;
 use lab::scenario::Scenario;
 use robots::plan::{parse_plan, run_plan, PlanReport, PlanStep};
@@ -27,8 +27,8 @@ pub struct RunArgs {
     /// `robot.1.battery=0.3`). Repeatable.
     #[arg(long = "set", value_name = "FIELD=VALUE")]
     pub set: Vec<String>,
-    /// Seed of the robots' sensor noise (replaces the scenario's `seed`).
-    #[arg(long, value_name = "N")]
+    /// Seed of the robots' sensor noise (replaces the scenario's `seed`), in 0..=2⁶⁴ − 1.
+    #[arg(long, value_name = "N", allow_negative_numbers = true)]
     pub seed: Option<u64>,
     /// Print the report as JSON on stdout.
     #[arg(long)]
@@ -124,23 +124,54 @@ pub fn prepare(
     set: &[String],
     seed: Option<u64>,
 ) -> CliResult<Prepared> {
-    let mut set = set.to_vec();
+    finish(scenario, read(scenario, set)?, plan, seed)
+}
+
+/// As [`prepare`], for a scenario given as TOML `text` (a generated scene), named `label`
+/// in errors.
+pub fn prepare_text(
+    label: &str,
+    text: &str,
+    plan: Option<&str>,
+    set: &[String],
+    seed: Option<u64>,
+) -> CliResult<Prepared> {
+    let file = lab::scenario::parse(text, set).map_err(|e| {
+        if e.field == "--set" {
+            CliError::input("--set", e.reason)
+        } else {
+            CliError::input(format!("{label}: {}", e.field), e.reason)
+        }
+    })?;
+    finish(label, file, plan, seed)
+}
+
+/// Sets `seed` and `plan` on a scenario file as read, validates it and builds its rig.
+fn finish(
+    name: &str,
+    mut file: lab::scenario::ScenarioFile,
+    plan: Option<&str>,
+    seed: Option<u64>,
+) -> CliResult<Prepared> {
+    // The seed and plan are set on the file as read, not as `--set` text: a seed above
+    // 2⁶³ − 1 has no TOML spelling, and a plan's errors quote the items the user typed.
     if let Some(seed) = seed {
-        set.push(format!("seed={seed}"));
+        file.seed = seed;
     }
     if let Some(plan) = plan {
-        let items: Vec<String> = plan
-            .split(',')
-            .map(|s| format!("\"{}\"", s.trim()))
-            .collect();
-        set.push(format!("plan=[{}]", items.join(", ")));
+        file.plan = plan.split(',').map(|s| s.trim().to_string()).collect();
     }
-    let sc = load(scenario, &set).map_err(|e| match (e, plan) {
+    let sc = validate(name, file).map_err(|e| match (e, plan) {
         (CliError::Input { field, reason }, Some(_)) if field.ends_with(": plan") => {
             CliError::input("--plan", reason)
         }
         (e, _) => e,
     })?;
+    prepared(name, sc)
+}
+
+/// The plan and rig of a loaded scenario.
+fn prepared(scenario: &str, sc: Scenario) -> CliResult<Prepared> {
     let steps = parse_plan(&sc.file.plan).map_err(|e| CliError::input("--plan", e))?;
     if steps.is_empty() {
         return Err(CliError::input(
@@ -207,11 +238,15 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         bonnie,
         clyde,
     } = p;
+    let scale_n = tension_scale_n(&rig, bonnie, clyde);
     let mut recorder = match out.html {
-        Some(_) => Some(
-            replay::Recorder::new(replay_scene(&rig, &sc.file.name), 30.0)
-                .map_err(|e| CliError::Failed(format!("replay: {e}")))?,
-        ),
+        Some(_) => {
+            let mut rec = replay::Recorder::new(replay_scene(&rig, &sc.file.name), 30.0)
+                .map_err(|e| CliError::Failed(format!("replay: {e}")))?;
+            rec.set_tension_scale_n(scale_n)
+                .map_err(|e| CliError::Failed(format!("replay: {e}")))?;
+            Some(rec)
+        }
         None => None,
     };
     let mut replay_error: Option<replay::ReplayError> = None;
@@ -221,7 +256,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         }
     }
     if let Some(dir) = out.svg_dir {
-        snapshot(&dir.join(snapshot_name(0, "start")), &rig, "start")?;
+        snapshot(&dir.join(snapshot_name(0, "start")), &rig, "start", scale_n)?;
     }
     let mut total = PlanReport {
         tasks: vec![],
@@ -258,6 +293,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
                 &dir.join(snapshot_name(k + 1, item)),
                 &rig,
                 &format!("after {}", item.trim()),
+                scale_n,
             )?;
         }
         if r.error.is_some() {
@@ -372,18 +408,26 @@ impl RunSummary {
     /// Prints the task table, each skill's real-time factor and the whole run's on stdout.
     pub fn print_table(&self) {
         println!(
-            "{:<8} {:>7} {:>9} {:>16} {:>10} {:>8}",
-            "skill", "success", "time (s)", "moved [dx, dy] m", "turn (°)", "enclosed"
+            "{:<8} {:>7} {:>9} {:>16} {:>11} {:>10} {:>8}  failure",
+            "skill",
+            "success",
+            "time (s)",
+            "moved [dx, dy] m",
+            "advance (m)",
+            "turn (°)",
+            "enclosed"
         );
         for t in &self.report.tasks {
             println!(
-                "{:<8} {:>7} {:>9.1} {:>16} {:>10.1} {:>8}",
+                "{:<8} {:>7} {:>9.1} {:>16} {:>11} {:>10.1} {:>8}  {}",
                 t.skill,
                 t.success,
                 t.duration_s,
                 format!("[{:.3}, {:.3}]", t.displacement_m[0], t.displacement_m[1]),
+                t.advance_m.map_or("-".to_string(), |a| format!("{a:.3}")),
                 t.rotation_deg,
-                t.enclosed.map_or("-".to_string(), |e| e.to_string())
+                t.enclosed.map_or("-".to_string(), |e| e.to_string()),
+                t.failure.as_deref().unwrap_or("")
             );
         }
         for s in &self.skills {
@@ -412,7 +456,14 @@ impl RunSummary {
                 .iter()
                 .enumerate()
                 .filter(|(_, t)| !t.success)
-                .map(|(k, t)| format!("task {} ({})", k + 1, t.skill))
+                .map(|(k, t)| {
+                    format!(
+                        "task {} ({}: {})",
+                        k + 1,
+                        t.skill,
+                        t.failure.as_deref().unwrap_or("failed")
+                    )
+                })
                 .collect();
             return Err(CliError::Unsuccessful(format!(
                 "the plan ran, but {} of {} tasks failed: {}",
@@ -429,17 +480,34 @@ impl RunSummary {
 pub fn run(args: RunArgs) -> CliResult<()> {
     let p = prepare(&args.scenario, args.plan.as_deref(), &args.set, args.seed)?;
     let sc = p.scenario.clone();
+    crate::output::check_outputs(&[("--html", args.html.as_deref())])?;
     if let Some(dir) = &args.svg_dir {
-        std::fs::create_dir_all(dir)
-            .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", dir.display())))?;
+        crate::output::check_out_dir("--svg-dir", dir)?;
     }
+    let created = match &args.svg_dir {
+        Some(dir) => crate::output::create_out_dir("--svg-dir", dir)?,
+        None => None,
+    };
+    // Every output waits in the batch until the plan has run (a failed task still writes
+    // them; an output that cannot be written writes none).
+    let batch = lab::atomic::Batch::begin();
     let report = execute(
         p,
         Outputs {
             svg_dir: args.svg_dir.as_deref(),
             html: args.html.as_deref(),
         },
-    )?;
+    );
+    let report = match report.and_then(|r| crate::output::commit(batch).map(|()| r)) {
+        Ok(r) => r,
+        Err(e) => {
+            if let (Some(dir), Some(created)) = (&args.svg_dir, created) {
+                // Made by this run and left empty: gone again.
+                crate::output::remove_created_dirs(dir, &created);
+            }
+            return Err(e);
+        }
+    };
     let summary = RunSummary::new(&sc, report);
     if args.json {
         print_json(&summary)?;
@@ -449,54 +517,84 @@ pub fn run(args: RunArgs) -> CliResult<()> {
     summary.outcome()
 }
 
-/// Boxes filled, robots as 16-gons (or rectangles) with a heading tick, the rope as a line.
-fn snapshot(path: &Path, rig: &Rig, what: &str) -> CliResult<()> {
+/// The top of the tension colour scale of a rig's replay and snapshots, N: the full drive
+/// forces of the two robots holding the rope's ends added (the most they can pull against
+/// each other with), rounded up to a multiple of 50 N. Fixed by the scenario's robots, not
+/// by the run, so every snapshot and the replay of a scenario share one scale.
+pub fn tension_scale_n(rig: &Rig, bonnie: usize, clyde: usize) -> f64 {
+    let f = rig.robots[bonnie].spec.max_force_n + rig.robots[clyde].spec.max_force_n;
+    ((f / 50.0).ceil() * 50.0).max(50.0)
+}
+
+/// The floor as the replay shows it: tan boxes, robots in their replay colours with their
+/// states, the rope coloured by tension on the scenario's fixed scale.
+fn snapshot(path: &Path, rig: &Rig, what: &str, scale_n: f64) -> CliResult<()> {
     let s = rig.world.state();
-    let mut shapes = Vec::new();
-    for (k, &b) in rig.boxes.iter().enumerate() {
-        shapes.push(Shape {
-            vertices: robots::metrics::body_corners(&rig.world, b)
+    let boxes = rig
+        .boxes
+        .iter()
+        .enumerate()
+        .map(|(k, &b)| figures::FloorBox {
+            corners: robots::metrics::body_corners(&rig.world, b)
                 .iter()
                 .map(|v| (v.x, v.y))
                 .collect(),
-            label: format!("{}", k + 1),
-            color: k,
-            filled: true,
-        });
-    }
-    let mut lines: Vec<Vec<(f64, f64)>> = Vec::new();
-    for (k, r) in rig.robots.iter().enumerate() {
-        let c = s.body_position[r.body];
-        let a = s.body_angle[r.body];
-        let n = 16;
-        let vertices = (0..n)
-            .map(|i| {
-                let p = c + r
-                    .spec
-                    .rim_at(std::f64::consts::TAU * i as f64 / n as f64)
-                    .rotate(physics::DVec2::from_angle(a));
-                (p.x, p.y)
-            })
-            .collect();
-        shapes.push(Shape {
-            vertices,
-            label: r.name.clone(),
-            color: 4 + k,
-            filled: false,
-        });
-        let tip = c + physics::DVec2::from_angle(a) * r.spec.half_length();
-        lines.push(vec![(c.x, c.y), (tip.x, tip.y)]);
-    }
-    if let Some(rope) = rig.rope {
-        lines.push(
-            rig.world
-                .rope_nodes(rope)
-                .iter()
-                .map(|v| (v.x, v.y))
-                .collect(),
-        );
-    }
-    let title = format!("{what}, t = {:.1} s", rig.world.time());
-    figures::scene(path, &shapes, &lines, &title)
-        .map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
+            label: format!("box {}", k + 1),
+        })
+        .collect();
+    let robots = rig
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(k, r)| {
+            let c = s.body_position[r.body];
+            let a = s.body_angle[r.body];
+            let outline: Vec<(f64, f64)> = match r.spec.kind {
+                robots::RobotKind::Pioneer => robots::metrics::body_corners(&rig.world, r.body)
+                    .iter()
+                    .map(|v| (v.x, v.y))
+                    .collect(),
+                robots::RobotKind::B14 => (0..48)
+                    .map(|i| {
+                        let p =
+                            c + physics::DVec2::from_angle(std::f64::consts::TAU * i as f64 / 48.0)
+                                * r.spec.radius_m;
+                        (p.x, p.y)
+                    })
+                    .collect(),
+            };
+            figures::FloorRobot {
+                name: r.name.clone(),
+                state: r.state.to_string(),
+                outline,
+                centre: (c.x, c.y),
+                heading_rad: a,
+                front_m: r.spec.half_length(),
+                colour: figures::hex_colour(replay::robot_colour(k)),
+            }
+        })
+        .collect();
+    let ropes = rig
+        .rope
+        .map(|rope| {
+            vec![figures::FloorRope {
+                nodes: rig
+                    .world
+                    .rope_nodes(rope)
+                    .iter()
+                    .map(|v| (v.x, v.y))
+                    .collect(),
+                tensions_n: rig.world.segment_tension(rope).to_vec(),
+            }]
+        })
+        .unwrap_or_default();
+    let floor = figures::Floor {
+        title: format!("{what}, t = {:.1} s", rig.world.time()),
+        boxes,
+        robots,
+        ropes,
+        tension_scale_n: scale_n,
+        tension_scale_note: "scale fixed for the scenario".into(),
+    };
+    figures::floor(path, &floor).map_err(|e| CliError::Failed(format!("cannot write figure: {e}")))
 }

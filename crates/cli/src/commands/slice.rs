@@ -64,6 +64,12 @@ pub struct SliceArgs {
     pub json: bool,
 }
 
+/// Most rows (orientations of box 3) of a slice: Δθ ≥ 0.01°.
+pub const MAX_SLICE_ROWS: f64 = 18_000.0;
+
+/// Most values of a slice (rows × positions; 8 bytes each, 160 MB).
+pub const MAX_SLICE_VALUES: f64 = 2e7;
+
 /// The demo's three boxes (m).
 pub const DEFAULT_BOXES: &str = "1.0x0.5,0.8x0.4,0.6x0.6";
 
@@ -120,7 +126,23 @@ fn slice_error(e: SliceError) -> CliError {
 
 /// Runs `analyze slice`.
 pub fn run(args: SliceArgs) -> CliResult<()> {
-    let report = make_figures(&args)?;
+    crate::output::check_out_dir("--out", &args.out)?;
+    // The figures wait in the batch until all of them are written.
+    let batch = lab::atomic::Batch::begin();
+    let created = std::cell::Cell::new(None);
+    let report = make_figures_in(&args, &created).and_then(|r| {
+        crate::output::commit(batch)?;
+        Ok(r)
+    });
+    let report = match report {
+        Ok(r) => r,
+        Err(e) => {
+            if let Some(c) = created.take() {
+                crate::output::remove_created_dirs(&args.out, &c);
+            }
+            return Err(e);
+        }
+    };
     if args.json {
         return print_json(&report);
     }
@@ -141,8 +163,13 @@ pub fn run(args: SliceArgs) -> CliResult<()> {
     Ok(())
 }
 
-/// Computes the slice, profile and path and writes the figures; used by `demo` too.
-pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
+/// Computes the slice, profile and path and writes the figures (into the open batch, if
+/// any); used by `analyze demo` too. `created` receives the outermost folder made for
+/// `args.out`, for the caller to remove if the command fails.
+pub fn make_figures_in(
+    args: &SliceArgs,
+    created: &std::cell::Cell<Option<PathBuf>>,
+) -> CliResult<SliceReport> {
     let boxes = parse_boxes(&args.boxes).map_err(|e| CliError::input("--boxes", e.to_string()))?;
     if boxes.len() != 3 {
         return Err(CliError::input(
@@ -167,6 +194,38 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         return Err(CliError::input(
             "--res",
             format!("{res} m is outside [1e-4, 1] × the largest box side ({largest} m)"),
+        ));
+    }
+    // The slice holds rows × positions values and the figures a grid as tall as the rows:
+    // both are counted before anything is allocated.
+    let rows = (180.0 / dtheta).ceil();
+    if rows > MAX_SLICE_ROWS {
+        return Err(CliError::input(
+            "--dtheta-deg",
+            format!(
+                "{dtheta}° gives {rows:.3e} rows of the slice, more than {MAX_SLICE_ROWS} (a step \
+                 of at least {}°)",
+                180.0 / MAX_SLICE_ROWS
+            ),
+        ));
+    }
+    // The outer boundary is no longer than the obstacles' perimeters together.
+    let obstacle = |b: &BoxDims| 2.0 * (b.length + b.width + boxes[2].length + boxes[2].width);
+    let longest = obstacle(&boxes[0]) + obstacle(&boxes[1]);
+    let values = rows * (longest / res).ceil();
+    if values > MAX_SLICE_VALUES {
+        let (flag, finer) = if rows > longest / res {
+            ("--dtheta-deg", "the orientation step")
+        } else {
+            ("--res", "the resolution")
+        };
+        return Err(CliError::input(
+            flag,
+            format!(
+                "the slice would hold up to {values:.3e} values ({rows} rows × {:.0} positions), \
+                 more than {MAX_SLICE_VALUES:.1e}: coarsen {finer}",
+                (longest / res).ceil()
+            ),
         ));
     }
     let theta3_override = args
@@ -206,40 +265,50 @@ pub fn make_figures(args: &SliceArgs) -> CliResult<SliceReport> {
         let b3 = &p.poses[2];
         let pose = Pose::new(b3.x, b3.y, b3.heading_deg.to_radians());
         let (t, s, _) = project(&boxes, &box2, &pose).map_err(slice_error)?;
-        path.push((s, t));
+        let (below, len) =
+            analysis::slice::below_origin_at(&boxes, &box2, t.to_radians()).map_err(slice_error)?;
+        path.push((analysis::slice::from_below(s, below, len), t));
     }
 
-    std::fs::create_dir_all(&args.out)
-        .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", args.out.display())))?;
+    created.set(crate::output::create_out_dir("--out", &args.out)?);
     let mut files = Vec::new();
     let grid = slice_grid(&sl, res);
     let title6 = format!(
         "Perimeter over (p3, θ3), box 2 at θ2 = {:.0}°, p2 = {:.2} m",
         args.theta2_deg, p2
     );
-    let axes6 = Axes::new(
-        &title6,
-        "p3: arc length along the boundary (m)",
-        "θ3 (deg)",
-        "hull perimeter (m)",
-    );
-    let marks = vec![(sl.min.2, sl.min.1, format!("min {:.3} m", sl.min.0))];
+    let axes6 = Axes::new(&title6, P3_LABEL, "θ3 (deg)", "hull perimeter (m)");
+    // The figures measure p3 from the point below box 1's centre (`Slice::below_m`).
+    let min_row = sl
+        .theta3_deg
+        .iter()
+        .position(|&t| t == sl.min.1)
+        .unwrap_or(0);
+    let min_p3 = analysis::slice::from_below(sl.min.2, sl.below_m[min_row], sl.lengths[min_row]);
+    let marks = vec![(min_p3, sl.min.1, format!("min {:.3} m", sl.min.0))];
     let axes8 = Axes::new(
         "Settling path of box 3 on the potential",
-        "p3: arc length along the boundary (m)",
+        P3_LABEL,
         "θ3 (deg)",
         "hull perimeter (m)",
     );
+    let (below, len) =
+        analysis::slice::below_origin_at(&boxes, &box2, theta3).map_err(slice_error)?;
+    let mut points: Vec<(f64, f64)> = prof
+        .iter()
+        .map(|&(s, v)| (analysis::slice::from_below(s, below, len), v))
+        .collect();
+    points.sort_by(|a, b| a.0.total_cmp(&b.0));
     let series = vec![Series {
         name: format!("θ3 = {:.1}°", theta3.to_degrees()),
-        points: prof.clone(),
+        points,
     }];
     let axes7 = Axes::new(
         &format!(
             "Perimeter along the whole boundary, θ3 = {:.1}°",
             theta3.to_degrees()
         ),
-        "p3: arc length along the boundary (m)",
+        P3_LABEL,
         "hull perimeter (m)",
         "",
     );
@@ -298,7 +367,11 @@ fn fig_error(e: figures::FigureError) -> CliError {
     CliError::Failed(format!("cannot write figure: {e}"))
 }
 
-/// The slice as a heat-map grid: columns of width `res` along p3, NaN past a row's length.
+/// The x axis of Figures 6-8: p3 measured from the point below box 1's centre.
+const P3_LABEL: &str = "p3: arc length from below box 1 (m)";
+
+/// The slice as a heat-map grid: columns of width `res` along p3 (measured from the point
+/// below box 1's centre, `Slice::below_m`), NaN past a row's length.
 fn slice_grid(sl: &Slice, res: f64) -> Grid {
     let max_len = sl.lengths.iter().fold(0.0f64, |m, &l| m.max(l));
     let nx = ((max_len / res).ceil() as usize).clamp(1, 1200);
@@ -314,7 +387,8 @@ fn slice_grid(sl: &Slice, res: f64) -> Grid {
         for ix in 0..nx {
             let s = (ix as f64 + 0.5) * dx;
             if s < sl.lengths[iy] {
-                let i = ((s / sl.steps[iy]).round() as usize).min(row.len() - 1);
+                let walk = (s + sl.below_m[iy]).rem_euclid(sl.lengths[iy]);
+                let i = ((walk / sl.steps[iy]).round() as usize) % row.len();
                 z[iy * nx + ix] = row[i];
             }
         }
@@ -391,5 +465,6 @@ pub fn draw_settle(
         "Settling: perimeter {:.3} m → {:.3} m ({:?})",
         settled.path[0].perimeter, settled.final_state.perimeter, settled.kind
     );
-    figures::scene(path, &shapes, &outlines, &title).map_err(fig_error)
+    let axes = Axes::new(&title, "x (m)", "y (m)", "");
+    figures::scene(path, &shapes, &outlines, &axes).map_err(fig_error)
 }

@@ -3,7 +3,7 @@
 //! experiment a line belongs to.
 
 use lab::scenario::faults::FaultDraw;
-use lab::scenario::Scenario;
+use lab::scenario::{GenerateParams, Scenario, SceneSummary};
 use robots::plan::PlanReport;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
@@ -20,6 +20,9 @@ pub struct TrialTask {
     pub skill: String,
     /// Whether the task met its skill's success definition.
     pub success: bool,
+    /// Why the task failed (null when it succeeded).
+    #[serde(default)]
+    pub failure: Option<String>,
     /// Simulated duration, s.
     pub duration_s: f64,
     /// Wall time the task took, s (measures the machine, not the trial).
@@ -28,6 +31,9 @@ pub struct TrialTask {
     pub displacement_m: [f64; 2],
     /// The group's turn (mean of the boxes' heading changes), degrees.
     pub rotation_deg: f64,
+    /// A ratchet iteration's advance of the group towards the active robot, m.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub advance_m: Option<f64>,
     /// Whether every box was inside the rope's loop at the end (null: no loop).
     pub enclosed: Option<bool>,
 }
@@ -56,6 +62,30 @@ impl Identity {
             scenario: sc.file.name.clone(),
             scenario_hash: scenario_hash(sc),
             plan: sc.file.plan.clone(),
+            seed_start,
+            runs,
+        }
+    }
+
+    /// The identity of trials of one generated scene per seed (`--generated`): named
+    /// `generated`, its hash that of the generator's parameters (seed set to 0) and the
+    /// `--set` overrides, since each seed's scenario differs.
+    pub fn generated(
+        params: &GenerateParams,
+        set: &[String],
+        plan: Vec<String>,
+        seed_start: u64,
+        runs: u64,
+    ) -> Self {
+        let mut p = params.clone();
+        p.seed = 0;
+        p.plan.clear();
+        // Plain data: encoding cannot fail.
+        let json = serde_json::to_string(&(&p, set)).expect("generator parameters encode");
+        Self {
+            scenario: "generated".to_string(),
+            scenario_hash: sha256_16(&json),
+            plan,
             seed_start,
             runs,
         }
@@ -100,7 +130,12 @@ pub fn scenario_hash(sc: &Scenario) -> String {
     file.plan.clear();
     // A ScenarioFile is plain data (strings, numbers, tables): encoding cannot fail.
     let json = serde_json::to_string(&file).expect("a scenario encodes as JSON");
-    let digest = Sha256::digest(json.as_bytes());
+    sha256_16(&json)
+}
+
+/// `sha256:` and the first 16 hex digits of the SHA-256 of `text`.
+fn sha256_16(text: &str) -> String {
+    let digest = Sha256::digest(text.as_bytes());
     let hex: String = digest[..8].iter().map(|b| format!("{b:02x}")).collect();
     format!("sha256:{hex}")
 }
@@ -122,6 +157,9 @@ pub struct TrialLine {
     pub runs: u64,
     /// This trial's seed.
     pub seed: u64,
+    /// The generated scene of this trial (`--generated`): its draws and hash.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub scene: Option<SceneSummary>,
     /// Whether every task succeeded and the world stepped without error.
     pub success: bool,
     /// The physics error that ended the trial early, if any.
@@ -142,7 +180,13 @@ pub struct TrialLine {
 
 impl TrialLine {
     /// The line of the trial `seed` of the experiment `id`, which drew `faults`.
-    pub fn new(id: &Identity, seed: u64, r: &PlanReport, faults: Option<FaultDraw>) -> Self {
+    pub fn new(
+        id: &Identity,
+        seed: u64,
+        scene: Option<SceneSummary>,
+        r: &PlanReport,
+        faults: Option<FaultDraw>,
+    ) -> Self {
         Self {
             schema_version: SCHEMA_VERSION,
             scenario: id.scenario.clone(),
@@ -151,6 +195,7 @@ impl TrialLine {
             seed_start: id.seed_start,
             runs: id.runs,
             seed,
+            scene,
             success: r.success,
             error: r.error.clone(),
             tasks: r
@@ -159,10 +204,12 @@ impl TrialLine {
                 .map(|t| TrialTask {
                     skill: t.skill.clone(),
                     success: t.success,
+                    failure: t.failure.clone(),
                     duration_s: t.duration_s,
                     wall_seconds: t.wall_seconds,
                     displacement_m: t.displacement_m,
                     rotation_deg: t.rotation_deg,
+                    advance_m: t.advance_m,
                     enclosed: t.enclosed,
                 })
                 .collect(),

@@ -18,8 +18,10 @@ pub mod store;
 pub mod summary;
 
 use crate::commands::demo::DEMO_SCENARIO;
-use crate::commands::run::{self, Outputs};
+use crate::commands::run::{self, Outputs, Prepared};
+use crate::commands::scenarios::SceneFlags;
 use crate::error::{CliError, CliResult};
+use lab::scenario::SceneSummary;
 use line::{Identity, TrialLine};
 use progress::{Progress, ProgressMode};
 use robots::plan::PlanReport;
@@ -98,6 +100,14 @@ pub struct TrialsArgs {
     /// to stdout) instead of a table on stderr.
     #[arg(long)]
     pub json: bool,
+    /// Run one generated scene per seed instead of SCENARIO: trial N runs the scene of
+    /// `cordon scenarios generate --seed N` (with the generator flags below) with sensor
+    /// seed N; its line carries the scene's draws and hash (`scene`).
+    #[arg(long, conflicts_with = "scenario")]
+    pub generated: bool,
+    /// The generator's distribution (only with --generated).
+    #[command(flatten)]
+    pub scene: SceneFlags,
 }
 
 /// Runs `trials` or `trials merge`.
@@ -108,8 +118,43 @@ pub fn dispatch(cmd: TrialsCommand) -> CliResult<()> {
     }
 }
 
+/// What a trial runs: a scenario (file or built-in name) or one generated scene per seed.
+#[derive(Debug, Clone)]
+struct Input {
+    scenario: String,
+    plan: Option<String>,
+    set: Vec<String>,
+    generated: Option<SceneFlags>,
+}
+
+impl Input {
+    fn new(args: &TrialsArgs) -> Self {
+        Self {
+            scenario: args.scenario.clone(),
+            plan: args.plan.clone(),
+            set: args.set.clone(),
+            generated: args.generated.then(|| args.scene.clone()),
+        }
+    }
+
+    /// Trial `seed`'s prepared run and, for a generated scene, its summary.
+    fn prepare(&self, seed: u64) -> CliResult<(Prepared, Option<SceneSummary>)> {
+        match &self.generated {
+            None => run::prepare(&self.scenario, self.plan.as_deref(), &self.set, Some(seed))
+                .map(|p| (p, None)),
+            Some(flags) => {
+                let g = SceneFlags::generate(&flags.params(seed, None)?)?;
+                let label = format!("generated scene {seed}");
+                run::prepare_text(&label, &g.text, self.plan.as_deref(), &self.set, Some(seed))
+                    .map(|p| (p, Some(g.summary)))
+            }
+        }
+    }
+}
+
 /// The validated flags of a run.
 struct Plan {
+    input: Arc<Input>,
     id: Identity,
     shard: Option<Shard>,
     jobs: usize,
@@ -119,6 +164,23 @@ struct Plan {
 
 /// Checks every flag and the scenario, before anything runs or is written.
 fn validate(args: &TrialsArgs) -> CliResult<Plan> {
+    if !args.generated {
+        let s = &args.scene;
+        for (flag, given) in [
+            ("--boxes", s.boxes.is_some()),
+            ("--box-count", s.box_count.is_some()),
+            ("--side-m", s.side_m.is_some()),
+            ("--mass-kg", s.mass_kg.is_some()),
+            ("--gap-m", s.gap_m.is_some()),
+            ("--spread-deg", s.spread_deg.is_some()),
+            ("--heading-deg", s.heading_deg.is_some()),
+            ("--centre-m", s.centre_m.is_some()),
+        ] {
+            if given {
+                return Err(CliError::input(flag, "only meaningful with --generated"));
+            }
+        }
+    }
     let runs = args
         .runs
         .ok_or_else(|| CliError::input("--runs", "is required"))?;
@@ -156,18 +218,25 @@ fn validate(args: &TrialsArgs) -> CliResult<Plan> {
             ));
         }
     }
-    let first = run::prepare(
-        &args.scenario,
-        args.plan.as_deref(),
-        &args.set,
-        Some(args.seed_start),
-    )?;
-    let id = Identity::new(&first.scenario, args.seed_start, runs);
+    let input = Input::new(args);
+    let (first, _) = input.prepare(args.seed_start)?;
+    let id = match &input.generated {
+        None => Identity::new(&first.scenario, args.seed_start, runs),
+        Some(flags) => Identity::generated(
+            &flags.params(args.seed_start, None)?,
+            &args.set,
+            first.scenario.file.plan.clone(),
+            args.seed_start,
+            runs,
+        ),
+    };
+    drop(first);
     let seeds = shard
         .unwrap_or(Shard::ALL)
         .seeds(args.seed_start, runs)
         .collect();
     Ok(Plan {
+        input: Arc::new(input),
         id,
         shard,
         jobs,
@@ -339,7 +408,7 @@ pub fn collect(args: &TrialsArgs) -> CliResult<Collected> {
     }
     let (wall, cpu0) = (std::time::Instant::now(), cpu_seconds());
     let mut progress = Progress::new(args.progress, todo.len() as u64, done.len() as u64);
-    let ran = run_seeds(&args, &plan, &todo, &mut sink, &mut progress)?;
+    let ran = run_seeds(&plan, &todo, &mut sink, &mut progress)?;
     progress.finish();
     let wall_s = wall.elapsed().as_secs_f64();
     let cpu_s = cpu_seconds().zip(cpu0).map(|(end, start)| end - start);
@@ -393,7 +462,6 @@ pub fn collect(args: &TrialsArgs) -> CliResult<Collected> {
 /// Runs the trials `todo` on `plan.jobs` threads, handing each line to `sink` as it finishes;
 /// returns each seed's line, or the error that kept it from having one.
 fn run_seeds(
-    args: &TrialsArgs,
     plan: &Plan,
     todo: &[u64],
     sink: &mut Sink,
@@ -403,18 +471,20 @@ fn run_seeds(
         .num_threads(plan.jobs)
         .build()
         .map_err(|e| CliError::Failed(format!("cannot start {} threads: {e}", plan.jobs)))?;
-    type Ran = (PlanReport, Option<lab::scenario::faults::FaultDraw>);
+    type Ran = (
+        PlanReport,
+        Option<SceneSummary>,
+        Option<lab::scenario::faults::FaultDraw>,
+    );
     let (tx, rx) = mpsc::channel::<(u64, CliResult<Ran>)>();
-    let input = Arc::new((args.scenario.clone(), args.plan.clone(), args.set.clone()));
     for &seed in todo {
-        let (tx, input) = (tx.clone(), Arc::clone(&input));
+        let (tx, input) = (tx.clone(), Arc::clone(&plan.input));
         // FIFO, so seeds start in order and stdout lines can be printed soon after they finish.
         pool.spawn_fifo(move || {
-            let (scenario, plan, set) = &*input;
             let r = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
-                run::prepare(scenario, plan.as_deref(), set, Some(seed)).and_then(|p| {
+                input.prepare(seed).and_then(|(p, scene)| {
                     let faults = p.scenario.fault_draw();
-                    run::execute(p, Outputs::default()).map(|r| (r, faults))
+                    run::execute(p, Outputs::default()).map(|r| (r, scene, faults))
                 })
             }))
             .unwrap_or_else(|_| Err(CliError::Failed(format!("trial {seed} panicked"))));
@@ -424,7 +494,8 @@ fn run_seeds(
     drop(tx);
     let mut ran = BTreeMap::new();
     for (seed, r) in rx {
-        let r = r.map(|(report, faults)| TrialLine::new(&plan.id, seed, &report, faults));
+        let r =
+            r.map(|(report, scene, faults)| TrialLine::new(&plan.id, seed, scene, &report, faults));
         match &r {
             Ok(l) => sink.put(seed, Some(l), todo)?,
             Err(e) => {
