@@ -38,8 +38,10 @@ for n in 55 110 220; do
     run "sim-tightening-8kg-$n.json" sim tightening --set rope.segments=$n --set world.duration=20 \
         --set box.1.mass=8 --set box.2.mass=8 --set box.3.mass=8 --json
 done
-# A known limit (docs/physics.md): a fine rope blows up; its message, and no JSON.
-"$C" sim tightening --set rope.segments=1000 --json 2>"$R/sim-tightening-1000-segments.txt" >/dev/null || true
+# A known limit (docs/physics.md): fine ropes run, but their tension is not converged.
+for n in 110 1000 10000; do
+    run "sim-tightening-3s-$n.json" sim tightening --set rope.segments=$n --set world.duration=3 --json
+done
 run sim-tightening-drives.json sim tightening-drives --json
 run sim-lasso.json sim lasso --json
 run run-paper-seed1.json run paper --seed 1 --json

@@ -193,9 +193,10 @@ def t_robot_runs():
             continue
         s = [l for l in lines if "trials_succeeded" in l][0]
         w = [l["wall_seconds"] for l in lines if "seed" in l]
-        rows.append([f"`trials {s['scenario']} --runs {s['runs']} --jobs {s['jobs']}`", f"{s['sim_seconds']:.0f}",
-                     f"{s['wall_seconds']:.1f} ({min(w):.1f}-{max(w):.1f} a trial)",
-                     cpu_cell(name), per_cpu(s["sim_seconds"], name), f"{s['real_time_factor']:.0f}"])
+        t = s["throughput"]
+        rows.append([f"`trials {s['scenario']} --runs {s['runs']} --jobs {t['jobs']}`", f"{s['sim_seconds']:.0f}",
+                     f"{t['wall_seconds']:.1f} ({min(w):.1f}-{max(w):.1f} a trial)",
+                     cpu_cell(name), per_cpu(s["sim_seconds"], name), f"{t['real_time_factor']:.0f}"])
     return table(["run", "simulated (s)", "wall (s)", "CPU (s)", "simulated s per CPU s", "real-time factor"], rows)
 
 
