@@ -379,15 +379,16 @@ pub struct SolverParams {
     /// particle on a face, so a frictionless rope holds a tension difference there (a 2.96
     /// ratio over a box's two corners under [`RopeModelOptions::SWEPT`]). Rounded to one
     /// segment length it slides as round a disk, but the sliding capstan ratio at μ = 0.3
-    /// falls to 1.80 against 2.57; at two, every wrap law holds (README, *The rope model*).
+    /// falls to 1.80 against 2.57; at two, every wrap law holds (docs/physics.md, *The rope
+    /// model*).
     #[serde(default = "default_rope_corner_radius")]
     pub rope_corner_radius: f64,
     /// Whether each substep ends the rope's velocity solve with one nonlinear projection
     /// sweep of its taut segments (the *rope drift* stage of [`World::step`](crate::World::step)).
     /// Default false. The sweep moves particles along the rope outside the friction model,
     /// so a rope sliding round a body loses grip: the sliding capstan ratio round a disk at
-    /// μ = 0.3 is 2.30 with it and 2.57 (exact) without; it was the default until
-    /// 2026-12-21 ([`RopeModelOptions::SWEPT`]).
+    /// μ = 0.3 is 2.30 with it and 2.57 (exact) without; [`RopeModelOptions::SWEPT`] turns
+    /// it on.
     #[serde(default)]
     pub rope_drift_projection: bool,
     /// Fraction β, in (0, 1], of a rope segment's remaining stretch that the chain's velocity
@@ -395,9 +396,8 @@ pub struct SolverParams {
     /// the rope's damping, c = (1/β − 1)·h·EA/L). Default 0.4. Without the drift sweep
     /// only this bias removes the stretch that rope–body contacts make when they push
     /// particles out: at 0.2 the rope breathes (a robot takes a taut rope 5.0 cm inside;
-    /// [`RopeModelOptions::CORRECTED`]; a heavy bound group crept at 2.0 cm/s until the
-    /// rope–box friction measured its sliding after the floor, 2026-12-22), at 0.4
-    /// neither happens; 1 over-reacts, and the chain and the contacts excite each other.
+    /// [`RopeModelOptions::CORRECTED`]), at 0.4 it does not; 1 over-reacts, and the chain and
+    /// the contacts excite each other.
     #[serde(default = "default_rope_drift_rate")]
     pub rope_drift_rate: f64,
     /// Whether the rope's *segments* meet bodies, not only its particles (the *segments*
@@ -474,11 +474,10 @@ impl RopeModelOptions {
         drift_rate: 0.2,
         ..Self::DEFAULT
     };
-    /// The defaults until 2026-12-21: sharp corners, the drift sweep on, β = 0.2. The
-    /// settling laws hold, but the rope grips too little while it slides round a disk
-    /// (2.30 against e^(0.3π) = 2.57) and too much round a box's corners (2.96 with no
-    /// friction at all), so at μ = 0 the ratchet still advances the group (README,
-    /// *The rope model*).
+    /// Sharp corners, the drift sweep on, β = 0.2: the settling laws hold, but the rope grips
+    /// too little while it slides round a disk (2.30 against e^(0.3π) = 2.57) and too much
+    /// round a box's corners (2.96 with no friction at all), so at μ = 0 the ratchet still
+    /// advances the group (docs/physics.md, *The rope model*).
     pub const SWEPT: Self = Self {
         corner_radius: 0.0,
         drift_projection: true,
