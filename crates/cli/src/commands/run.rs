@@ -347,27 +347,39 @@ pub struct SkillTally {
 /// Adds `tasks` to `tallies`, one tally per skill in order of first appearance.
 pub fn tally(tallies: &mut Vec<SkillTally>, tasks: &[TaskResult]) {
     for t in tasks {
-        let k = match tallies.iter().position(|s| s.skill == t.skill) {
-            Some(k) => k,
-            None => {
-                tallies.push(SkillTally {
-                    skill: t.skill.clone(),
-                    attempts: 0,
-                    successes: 0,
-                    sim_seconds: 0.0,
-                    wall_seconds: 0.0,
-                    real_time_factor: 0.0,
-                });
-                tallies.len() - 1
-            }
-        };
-        let s = &mut tallies[k];
-        s.attempts += 1;
-        s.successes += usize::from(t.success);
-        s.sim_seconds += t.duration_s;
-        s.wall_seconds += t.wall_seconds;
-        s.real_time_factor = rate(s.sim_seconds, s.wall_seconds);
+        add_attempt(tallies, &t.skill, t.success, t.duration_s, t.wall_seconds);
     }
+}
+
+/// Adds one attempt of `skill` (its success, simulated `duration_s` s and `wall_s` s of wall
+/// time) to `tallies`, opening the skill's tally on its first attempt.
+pub fn add_attempt(
+    tallies: &mut Vec<SkillTally>,
+    skill: &str,
+    success: bool,
+    duration_s: f64,
+    wall_s: f64,
+) {
+    let k = match tallies.iter().position(|s| s.skill == skill) {
+        Some(k) => k,
+        None => {
+            tallies.push(SkillTally {
+                skill: skill.to_string(),
+                attempts: 0,
+                successes: 0,
+                sim_seconds: 0.0,
+                wall_seconds: 0.0,
+                real_time_factor: 0.0,
+            });
+            tallies.len() - 1
+        }
+    };
+    let s = &mut tallies[k];
+    s.attempts += 1;
+    s.successes += usize::from(success);
+    s.sim_seconds += duration_s;
+    s.wall_seconds += wall_s;
+    s.real_time_factor = rate(s.sim_seconds, s.wall_seconds);
 }
 
 /// The report of `run --json` and of `demo`'s `summary.json`: which scenario, plan and seed

@@ -2,7 +2,7 @@
 //! (the paper's Figure 9), world failures, missing seeds, and the throughput.
 
 use super::line::{Identity, TrialLine, TrialTask, SCHEMA_VERSION};
-use crate::commands::run::{rate, SkillTally};
+use crate::commands::run::{self, SkillTally};
 use crate::error::{CliError, CliResult};
 use serde::Serialize;
 use std::io::Write;
@@ -95,26 +95,7 @@ pub struct TrialsSummary {
 /// Adds `tasks` to `tallies`, one tally per skill in order of first appearance.
 fn tally(tallies: &mut Vec<SkillTally>, tasks: &[TrialTask]) {
     for t in tasks {
-        let k = match tallies.iter().position(|s| s.skill == t.skill) {
-            Some(k) => k,
-            None => {
-                tallies.push(SkillTally {
-                    skill: t.skill.clone(),
-                    attempts: 0,
-                    successes: 0,
-                    sim_seconds: 0.0,
-                    wall_seconds: 0.0,
-                    real_time_factor: 0.0,
-                });
-                tallies.len() - 1
-            }
-        };
-        let s = &mut tallies[k];
-        s.attempts += 1;
-        s.successes += usize::from(t.success);
-        s.sim_seconds += t.duration_s;
-        s.wall_seconds += t.wall_seconds;
-        s.real_time_factor = rate(s.sim_seconds, s.wall_seconds);
+        run::add_attempt(tallies, &t.skill, t.success, t.duration_s, t.wall_seconds);
     }
 }
 
