@@ -135,6 +135,17 @@ fn bad_generator_flags_are_refused_by_name() {
             vec!["trials", "paper", "--runs", "1", "--boxes", "2..3"],
             "--boxes",
         ),
+        (
+            vec![
+                "scenarios",
+                "generate",
+                "--seed",
+                "1",
+                "--out",
+                "/nonexistent-cordon-dir/scene.toml",
+            ],
+            "--out",
+        ),
     ] {
         let out = cordon(&args);
         let err = String::from_utf8_lossy(&out.stderr);

@@ -218,8 +218,11 @@ pub fn run(args: ScenariosArgs) -> CliResult<()> {
             let p = g.scene.params(g.seed, g.plan.as_deref())?;
             let scene = SceneFlags::generate(&p)?;
             match &g.out {
-                Some(path) => std::fs::write(path, &scene.text)
-                    .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display()))),
+                Some(path) => {
+                    crate::output::check_outputs(&[("--out", Some(path))])?;
+                    lab::atomic::write_atomic(path, scene.text.as_bytes())
+                        .map_err(|e| CliError::Failed(format!("cannot write {e}")))
+                }
                 None => {
                     print!("{}", scene.text);
                     Ok(())

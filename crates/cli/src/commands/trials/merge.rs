@@ -33,6 +33,7 @@ pub fn run(args: MergeArgs) -> CliResult<()> {
             ));
         }
     }
+    crate::output::check_outputs(&[("--out", args.out.as_deref())])?;
     let mut id: Option<(Identity, String)> = None;
     let mut by_seed: BTreeMap<u64, (usize, Located)> = BTreeMap::new();
     for (k, path) in args.files.iter().enumerate() {
@@ -95,10 +96,8 @@ pub fn run(args: MergeArgs) -> CliResult<()> {
             text += &l.line.to_json_line();
         }
         // Written whole under a temporary name, then renamed: never a partial merged file.
-        let tmp = out.with_extension("partial");
-        std::fs::write(&tmp, text)
-            .and_then(|_| std::fs::rename(&tmp, out))
-            .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", out.display())))?;
+        lab::atomic::write_atomic(out, text.as_bytes())
+            .map_err(|e| CliError::Failed(format!("cannot write {e}")))?;
     }
     let mut stdout = std::io::stdout().lock();
     if args.json {
