@@ -55,7 +55,7 @@ if [[ $quick -eq 0 ]]; then
     run classes-90.json analyze classes --samples 10000000 --seed 1 --theta-max-deg 90 --json
     run trials-paper.jsonl trials paper --runs 24 --jobs 2 --json
     # The lasso against the potential's descent: an ignored test (it does not hold), its output.
-    cargo test --release -p lab --test tightening -- --ignored --nocapture >"$R/tightening-test.txt.tmp" 2>&1 || true
+    cargo test --release -p lab --test it -- --ignored --nocapture tightening:: >"$R/tightening-test.txt.tmp" 2>&1 || true
     grep -E '^(perimeter |[0-9]+ of [0-9]+ agree)' "$R/tightening-test.txt.tmp" >"$R/tightening-test.txt"
     rm -f "$R/tightening-test.txt.tmp"
 fi

@@ -12,6 +12,8 @@
 //!
 //! Units: metres and radians inside; degrees only in the `_deg` fields of reports.
 
+#![warn(missing_docs)]
+
 pub mod boxes;
 pub mod contact;
 pub mod enumerate;

@@ -98,10 +98,32 @@ pub fn commit(batch: lab::atomic::Batch) -> CliResult<()> {
         .map_err(|e| CliError::Failed(format!("cannot write {e}")))
 }
 
-/// Prints `value` as pretty JSON on stdout.
+/// The version of every JSON document cordon writes: each command's `--json` output, the
+/// `summary.json` files, trial lines and their summary carry it as `schema_version`
+/// (docs/cli.md, *JSON output*). A change that removes or renames a field, or changes a
+/// field's meaning or unit, comes with a new version; added fields do not.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// A JSON object with `schema_version` first, then `value`'s own fields.
+#[derive(Serialize)]
+struct Versioned<'a, T: Serialize> {
+    schema_version: u32,
+    #[serde(flatten)]
+    value: &'a T,
+}
+
+/// `value` (a struct or map) as pretty JSON, `schema_version` its first field.
+pub fn to_json_pretty<T: Serialize>(value: &T) -> CliResult<String> {
+    serde_json::to_string_pretty(&Versioned {
+        schema_version: SCHEMA_VERSION,
+        value,
+    })
+    .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))
+}
+
+/// Prints `value` as pretty JSON on stdout ([`to_json_pretty`]).
 pub fn print_json<T: Serialize>(value: &T) -> CliResult<()> {
-    let text = serde_json::to_string_pretty(value)
-        .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
+    let text = to_json_pretty(value)?;
     println!("{text}");
     Ok(())
 }

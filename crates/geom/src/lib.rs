@@ -13,6 +13,8 @@
 //! The hot loops of `analysis` call the `*_into` variants, which write into caller-owned
 //! buffers so that a loop that reuses its buffers does not allocate once they have grown.
 
+#![warn(missing_docs)]
+
 pub mod boundary;
 pub mod hull;
 pub mod minkowski;

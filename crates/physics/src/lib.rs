@@ -47,11 +47,21 @@
 //! relaxation has the same one-segment-per-iteration propagation between light links and
 //! heavy bodies, so it would need the same direct chain solve.
 //!
+//! # Getting started
+//!
+//! `cargo run -p physics --example minimal_world` builds a box, a rope and a driven puller
+//! and prints the box's motion and the rope's tension as it runs (crates/physics/examples).
+//! The core API is the crate root's re-exports; [`scenes`] (worlds for this crate's tests
+//! and benchmarks) and [`validation`] (the experiments behind `cordon validate`) stand
+//! aside from it.
+//!
 //! # Determinism and allocation
 //!
 //! No hash maps, no clocks, no threads inside a step: the same world stepped the same way
 //! gives a bit-identical [`State::hash`]. All buffers are sized when the world is built; a
 //! step does not allocate (tests/alloc.rs counts).
+
+#![warn(missing_docs)]
 
 mod builder;
 mod collide;
@@ -61,6 +71,8 @@ mod floor;
 mod mass;
 pub mod model;
 pub mod rope;
+// Out of the core API's way: worlds for this crate's tests and benchmarks, and the laws of
+// `cordon validate`.
 pub mod scenes;
 mod state;
 pub mod validation;

@@ -1,5 +1,8 @@
-//! A small registry of scenes shared by the tests and the benchmarks, so that what is
-//! measured is what is validated.
+//! Worlds for physics' own tests, benchmarks and [`crate::validation`], out of the core
+//! API's way. [`three_boxes_loop`] is the `tightening` scenario (scenarios/tightening.toml)
+//! built in code, since this crate cannot read scenario files: the lab crate's tests check
+//! that the two are the same world bit for bit, and everything above the physics loads the
+//! file.
 
 use crate::DVec2;
 use crate::{BodyDef, Drive, PullerDef, RopeDef, RopeEnd, SolverParams, World, WorldBuilder};

@@ -72,6 +72,15 @@ pub struct PlanReport {
     pub wall_seconds: f64,
     /// Simulated seconds per wall second.
     pub real_time_factor: f64,
+    /// The world's state when the plan ends, [`physics::State::hash`] as 16 hex digits: the
+    /// same scenario and seed give the same hash on the same platform, so a committed hash
+    /// checks a run's determinism without running it twice.
+    pub state_hash: String,
+}
+
+/// [`physics::State::hash`] of `rig`'s world as 16 hex digits.
+pub fn state_hash(rig: &Rig) -> String {
+    format!("{:016x}", rig.world.state().hash())
 }
 
 /// Time limits of one plan item, s of simulated time.
@@ -80,16 +89,26 @@ const BIND_MAX_S: f64 = 400.0;
 const RATCHET_MAX_S_PER_ITERATION: f64 = 120.0;
 const FLOSS_MAX_S_PER_STROKE: f64 = 40.0;
 
+/// The protocols' numbers a plan runs with (a scenario's: `lab::scenario::Scenario::plan_params`).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct PlanParams {
+    /// Ratcheting's (the iteration count comes from the plan).
+    pub ratchet: RatchetParams,
+    /// Flossing's (the stroke count comes from the plan).
+    pub floss: FlossParams,
+    /// Binding's.
+    pub bind: tasks::BindParams,
+}
+
 /// Runs `steps` on `rig`, `bonnie` and `clyde` being the robots at the rope's start and end
-/// (the group is ratcheted towards Clyde; Clyde pulls first in flossing). `frame` is called
-/// after every physics step.
+/// (the group is ratcheted towards Clyde; Clyde pulls first in flossing), with the protocols'
+/// numbers `params`. `frame` is called after every physics step.
 pub fn run_plan(
     rig: &mut Rig,
     steps: &[PlanStep],
     bonnie: usize,
     clyde: usize,
-    ratchet: RatchetParams,
-    floss: FlossParams,
+    params: &PlanParams,
     frame: &mut dyn FnMut(&Rig),
 ) -> PlanReport {
     let wall = std::time::Instant::now();
@@ -103,14 +122,8 @@ pub fn run_plan(
             PlanStep::Bind => match (0..rig.robots.len())
                 .find(|&k| k != bonnie && k != clyde && rig.robots[k].spec.gripper)
             {
-                Some(ben) => tasks::bind(
-                    rig,
-                    [bonnie, clyde, ben],
-                    tasks::BindParams::default(),
-                    BIND_MAX_S,
-                    frame,
-                )
-                .map(|t| vec![t]),
+                Some(ben) => tasks::bind(rig, [bonnie, clyde, ben], params.bind, BIND_MAX_S, frame)
+                    .map(|t| vec![t]),
                 None => {
                     error = Some(
                         "`bind` needs a third robot with a gripper (a Pioneer, Ben)".to_string(),
@@ -124,7 +137,7 @@ pub fn run_plan(
                 bonnie,
                 RatchetParams {
                     iterations: n,
-                    ..ratchet
+                    ..params.ratchet
                 },
                 RATCHET_MAX_S_PER_ITERATION * n as f64,
                 frame,
@@ -135,7 +148,7 @@ pub fn run_plan(
                 bonnie,
                 FlossParams {
                     strokes: n,
-                    ..floss
+                    ..params.floss
                 },
                 FLOSS_MAX_S_PER_STROKE * n as f64,
                 frame,
@@ -158,5 +171,6 @@ pub fn run_plan(
         sim_seconds: sim,
         wall_seconds: wall_s,
         real_time_factor: if wall_s > 0.0 { sim / wall_s } else { 0.0 },
+        state_hash: state_hash(rig),
     }
 }

@@ -148,8 +148,7 @@ pub fn run(args: AnalyzeDemoArgs) -> CliResult<()> {
         slice,
     };
     let summary_path = args.out.join("summary.json");
-    let text = serde_json::to_string_pretty(&summary)
-        .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
+    let text = crate::output::to_json_pretty(&summary)?;
     lab::atomic::write_atomic(&summary_path, text.as_bytes())
         .map_err(|e| CliError::Failed(format!("cannot write {e}")))
         .and_then(|()| crate::output::commit(batch))

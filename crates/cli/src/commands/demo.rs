@@ -176,8 +176,7 @@ pub fn run(args: DemoArgs) -> CliResult<()> {
     };
     let world_failed = demo.acts.iter().any(|a| a.report.error.is_some());
     if !world_failed {
-        let text = serde_json::to_string_pretty(&demo)
-            .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
+        let text = crate::output::to_json_pretty(&demo)?;
         lab::atomic::write_atomic(&staging.path.join("summary.json"), (text + "\n").as_bytes())
             .map_err(|e| CliError::Failed(format!("cannot write summary.json: {e}")))?;
         staging.commit()?;

@@ -326,8 +326,7 @@ fn reliability(a: ReliabilityArgs) -> CliResult<()> {
         paper: PAPER.iter().map(|&(s, k, n)| Rate::new(s, k, n)).collect(),
     };
     write(&a.out_dir.join("summary.json"), &{
-        let mut s = serde_json::to_string_pretty(&summary)
-            .map_err(|e| CliError::Failed(format!("cannot encode JSON: {e}")))?;
+        let mut s = crate::output::to_json_pretty(&summary)?;
         s.push('\n');
         s
     })?;

@@ -265,6 +265,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         sim_seconds: 0.0,
         wall_seconds: 0.0,
         real_time_factor: 0.0,
+        state_hash: robots::plan::state_hash(&rig),
     };
     for (k, step) in steps.iter().enumerate() {
         // `parse_plan` makes one step of each item, so the items label the steps.
@@ -274,8 +275,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
             std::slice::from_ref(step),
             bonnie,
             clyde,
-            sc.file.ratchet,
-            sc.file.floss,
+            &sc.plan_params(),
             &mut |r: &Rig| {
                 if let (Some(rec), None) = (recorder.as_mut(), replay_error.as_ref()) {
                     if let Err(e) = record(rec, r, false) {
@@ -288,6 +288,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         total.sim_seconds += r.sim_seconds;
         total.wall_seconds += r.wall_seconds;
         total.tasks.extend(r.tasks);
+        total.state_hash = r.state_hash;
         if let Some(dir) = out.svg_dir {
             snapshot(
                 &dir.join(snapshot_name(k + 1, item)),

@@ -40,10 +40,9 @@ pub struct BenParams {
     /// How far he backs off afterwards before heading to his park, m.
     pub back_off_m: f64,
     /// Where he parks when done, in his odometry frame [forward, left] of where he started,
-    /// m. Scene-specific; the default [−0.5, −2.0] is for the paper scene: out of the line
-    /// between Bonnie and
-    /// Clyde along which the group is ratcheted next (parked where he started, the
-    /// group was towed into him).
+    /// m. It depends on the scene (it must be clear of the line along which the group is
+    /// ratcheted next); a scenario sets it as `bind.ben_park_m` (docs/scenarios.md). Default
+    /// [−0.5, −2.0] m.
     pub park: [f64; 2],
 }
 

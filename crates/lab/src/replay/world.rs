@@ -42,7 +42,8 @@ enum RobotSource {
 ///
 /// ```no_run
 /// # fn main() -> Result<(), Box<dyn std::error::Error>> {
-/// let mut world = physics::scenes::three_boxes_loop(110, 0.2, 40.0);
+/// let text = lab::scenario::built_in("tightening").unwrap();
+/// let mut world = lab::scenario::load(text, &[])?.build_world()?;
 /// let mut rec = lab::replay::WorldRecorder::new(&world, "three boxes", 30.0)?;
 /// rec.record(&world)?;
 /// while world.time() < 20.0 {

@@ -14,8 +14,8 @@ mod schema;
 pub use generate::{generate, GenerateParams, GeneratedScene, SceneSummary};
 pub use overrides::apply_overrides;
 pub use schema::{
-    check_name, BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection, RopeSection,
-    ScenarioFile, WorldSection, MAX_NAME_BYTES, PULLER_RADIUS_RANGE_M,
+    check_name, BindSection, BoxSection, EndSpec, HoldSpec, PullerSection, RobotSection,
+    RopeSection, ScenarioFile, WorldSection, MAX_NAME_BYTES, PULLER_RADIUS_RANGE_M,
 };
 
 use analysis::boxes::{hull_perimeter, BoxDims};
@@ -285,6 +285,22 @@ impl Scenario {
             rope,
             f.control_rate_hz,
         ))
+    }
+
+    /// The numbers of binding: the defaults with this scenario's `[bind]` fields.
+    pub fn bind_params(&self) -> robots::tasks::BindParams {
+        let mut p = robots::tasks::BindParams::default();
+        p.ben.park = self.file.bind.ben_park_m;
+        p
+    }
+
+    /// The protocols' numbers of this scenario's plan: `[ratchet]`, `[floss]`, `[bind]`.
+    pub fn plan_params(&self) -> robots::plan::PlanParams {
+        robots::plan::PlanParams {
+            ratchet: self.file.ratchet,
+            floss: self.file.floss,
+            bind: self.bind_params(),
+        }
     }
 
     /// The robot holding the rope's start and the one holding its end (indices among the

@@ -46,6 +46,11 @@ pub struct ScenarioFile {
     /// `[floss]`: the flossing protocol's numbers, as `[ratchet]`.
     #[serde(default)]
     pub floss: control::floss::FlossParams,
+    /// `[bind]`: the binding's scene-specific numbers (Ben's parking spot). Left out of
+    /// the serialized file when every field has its default, so that a scenario's hash
+    /// (`cordon trials`' experiment identity) is the same with and without the section.
+    #[serde(default, skip_serializing_if = "BindSection::is_default")]
+    pub bind: BindSection,
     /// `[faults]`: fault models drawn per trial, all off when absent
     /// ([`super::faults`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
@@ -89,6 +94,33 @@ fn check_protocol<T: Serialize>(section: &str, params: &T) -> Result<(), Scenari
 
 fn default_control_rate() -> f64 {
     20.0
+}
+
+/// `[bind]`: the numbers of binding (paper Figure 1) that depend on the scene.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct BindSection {
+    /// Where Ben parks when his part of binding is done, [forward m, left m] in the frame he
+    /// starts in (his odometry's), each in [−100, 100] m. It has to be clear of the line
+    /// along which the group is ratcheted next: parked where he starts, the paper scene's
+    /// group is towed into him. Default [−0.5, −2.0] m ([`control::bind::BenParams`]'s
+    /// default): 0.5 m behind and 2 m to the right of his start.
+    pub ben_park_m: [f64; 2],
+}
+
+impl Default for BindSection {
+    fn default() -> Self {
+        Self {
+            ben_park_m: control::bind::BenParams::default().park,
+        }
+    }
+}
+
+impl BindSection {
+    /// Whether every field has its default.
+    pub fn is_default(&self) -> bool {
+        *self == Self::default()
+    }
 }
 
 /// Which rope end a robot holds (tied at the front of its waist rim).
@@ -584,6 +616,9 @@ impl ScenarioFile {
         finite_in("control_rate_hz", self.control_rate_hz, 1.0, 1000.0)?;
         check_protocol("ratchet", &self.ratchet)?;
         check_protocol("floss", &self.floss)?;
+        for v in self.bind.ben_park_m {
+            finite_in("bind.ben_park_m", v, -100.0, 100.0)?;
+        }
         match robots::plan::parse_plan(&self.plan) {
             Err(e) => return Err(err("plan", e)),
             Ok(steps)

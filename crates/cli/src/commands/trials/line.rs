@@ -8,10 +8,9 @@ use robots::plan::PlanReport;
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 
-/// The version of the line format. A reader refuses lines of another version; fields added
-/// later (fault draws, strict-success reasons) come with a new version and are ignored by
-/// readers of this one.
-pub const SCHEMA_VERSION: u32 = 1;
+/// The version of the line format, cordon's one JSON version. A reader refuses lines of
+/// another version.
+pub use crate::output::SCHEMA_VERSION;
 
 /// One task of a trial's line.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]

@@ -206,26 +206,57 @@ mod slices {
     }
 }
 
-/// The naive comparison at a finer sampling (about 1.5·10^7 arrangements; a minute or more):
-/// `cargo test --release -p analysis --test enumerate -- --ignored`.
-#[test]
-#[ignore]
-fn agrees_with_the_naive_loop_finely() {
-    let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6");
-    // CORDON_NAIVE_RES overrides the resolution (m) for a longer check.
-    let res = std::env::var("CORDON_NAIVE_RES")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(0.05);
-    let spec = Spec::new(b.clone(), 5f64.to_radians(), res).unwrap();
-    let fast = enumerate(&spec, Options::default()).unwrap();
-    let (count, best) = naive(&b, 5.0, res);
-    assert_eq!(fast.arrangements, count);
-    assert!(
-        (fast.min_perimeter - best).abs() < 1e-9,
-        "min {} vs naive {best}",
-        fast.min_perimeter
-    );
+/// Tier 2 (docs/testing.md).
+mod e2e {
+    use super::*;
+
+    /// The naive comparison at a finer sampling (about 1.5·10^7 arrangements; a minute or more):
+    /// `cargo test --release -p analysis --test it -- --ignored e2e::`.
+    #[test]
+    #[ignore = "tier 2: about 1.5·10^7 arrangements, naive and fast"]
+    fn agrees_with_the_naive_loop_finely() {
+        let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6");
+        // CORDON_NAIVE_RES overrides the resolution (m) for a longer check.
+        let res = std::env::var("CORDON_NAIVE_RES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(0.05);
+        let spec = Spec::new(b.clone(), 5f64.to_radians(), res).unwrap();
+        let fast = enumerate(&spec, Options::default()).unwrap();
+        let (count, best) = naive(&b, 5.0, res);
+        assert_eq!(fast.arrangements, count);
+        assert!(
+            (fast.min_perimeter - best).abs() < 1e-9,
+            "min {} vs naive {best}",
+            fast.min_perimeter
+        );
+    }
+
+    /// Regression: with four boxes, corners of two placed boxes that touch corner to corner gave
+    /// hull vertices 1e-16 m apart; the bridge walk could not tell them apart, stopped at a wrong
+    /// pair, and the enumeration reported a minimum of 2.71 m, less than box 1's own perimeter
+    /// (the true minimum is 4.5857 m). Fixed by dropping such vertices from the fixed hull.
+    #[test]
+    #[ignore = "tier 2: four boxes enumerated against the naive loop at 30°, 0.2 m"]
+    fn issue_near_duplicate_hull_vertices_four_boxes() {
+        let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6,0.5x0.3");
+        let spec = Spec::new(b.clone(), 30f64.to_radians(), 0.2).unwrap();
+        let fast = enumerate(
+            &spec,
+            Options {
+                max_minima: 1,
+                ..Options::default()
+            },
+        )
+        .unwrap();
+        let (count, best) = naive_n(&b, 30.0, 0.2);
+        assert_eq!(fast.arrangements, count);
+        assert!(
+            (fast.min_perimeter - best).abs() < 1e-9,
+            "min {} vs naive {best}",
+            fast.min_perimeter
+        );
+    }
 }
 
 /// The naive loop for any number of boxes, recursively.
@@ -271,31 +302,6 @@ fn naive_n(boxes: &[BoxDims], dtheta_deg: f64, res: f64) -> (u64, f64) {
     let mut out = (0, f64::INFINITY);
     level(boxes, &thetas, res, &mut vec![Pose::default()], &mut out);
     out
-}
-
-/// Regression: with four boxes, corners of two placed boxes that touch corner to corner gave
-/// hull vertices 1e-16 m apart; the bridge walk could not tell them apart, stopped at a wrong
-/// pair, and the enumeration reported a minimum of 2.71 m, less than box 1's own perimeter
-/// (the true minimum is 4.5857 m). Fixed by dropping such vertices from the fixed hull.
-#[test]
-fn issue_near_duplicate_hull_vertices_four_boxes() {
-    let b = boxes("1.0x0.5,0.8x0.4,0.6x0.6,0.5x0.3");
-    let spec = Spec::new(b.clone(), 30f64.to_radians(), 0.2).unwrap();
-    let fast = enumerate(
-        &spec,
-        Options {
-            max_minima: 1,
-            ..Options::default()
-        },
-    )
-    .unwrap();
-    let (count, best) = naive_n(&b, 30.0, 0.2);
-    assert_eq!(fast.arrangements, count);
-    assert!(
-        (fast.min_perimeter - best).abs() < 1e-9,
-        "min {} vs naive {best}",
-        fast.min_perimeter
-    );
 }
 
 /// Regression: two boxes indexed past the end of the box list (box 2 is already the last box,

@@ -2,12 +2,10 @@
 //! a plan whose task fails still writes them and exits 3; bad input exits 2 naming the flag,
 //! with nothing written.
 
-mod common;
-use common::without_wall_clock;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
-fn cordon(args: &[&str]) -> Output {
+pub(crate) fn cordon(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_cordon"))
         .args(args)
         .output()
@@ -15,7 +13,7 @@ fn cordon(args: &[&str]) -> Output {
 }
 
 /// A fresh folder for one test; its `out` child is the demo's output folder.
-fn scratch(test: &str) -> PathBuf {
+pub(crate) fn scratch(test: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("cordon-{test}-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -226,51 +224,5 @@ fn bad_input_exits_2_names_the_flag_and_writes_nothing() {
     assert_eq!(run.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&run.stderr).contains("--out"));
     assert_eq!(names(&dir), ["a-file"]);
-    let _ = std::fs::remove_dir_all(&dir);
-}
-
-/// The default demo runs the paper's experiment on `paper` and the manipulation act on
-/// `prebound`, every task succeeding (exit status 0), and repeats bit for bit.
-#[test]
-fn the_default_demo_binds_ratchets_and_flosses_deterministically() {
-    let dir = scratch("demo-default");
-    let mut runs = Vec::new();
-    for k in 0..2 {
-        let out = dir.join(format!("out{k}"));
-        let run = cordon(&["demo", "--json", "--out", out.to_str().unwrap()]);
-        let err = String::from_utf8_lossy(&run.stderr);
-        let mut v: serde_json::Value =
-            serde_json::from_slice(&run.stdout).unwrap_or_else(|e| panic!("{e}: {err}"));
-        assert_eq!(run.status.code(), Some(0), "{err}");
-        assert_eq!(v["success"], true);
-        let acts = v["acts"].as_array().unwrap();
-        assert_eq!(acts.len(), 2);
-        assert_eq!(acts[0]["scenario"], "paper");
-        assert_eq!(acts[1]["scenario"], "prebound");
-        let skills: Vec<&str> = acts
-            .iter()
-            .flat_map(|a| a["tasks"].as_array().unwrap())
-            .map(|t| t["skill"].as_str().unwrap())
-            .collect();
-        assert_eq!(
-            skills,
-            [
-                "bind", "ratchet", "ratchet", "ratchet", "floss", "floss", "stage", "ratchet",
-                "ratchet", "ratchet", "floss", "floss"
-            ]
-        );
-        for a in acts {
-            let tasks = a["tasks"].as_array().unwrap();
-            assert!(
-                tasks.iter().all(|t| t["success"] == true),
-                "{}: {}",
-                a["scenario"],
-                a["tasks"]
-            );
-        }
-        without_wall_clock(&mut v);
-        runs.push(v);
-    }
-    assert_eq!(runs[0], runs[1], "two runs of the default demo differ");
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -339,6 +339,7 @@ fn sim_reports_and_refuses_bad_input() {
 fn validate_reports_every_law_and_exits_by_the_verdict() {
     let out = cordon(&["validate", "--json"]);
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).expect("stdout is JSON");
+    assert_eq!(v["schema_version"], 1);
     let rows = v["rows"].as_array().unwrap();
     assert!(rows.len() >= 10);
     for r in rows {

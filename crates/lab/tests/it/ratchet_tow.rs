@@ -62,24 +62,30 @@ fn with_rope_friction_the_tow_moves_the_group() {
     assert!(group > 0.2, "the group moved only {group:.4} m");
 }
 
-/// The tow does not depend on the substep length. This pins the gain of the rope–box
-/// sticking friction (`physics::rope`'s `update_rope_friction`): with the rope's sliding
-/// mass shared among the resting particles as its gain (about 0.4 kg a particle here, where
-/// a particle on a box face moves along it with a few grams) 99 % of the friction updates
-/// sit at ±μ·N, about half reverse it each substep, and the group moves 0.284, 0.456 and
-/// 0.264 m at 16, 32 and 64 substeps (seed 1). With the pair's own effective mass as the
-/// gain, and the sliding measured after the floor's friction: 0.614, 0.651 and 0.657 m.
-#[test]
-fn the_tow_converges_in_the_substeps() {
-    let moved: Vec<f64> = [16, 32, 64]
-        .iter()
-        .map(|n| first_tow(&[&format!("world.substeps={n}")]).0)
-        .collect();
-    eprintln!("group moved {moved:.3?} m at 16, 32, 64 substeps");
-    for m in &moved[..2] {
-        assert!(
-            (m - moved[2]).abs() < 0.1 * moved[2],
-            "{moved:.3?} m at 16, 32, 64 substeps"
-        );
+/// Tier 2 (docs/testing.md).
+mod e2e {
+    use super::*;
+
+    /// The tow does not depend on the substep length. This pins the gain of the rope–box
+    /// sticking friction (`physics::rope`'s `update_rope_friction`): with the rope's sliding
+    /// mass shared among the resting particles as its gain (about 0.4 kg a particle here, where
+    /// a particle on a box face moves along it with a few grams) 99 % of the friction updates
+    /// sit at ±μ·N, about half reverse it each substep, and the group moves 0.284, 0.456 and
+    /// 0.264 m at 16, 32 and 64 substeps (seed 1). With the pair's own effective mass as the
+    /// gain, and the sliding measured after the floor's friction: 0.614, 0.651 and 0.657 m.
+    #[test]
+    #[ignore = "tier 2: three stagings and tows, at 16, 32 and 64 substeps"]
+    fn the_tow_converges_in_the_substeps() {
+        let moved: Vec<f64> = [16, 32, 64]
+            .iter()
+            .map(|n| first_tow(&[&format!("world.substeps={n}")]).0)
+            .collect();
+        eprintln!("group moved {moved:.3?} m at 16, 32, 64 substeps");
+        for m in &moved[..2] {
+            assert!(
+                (m - moved[2]).abs() < 0.1 * moved[2],
+                "{moved:.3?} m at 16, 32, 64 substeps"
+            );
+        }
     }
 }

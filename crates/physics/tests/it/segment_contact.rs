@@ -7,7 +7,7 @@
 //!
 //! The rigs are the user's: a fixed 0.4 m box, the rope wrapped φ = 90°, 180° or 360° round
 //! its corners, its ends on two pullers. Run in release: `cargo test --release -p physics
-//! --test segment_contact -- --ignored --nocapture` (`capstan_grid` prints the whole grid
+//! --test it -- --ignored --nocapture segment_contact::` (`capstan_grid` prints the whole grid
 //! for three models). The tests are ignored because the segments model does not hold these
 //! laws yet (measured: docs/physics-rope-contact.md); they are the target it must meet
 //! before it becomes the default.

@@ -10,7 +10,7 @@
 //! 7 such scenes within 2 s; the tightening loop at 1000 segments at 0.53 s). The factors
 //! 1 + γ are now smoothed along the rope, neighbours differing by at most
 //! `physics::rope::GEOMETRIC_MASS_GRADIENT`.
-//! Run in release: `cargo test -p physics --release --test stability`.
+//! Run in release: `cargo test -p physics --release --test it stability::`.
 
 use physics::*;
 

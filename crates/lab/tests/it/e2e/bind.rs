@@ -4,16 +4,25 @@
 //! the rope then crosses itself round every box. Each robot acts on its own observation
 //! and the rope's tugs.
 
-use robots::scenes::PaperScene;
+use lab::scenario::{built_in, load, Scenario};
 use robots::tasks::{bind, BindParams};
 
-fn run(seed: u64, p: BindParams) -> (robots::tasks::TaskResult, robots::Rig) {
-    let mut rig = PaperScene {
-        seed,
-        ..Default::default()
-    }
-    .build()
-    .unwrap();
+/// The `paper` scenario with seed `seed` (Bonnie, Clyde and Ben are robots 0, 1 and 2).
+fn paper(seed: u64) -> Scenario {
+    load(
+        built_in("paper").expect("built-in"),
+        &[format!("seed={seed}")],
+    )
+    .expect("loads")
+}
+
+/// The paper scene's binding parameters (Ben's parking spot is the scenario's).
+pub(crate) fn params() -> BindParams {
+    paper(1).bind_params()
+}
+
+pub(crate) fn run(seed: u64, p: BindParams) -> (robots::tasks::TaskResult, robots::Rig) {
+    let mut rig = paper(seed).build_rig().unwrap();
     let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |_| {}).unwrap();
     (r, rig)
 }
@@ -27,8 +36,9 @@ fn first(r: &robots::tasks::TaskResult, robot: &str, needle: &str) -> f64 {
 }
 
 #[test]
+#[ignore = "tier 2: one whole binding"]
 fn the_paper_scene_binds_through_the_rope_signals_in_order() {
-    let (r, rig) = run(1, BindParams::default());
+    let (r, rig) = run(1, params());
     assert!(r.success, "binding failed: enclosed {:?}", r.enclosed);
     assert_eq!(r.enclosed, Some(true));
     // The signals, in the paper's order.
@@ -79,16 +89,16 @@ fn the_paper_scene_binds_through_the_rope_signals_in_order() {
     assert!(rig.world.time() < 300.0);
 }
 
+/// The world's state when seed 2's binding ends. It changes when the physics, a robot or a
+/// controller changes; the failure prints the new one.
+const SEED_2_HASH: u64 = 0xe26852bfe66f94a4;
+
 #[test]
-fn binding_is_deterministic_for_a_seed() {
-    let (a, ra) = run(2, BindParams::default());
-    let (b, rb) = run(2, BindParams::default());
-    assert_eq!(a.events, b.events);
-    assert_eq!(
-        ra.world.state().body_position,
-        rb.world.state().body_position
-    );
-    assert_eq!(ra.world.rope_nodes(0), rb.world.rope_nodes(0));
+#[ignore = "tier 2: one whole binding"]
+fn binding_ends_in_its_committed_state() {
+    let (_, rig) = run(2, params());
+    let hash = rig.world.state().hash();
+    assert_eq!(hash, SEED_2_HASH, "seed 2's binding ended in {hash:#018x}");
 }
 
 /// What Clyde's crossing meets, measured along a binding: the largest rope tension while he
@@ -102,13 +112,8 @@ struct Crossing {
 }
 
 fn crossing(seed: u64, skip_slack: bool) -> Crossing {
-    let mut rig = PaperScene {
-        seed,
-        ..Default::default()
-    }
-    .build()
-    .unwrap();
-    let mut p = BindParams::default();
+    let mut rig = paper(seed).build_rig().unwrap();
+    let mut p = params();
     p.bonnie.skip_slack = skip_slack;
     let (mut max_tension_n, mut enclosed_s, mut last_check) = (0.0f64, None, 0.0);
     let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |rig| {
@@ -144,6 +149,7 @@ fn crossing(seed: u64, skip_slack: bool) -> Crossing {
 /// he crosses (1.9-2.0 N, seeds 1-8); without it her strand stays lifted and
 /// taut, and he runs into it at 19.9-22.0 N.
 #[test]
+#[ignore = "tier 2: four whole bindings"]
 fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
     for seed in [1, 2] {
         // The two bindings side by side, one per core.
@@ -174,28 +180,4 @@ fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
             without.max_tension_n
         );
     }
-}
-
-/// The paper: if Bonnie skips giving slack, Clyde's crossing fails. The cause is reproduced
-/// (above: he runs into her taut strand), the failure is not: without her slack 7 of seeds
-/// 1-8 still bind (at the scenes' 16 substeps). He pushes on
-/// against the strand at 20-22 N and gets across: the rope closes round the group at
-/// 175.9-178.4 s (with the slack 176.4-189.4 s, and in seeds 1-6 only after Bonnie wakes,
-/// 184.5-185.4 s). His push drags Ben's claw back, and in seeds 5-8 Ben takes it for
-/// Bonnie's retension and leaves at 172.1-175.5 s, 10 s early; in seeds 1, 3 and 4 he leaves
-/// on her retension as the paper has it. Seed 2 fails, but not at the crossing: the rope
-/// closes round the group at 176.4 s, and Ben is never pushed back, so he never leaves.
-#[test]
-#[ignore = "not reproduced: without her slack seeds 1-8 still bind"]
-fn without_bonnies_slack_the_crossing_fails() {
-    let mut p = BindParams::default();
-    p.bonnie.skip_slack = true;
-    let bound: Vec<u64> = (1..=8)
-        .filter(|&seed| {
-            let r = run(seed, p).0;
-            eprintln!("seed {seed} without the slack: {:?}", r.failure);
-            r.success
-        })
-        .collect();
-    assert!(bound.is_empty(), "bound without the slack: seeds {bound:?}");
 }

@@ -1,21 +1,25 @@
-//! Ratcheting and flossing on the pre-bound scene, their success measured in the world, and
-//! the controller boundary. Run in release: `cargo test --release -p robots`.
+//! Ratcheting and flossing on the `prebound` scenario, their success measured in the world,
+//! and the controller boundary.
 
 use control::ratchet::{RatchetActive, RatchetParams};
 use control::{Command, Controller, EventLog, EventSink, Observation};
-use robots::scenes::PreboundScene;
+use lab::scenario::{built_in, load};
 use robots::tasks::{self, RATCHET_MIN_ADVANCE_M};
 
-fn staged(scene: &PreboundScene) -> robots::Rig {
-    let mut rig = scene.build().expect("scene builds");
+/// The `prebound` scenario with the `--set` overrides `set`, its rope staged taut (Bonnie is
+/// robot 0, Clyde robot 1).
+fn staged(set: &[String]) -> robots::Rig {
+    let sc = load(built_in("prebound").expect("built-in"), set).expect("scenario loads");
+    let mut rig = sc.build_rig().expect("scene builds");
     let st = tasks::stage_tension(&mut rig, [0, 1], 0.15, 30.0, &mut |_| {}).expect("steps");
     assert!(st.success, "staging failed: {st:?}");
     rig
 }
 
 #[test]
+#[ignore = "tier 2: staging and two ratchet iterations"]
 fn ratchet_advances_the_group_towards_the_active_robot() {
-    let mut rig = staged(&PreboundScene::default());
+    let mut rig = staged(&[]);
     let p = RatchetParams {
         iterations: 2,
         ..Default::default()
@@ -47,8 +51,9 @@ fn ratchet_advances_the_group_towards_the_active_robot() {
 }
 
 #[test]
+#[ignore = "tier 2: staging and two floss strokes"]
 fn flossing_turns_the_group_back_and_forth() {
-    let mut rig = staged(&PreboundScene::default());
+    let mut rig = staged(&[]);
     let p = control::floss::FlossParams {
         strokes: 2,
         ..Default::default()
@@ -81,12 +86,9 @@ fn flossing_turns_the_group_back_and_forth() {
 /// (premature); at 50 % her tugs are missed there too, at 60 % and above he notices her
 /// stop signal within 2.5 s.
 #[test]
+#[ignore = "tier 2: staging and a ratchet iteration run to its 120 s timeout"]
 fn a_low_battery_passive_robots_signal_is_missed() {
-    let scene = PreboundScene {
-        battery: [0.5, 1.0],
-        ..Default::default()
-    };
-    let mut rig = staged(&scene);
+    let mut rig = staged(&["robot.1.battery=0.5".into()]);
     let p = RatchetParams {
         iterations: 1,
         ..Default::default()
@@ -129,9 +131,10 @@ impl<C: Controller> Controller for Recorder<C> {
 }
 
 #[test]
+#[ignore = "tier 2: staging and 40 s of ratcheting, recorded"]
 fn a_controller_sees_only_its_observations() {
     // Clyde's active ratchet controller in the pre-bound world, recorded for 40 s.
-    let mut rig = staged(&PreboundScene::default());
+    let mut rig = staged(&[]);
     let p = RatchetParams::default();
     let mut clyde = Recorder {
         inner: RatchetActive::new(p),
@@ -188,13 +191,10 @@ fn a_controller_sees_only_its_observations() {
 /// (`premature stop (the approach's end)`: Bonnie takes her strand drawing taut for
 /// Clyde's dig-in), which is the protocols' to fix, not this contrast's.
 #[test]
+#[ignore = "tier 2: two stagings and six ratchet iterations"]
 fn without_rope_friction_ratcheting_no_longer_advances() {
     let run = |rope_friction: f64| {
-        let scene = PreboundScene {
-            rope_friction,
-            ..Default::default()
-        };
-        let mut rig = staged(&scene);
+        let mut rig = staged(&[format!("rope.friction={rope_friction}")]);
         let p = RatchetParams {
             iterations: 3,
             ..Default::default()

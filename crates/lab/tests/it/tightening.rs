@@ -11,10 +11,10 @@
 /// loop finds), three with one pair fewer touching (held by friction at a box), one 5.3 %
 /// above. `CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_drift_rate=0.2"`
 /// runs the same starts on the swept rope.
-/// `cargo test --release -p lab --test tightening -- --ignored
-/// --nocapture` prints each trial.
+/// `cargo test --release -p lab --test it -- --ignored --nocapture
+/// tightening::lasso_ends_where_the_potential_settles` prints each trial.
 #[test]
-#[ignore]
+#[ignore = "fails: 3 of 10 starts end where the potential settles, 8 needed (docs/results/tightening-test.txt)"]
 fn lasso_ends_where_the_potential_settles() {
     // CORDON_TIGHTENING_SET="world.rope_corner_radius=0.039" runs the same starts with
     // overrides (separated by `;`, since values may hold commas).
@@ -53,4 +53,27 @@ fn the_lasso_tightens_from_its_built_in_start() {
         "boxes still moving at {} m/s",
         r.max_box_speed_end
     );
+}
+
+/// `physics::scenes::three_boxes_loop`, physics' own copy of the `tightening` scene for its
+/// tests and benchmarks (the physics crate cannot read scenario files), is the file's world
+/// bit for bit: the same state after 2 s, at 110 and at 40 segments.
+#[test]
+fn physics_three_boxes_loop_is_the_tightening_file() {
+    for segments in [110, 40] {
+        let text = lab::scenario::built_in("tightening").unwrap();
+        let mut file = lab::scenario::load(text, &[format!("rope.segments={segments}")])
+            .unwrap()
+            .build_world()
+            .unwrap();
+        let mut code = physics::scenes::three_boxes_loop(segments, 0.2, 40.0);
+        assert_eq!(file.state().hash(), code.state().hash(), "at the start");
+        file.step_n(120).unwrap();
+        code.step_n(120).unwrap();
+        assert_eq!(
+            file.state().hash(),
+            code.state().hash(),
+            "{segments} segments"
+        );
+    }
 }

@@ -5,15 +5,17 @@
 use control::bind::{Calibrate, CalibrateParams, CompliantArc};
 use control::Controller;
 use physics::{DVec2, RopeDef, RopeEnd, SolverParams, WorldBuilder};
-use robots::scenes::PreboundScene;
 use robots::{Rig, Robot, RobotSpec};
 
-/// The pre-bound scene's three boxes; Bonnie 2.2 m west of the group facing east, Clyde
+/// The `prebound` scenario's three boxes; Bonnie 2.2 m west of the group facing east, Clyde
 /// 2.2 m east facing north, both 0.45 m south of the group's centre; the rope straight
 /// from Bonnie's front rim to Clyde's left rim, just south of the group, with `slack_m` m
 /// of slack.
 fn scene(slack_m: f64) -> (Rig, usize) {
-    let boxes_def = PreboundScene::default().boxes;
+    let boxes_def = lab::scenario::load(lab::scenario::built_in("prebound").unwrap(), &[])
+        .unwrap()
+        .file
+        .boxes;
     let spec = RobotSpec::b14();
     let mut b = WorldBuilder::new().params(SolverParams {
         substeps: 32,

@@ -309,9 +309,10 @@ fn heatmap_edge_cases() {
 }
 
 /// Renders the sample figures for a visual check:
-/// `FIGURES_CHECK_DIR=/tmp/figures-check cargo test -p lab --release --test figures -- --ignored`
+/// `FIGURES_CHECK_DIR=/tmp/figures-check cargo test -p lab --release --test it -- --ignored
+/// figures::render_samples`
 #[test]
-#[ignore]
+#[ignore = "a tool, not a check: renders the sample figures into $FIGURES_CHECK_DIR to look at"]
 fn render_samples() {
     let dir = PathBuf::from(
         std::env::var("FIGURES_CHECK_DIR").unwrap_or_else(|_| "/tmp/figures-check".into()),

@@ -1,5 +1,5 @@
 //! Clyde's rotationally compliant arc round the group (binding, phase 1), printed once a
-//! simulated second: `cargo run --release -p robots --example arc -- [bias] [power] [slack_m] [half_distance_m] [y_m]`.
+//! simulated second: `cargo run --release -p lab --example arc -- [bias] [power] [slack_m] [half_distance_m] [y_m]`.
 use control::bind::CompliantArc;
 use control::Controller;
 use physics::{DVec2, RopeDef, RopeEnd, WorldBuilder};
@@ -15,7 +15,10 @@ fn main() {
     let slack = a.get(2).copied().unwrap_or(0.0);
     let half = a.get(3).copied().unwrap_or(1.2);
     let y = a.get(4).copied().unwrap_or(-0.55);
-    let scene = robots::scenes::PreboundScene::default();
+    // The `prebound` scenario's boxes, on a rope of their own.
+    let scene = lab::scenario::load(lab::scenario::built_in("prebound").unwrap(), &[])
+        .unwrap()
+        .file;
     let spec = RobotSpec::b14();
     let mut b = WorldBuilder::new().params(physics::SolverParams {
         substeps: 32,

@@ -6,9 +6,19 @@ use lab::replay::{
     ReplayError, RobotShape, Role, Scene, WorldRecorder, FORMAT,
 };
 
+/// The `tightening` scenario's world (three boxes in a rope's U, pulled by two drives) with
+/// a rope of `segments` segments.
+fn tightening(segments: usize) -> physics::World {
+    let text = lab::scenario::built_in("tightening").expect("built-in");
+    lab::scenario::load(text, &[format!("rope.segments={segments}")])
+        .expect("loads")
+        .build_world()
+        .expect("builds")
+}
+
 /// Steps the three-box scene for `seconds` and records it at 30 frames/s.
 fn three_boxes_replay(seconds: f64) -> Replay {
-    let mut world = physics::scenes::three_boxes_loop(40, 0.2, 40.0);
+    let mut world = tightening(40);
     from_world_run(&mut world, "three boxes, test", seconds, 30.0).expect("the run records")
 }
 
@@ -307,7 +317,7 @@ fn writing_is_atomic_and_io_errors_are_reported() {
 
 #[test]
 fn world_recorder_feeds_on_a_stepping_loop() {
-    let mut world = physics::scenes::three_boxes_loop(20, 0.2, 40.0);
+    let mut world = tightening(20);
     let mut rec = WorldRecorder::new(&world, "loop", 10.0).unwrap();
     rec.record(&world).unwrap();
     for _ in 0..30 {
@@ -600,13 +610,13 @@ fn a_synthetic_robot_run_renders() {
 /// (`scripts/replay-screenshot.sh`): a 20 s physics run of the three-box scene with 110
 /// segments, and a 20 s synthetic robot run. Prints their sizes.
 #[test]
+#[ignore = "a tool, not a check: writes sample replays into $CORDON_REPLAY_SAMPLES (scripts/replay-screenshot.sh)"]
 fn sample_replays() {
-    let Some(dir) = std::env::var_os("CORDON_REPLAY_SAMPLES") else {
-        return;
-    };
+    let dir = std::env::var_os("CORDON_REPLAY_SAMPLES")
+        .expect("CORDON_REPLAY_SAMPLES names the folder to write the samples to");
     let dir = std::path::PathBuf::from(dir);
     std::fs::create_dir_all(&dir).unwrap();
-    let mut world = physics::scenes::three_boxes_loop(110, 0.2, 40.0);
+    let mut world = tightening(110);
     let mut rec = WorldRecorder::new(&world, "three_boxes_loop: 110 segments, 20 s", 30.0).unwrap();
     rec.record(&world).unwrap();
     let mut next_note = 5.0;

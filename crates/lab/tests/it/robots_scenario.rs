@@ -1,5 +1,5 @@
-//! Scenario robots (`[[robot]]`, `plan`, `control_rate_hz`): the built-in `prebound` loads into
-//! the same rig as `robots::scenes::PreboundScene`, and bad robot fields are refused by name.
+//! Scenario robots (`[[robot]]`, `plan`, `control_rate_hz`, `[bind]`): the built-in `prebound`
+//! and `paper` load into their rigs, and bad robot fields are refused by name.
 
 use lab::scenario::{built_in, load};
 
@@ -19,29 +19,24 @@ fn refused(overrides: &[&str], field: &str) {
 }
 
 #[test]
-fn prebound_file_is_the_prebound_scene() {
+fn prebound_file_builds_its_rig() {
     let sc = load(prebound(), &[]).unwrap();
     assert_eq!(sc.rope_robots(), Some((0, 1)));
     let mut a = sc.build_rig().unwrap();
-    let mut b = robots::scenes::PreboundScene::default().build().unwrap();
     assert_eq!(a.robots.len(), 2);
-    assert_eq!(a.boxes, b.boxes);
-    for rig in [&mut a, &mut b] {
-        rig.world.step_n(30).unwrap();
-    }
-    // The file's rope path is the scene's rounded to 0.1 mm, so the two worlds agree to that.
-    let (sa, sb) = (a.world.state(), b.world.state());
-    for (p, q) in sa.body_position.iter().zip(&sb.body_position) {
-        assert!(p.distance(*q) < 1e-3, "{p} vs {q}");
-    }
-    assert_eq!(a.control_rate_hz, b.control_rate_hz);
+    assert_eq!(a.boxes, [0, 1, 2]);
+    assert_eq!(a.control_rate_hz, 20.0);
+    assert_eq!(a.robots[0].name, "Bonnie");
     assert_eq!(a.robots[1].name, "Clyde");
+    assert_eq!(a.robots[0].body, 3);
+    assert_eq!(a.world.model().params.substeps, 16);
+    a.world.step_n(30).unwrap();
 }
 
-/// The in-code scene takes a rope model as the file takes its three overrides (the swept
-/// rope here, every field away from the default).
+/// The file takes a rope model as three overrides (the swept rope here, every field away
+/// from the default), and they reach the solver as `RopeModelOptions` sets them.
 #[test]
-fn a_rope_model_is_the_same_in_the_file_and_the_scene() {
+fn a_rope_model_reaches_the_solver() {
     let swept = physics::RopeModelOptions::SWEPT;
     let set = [
         format!("world.rope_drift_projection={}", swept.drift_projection),
@@ -49,44 +44,43 @@ fn a_rope_model_is_the_same_in_the_file_and_the_scene() {
         format!("world.rope_drift_rate={}", swept.drift_rate),
     ];
     let a = load(prebound(), &set).unwrap().build_rig().unwrap();
-    let b = robots::scenes::PreboundScene {
-        rope_model: swept,
-        ..Default::default()
-    }
-    .build()
-    .unwrap();
     let want = physics::SolverParams::default().with_rope_model(swept);
-    for rig in [&a, &b] {
-        let p = rig.world.model().params;
-        assert_eq!(p.rope_corner_radius, want.rope_corner_radius);
-        assert_eq!(p.rope_drift_projection, want.rope_drift_projection);
-        assert_eq!(p.rope_drift_rate, want.rope_drift_rate);
-    }
+    let p = a.world.model().params;
+    assert_eq!(p.rope_corner_radius, want.rope_corner_radius);
+    assert_eq!(p.rope_drift_projection, want.rope_drift_projection);
+    assert_eq!(p.rope_drift_rate, want.rope_drift_rate);
 }
 
 #[test]
-fn paper_file_is_the_paper_scene() {
+fn paper_file_builds_its_rig() {
     let sc = load(built_in("paper").expect("built-in"), &[]).unwrap();
     assert_eq!(sc.rope_robots(), Some((0, 1)));
     assert_eq!(sc.file.plan, ["bind", "ratchet:3", "floss:2"]);
+    assert_eq!(sc.bind_params().ben.park, [-0.5, -2.0]);
     let mut a = sc.build_rig().unwrap();
-    let mut b = robots::scenes::PaperScene::default().build().unwrap();
     assert_eq!(a.robots.len(), 3);
-    assert_eq!(a.boxes, b.boxes);
-    for rig in [&mut a, &mut b] {
-        rig.world.step_n(30).unwrap();
-    }
-    // The file's numbers are the scene's rounded to 10 µm.
-    let (sa, sb) = (a.world.state(), b.world.state());
-    for (p, q) in sa.body_position.iter().zip(&sb.body_position) {
-        assert!(p.distance(*q) < 1e-3, "{p} vs {q}");
-    }
-    let (na, nb) = (a.world.rope_nodes(0), b.world.rope_nodes(0));
-    for (p, q) in na.iter().zip(nb) {
-        assert!(p.distance(*q) < 1e-3, "{p} vs {q}");
-    }
+    assert_eq!(a.boxes, [0, 1, 2]);
+    assert_eq!(a.world.model().ropes[0].length, 5.5);
     assert_eq!(a.robots[2].name, "Ben");
     assert!(a.robots[2].spec.gripper);
+    a.world.step_n(30).unwrap();
+}
+
+/// Ben's parking spot is the scenario's: `bind.ben_park_m` reaches the binding's numbers
+/// and is checked.
+#[test]
+fn ben_parks_where_the_scenario_says() {
+    let paper = built_in("paper").expect("built-in");
+    let sc = load(paper, &["bind.ben_park_m=[0.25, 1.5]".into()]).unwrap();
+    assert_eq!(sc.bind_params().ben.park, [0.25, 1.5]);
+    match load(paper, &["bind.ben_park_m=[0.0, 1e3]".into()]) {
+        Ok(_) => panic!("a park 1 km away was accepted"),
+        Err(e) => assert_eq!(e.field, "bind.ben_park_m", "{e}"),
+    }
+    match load(paper, &["bind.ben_park=[0.0, 1.0]".into()]) {
+        Ok(_) => panic!("an unknown [bind] field was accepted"),
+        Err(e) => assert!(e.field.starts_with("bind"), "{e}"),
+    }
 }
 
 #[test]

@@ -1,4 +1,4 @@
-//! The `prebound` scenario's plan end to end through `robots::plan`, deterministic for a seed.
+//! The `prebound` scenario's plan end to end through `robots::plan`, ending in its committed state.
 
 use lab::scenario::{built_in, load};
 use robots::plan::{parse_plan, run_plan};
@@ -8,15 +8,7 @@ fn run(seed: u64) -> (robots::plan::PlanReport, u64, f64) {
     let steps = parse_plan(&["stage".into(), "ratchet:2".into(), "floss:2".into()]).unwrap();
     let (b, c) = sc.rope_robots().unwrap();
     let mut rig = sc.build_rig().unwrap();
-    let r = run_plan(
-        &mut rig,
-        &steps,
-        b,
-        c,
-        Default::default(),
-        Default::default(),
-        &mut |_| {},
-    );
+    let r = run_plan(&mut rig, &steps, b, c, &sc.plan_params(), &mut |_| {});
     // Deepest overlap between two boxes at the end, m (0 when none touch).
     let corners: Vec<[geom::DVec2; 4]> = rig
         .boxes
@@ -35,8 +27,13 @@ fn run(seed: u64) -> (robots::plan::PlanReport, u64, f64) {
     (r, rig.world.state().hash(), overlap)
 }
 
+/// The world's state when seed 1's plan ends. It changes when the physics, a robot or a
+/// controller changes; the failure prints the new one.
+const STATE_HASH: u64 = 0xc090a07a10df3c33;
+
 #[test]
-fn prebound_plan_succeeds_and_repeats_bit_for_bit() {
+#[ignore = "tier 2: the prebound plan, stage, ratchet:2, floss:2"]
+fn prebound_plan_succeeds_and_ends_in_its_committed_state() {
     let (a, ha, overlap) = run(1);
     for t in &a.tasks {
         eprintln!(
@@ -54,20 +51,5 @@ fn prebound_plan_succeeds_and_repeats_bit_for_bit() {
     assert!(a.error.is_none(), "{:?}", a.error);
     assert_eq!(a.tasks.len(), 5);
     assert!(a.success, "{:#?}", a.tasks);
-    let (b, hb, _) = run(1);
-    assert_eq!(ha, hb, "not deterministic");
-    let strip = |r: &robots::plan::PlanReport| -> Vec<(String, f64, [f64; 2], f64)> {
-        r.tasks
-            .iter()
-            .map(|t| {
-                (
-                    t.skill.clone(),
-                    t.duration_s,
-                    t.displacement_m,
-                    t.rotation_deg,
-                )
-            })
-            .collect()
-    };
-    assert_eq!(strip(&a), strip(&b));
+    assert_eq!(ha, STATE_HASH, "the plan ended in {ha:#018x}");
 }

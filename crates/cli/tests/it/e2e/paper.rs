@@ -4,12 +4,13 @@
 //! the rope the only channel between them.
 //!
 //! The claim, for seed 2: the plan bind, ratchet:3, floss:2 succeeds end to end (exit
-//! status 0), every ratchet handshake in step, and the run repeats bit for bit. (The plan
-//! succeeds in each of seeds 1-24: `cordon trials paper --runs 24`, docs/findings.md.)
+//! status 0), every ratchet handshake in step, and the run ends in its committed state.
 
-mod common;
-use common::without_wall_clock;
 use std::process::Command;
+
+/// The world's state at the end of `cordon run paper --seed 2` (`state_hash`). It changes
+/// when the physics, a robot or a controller changes; the failure prints the new one.
+const SEED_2_HASH: &str = "64141f4b519c86dd";
 
 fn run_paper(seed: &str) -> (Option<i32>, serde_json::Value) {
     let out = Command::new(env!("CARGO_BIN_EXE_cordon"))
@@ -23,8 +24,9 @@ fn run_paper(seed: &str) -> (Option<i32>, serde_json::Value) {
 }
 
 #[test]
-fn bind_ratchet_floss_runs_end_to_end_and_repeats_bit_for_bit() {
-    let (code, mut a) = run_paper("2");
+#[ignore = "tier 2: the paper's whole plan, bind, ratchet:3, floss:2"]
+fn bind_ratchet_floss_runs_end_to_end_in_its_committed_state() {
+    let (code, a) = run_paper("2");
     let tasks = a["tasks"].as_array().unwrap();
     let skills: Vec<&str> = tasks.iter().map(|t| t["skill"].as_str().unwrap()).collect();
     assert_eq!(
@@ -68,8 +70,8 @@ fn bind_ratchet_floss_runs_end_to_end_and_repeats_bit_for_bit() {
     // Flossing turns the group back and forth.
     let turn = |k: usize| tasks[k]["rotation_deg"].as_f64().unwrap();
     assert!(turn(4) * turn(5) < 0.0);
-    let (_, mut b) = run_paper("2");
-    without_wall_clock(&mut a);
-    without_wall_clock(&mut b);
-    assert_eq!(a, b, "two runs of seed 2 differ");
+    assert_eq!(
+        a["state_hash"], SEED_2_HASH,
+        "seed 2 ended in another state"
+    );
 }

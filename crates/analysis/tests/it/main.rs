@@ -1,0 +1,7 @@
+//! The `analysis` crate's integration tests, one test binary (docs/testing.md). Each file of
+//! this folder is a module: a new test file `NAME.rs` here needs a `mod NAME;` line below.
+
+mod enumerate;
+mod parsers;
+mod settle;
+mod two_box;

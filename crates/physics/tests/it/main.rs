@@ -1,0 +1,7 @@
+//! The `physics` crate's integration tests, one test binary (docs/testing.md). Each file of
+//! this folder is a module: a new test file `NAME.rs` here needs a `mod NAME;` line below.
+
+mod laws;
+mod segment_contact;
+mod stability;
+mod world_drive;
