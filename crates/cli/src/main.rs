@@ -22,7 +22,7 @@ use clap::{Parser, Subcommand};
     about = "cordon: rope-based multi-robot manipulation (Donald, Gariepy, Rus), simulated and analysed",
     long_about = "cordon: rope-based multi-robot manipulation (Donald, Gariepy, Rus), simulated and analysed.\n\n\
         Lengths are in metres, angles in degrees on the command line (flags ending -deg), perimeters in metres. \
-        Every command takes --json for JSON on stdout. Exit codes: 0 success, 1 failure or crash, 2 bad input \
+        Every command but scenarios and experiment takes --json for JSON on stdout (with a schema_version). Exit codes: 0 success, 1 failure or crash, 2 bad input \
         (the message names the flag), 3 a task plan ran but a task failed (run, demo).",
     propagate_version = true
 )]

@@ -32,7 +32,7 @@
 //! T·h²/m_particle (70 N · (1/960 s)² / 0.9 g ≈ 8 cm per 1.8 cm segment, i.e. it does not
 //! converge at all). Each substep instead solves all of a rope's segments together, a
 //! tridiagonal (Thomas) solve at the *velocity* level, O(n), exact whatever the mass ratio
-//! (see [`rope`]). Why this form, measured in tests/laws.rs:
+//! (see [`rope`]). Why this form, measured in tests/it/laws.rs:
 //! - a position-level linearised solve overshoots transversally at nearly straight kinks
 //!   (a 1° kink under 50 N explodes within 3 steps); the velocity level does not;
 //! - the tension's transverse pull is explicit in the segment directions, unstable when

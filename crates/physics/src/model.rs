@@ -443,7 +443,7 @@ impl Default for SolverParams {
 
 /// The rope-model options of [`SolverParams`] (`rope_corner_radius`, `rope_drift_projection`,
 /// `rope_drift_rate`) as one value: the default rope, under which every law of
-/// `cordon validate` and `tests/laws.rs` holds, and two others kept to compare against.
+/// `cordon validate` and `tests/it/laws.rs` holds, and two others kept to compare against.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RopeModelOptions {
     /// `SolverParams::rope_corner_radius`, m.

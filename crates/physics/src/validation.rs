@@ -1,5 +1,5 @@
 //! The physical laws the world must reproduce, each run as an experiment against its analytic
-//! value and reported as one [`LawRow`]. The same functions back `tests/laws.rs` (which
+//! value and reported as one [`LawRow`]. The same functions back `tests/it/laws.rs` (which
 //! asserts on [`LawRow::pass`]) and `cordon validate` (which prints [`all`]), so what is
 //! tested is what is reported.
 //!
