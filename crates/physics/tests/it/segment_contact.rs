@@ -332,7 +332,7 @@ fn capstan_sliding_over_sharp_corners_at_any_resolution() {
 
 /// The whole grid, both rope models, onset and sliding (prints the table).
 #[test]
-#[ignore = "the full grid: 108 rigs for each of three models, about 90 s"]
+#[ignore = "a tool, not a check: prints the full grid, 108 rigs for each of three models, about 90 s"]
 fn capstan_grid() {
     let mut fails = 0;
     for model in MODELS {
