@@ -3,14 +3,23 @@
 
 use physics::*;
 use std::alloc::{GlobalAlloc, Layout, System};
+use std::cell::Cell;
 use std::sync::atomic::{AtomicUsize, Ordering};
 
 struct Counting;
 static ALLOCS: AtomicUsize = AtomicUsize::new(0);
 
+thread_local! {
+    /// Whether this thread's allocations are counted: only the stepping thread's, so that
+    /// the test harness's own threads (its output, its timers) do not count.
+    static COUNTING: Cell<bool> = const { Cell::new(false) };
+}
+
 unsafe impl GlobalAlloc for Counting {
     unsafe fn alloc(&self, layout: Layout) -> *mut u8 {
-        ALLOCS.fetch_add(1, Ordering::Relaxed);
+        if COUNTING.with(Cell::get) {
+            ALLOCS.fetch_add(1, Ordering::Relaxed);
+        }
         unsafe { System.alloc(layout) }
     }
     unsafe fn dealloc(&self, ptr: *mut u8, layout: Layout) {
@@ -21,10 +30,16 @@ unsafe impl GlobalAlloc for Counting {
 #[global_allocator]
 static GLOBAL: Counting = Counting;
 
+/// Allocations made by this thread while `w` takes `n` steps (a step runs on the calling
+/// thread only).
 fn count_steps(w: &mut World, n: usize) -> usize {
     let before = ALLOCS.load(Ordering::Relaxed);
-    w.step_n(n).unwrap();
-    ALLOCS.load(Ordering::Relaxed) - before
+    COUNTING.with(|c| c.set(true));
+    let stepped = w.step_n(n);
+    COUNTING.with(|c| c.set(false));
+    let after = ALLOCS.load(Ordering::Relaxed);
+    stepped.unwrap();
+    after - before
 }
 
 #[test]
