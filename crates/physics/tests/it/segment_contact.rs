@@ -7,7 +7,7 @@
 //!
 //! The rigs are the user's: a fixed 0.4 m box, the rope wrapped φ = 90°, 180° or 360° round
 //! its corners, its ends on two pullers. Run in release: `cargo test --release -p physics
-//! --test segment_contact -- --ignored --nocapture` (`capstan_grid` prints the whole grid
+//! --test it -- --ignored --nocapture segment_contact::` (`capstan_grid` prints the whole grid
 //! for three models). The tests are ignored because the segments model does not hold these
 //! laws yet (measured: docs/physics-rope-contact.md); they are the target it must meet
 //! before it becomes the default.
@@ -332,7 +332,7 @@ fn capstan_sliding_over_sharp_corners_at_any_resolution() {
 
 /// The whole grid, both rope models, onset and sliding (prints the table).
 #[test]
-#[ignore = "the full grid: 108 rigs for each of three models, about 90 s"]
+#[ignore = "a tool, not a check: prints the full grid, 108 rigs for each of three models, about 90 s"]
 fn capstan_grid() {
     let mut fails = 0;
     for model in MODELS {
