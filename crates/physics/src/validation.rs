@@ -21,10 +21,20 @@
 //! failing row with `measured = NaN` (`null` in JSON) and the reason in `note`; nothing here
 //! panics.
 //!
+//! # Groups
+//!
+//! Every row belongs to a [`Group`]. [`Group::Law`] rows ([`all`]) are the engine's
+//! validated laws: each holds under the default rope model, and `tests/laws.rs` asserts it.
+//! [`Group::Resolution`] rows ([`resolution_rows`]) measure whether the rope's answers at
+//! the resolution the scenes run (16 substeps, segments of 4-6 cm) are converged: the
+//! tightening scene against 4× the substeps and half the segment length, the worst segment
+//! strain in a wrap, and the capstan law round a box at the scenes' segment lengths
+//! (issue 15). They are open: a failing one shows its measured value, not a widened bound.
+//!
 //! # Known gaps
 //!
-//! A row that fails is one of the engine's open problems, not a tolerance to widen. None
-//! fails under the default rope model. The sliding wraps ([`sliding_wrap`]) are also run
+//! A row that fails is one of the engine's open problems, not a tolerance to widen. No law
+//! row fails under the default rope model. The sliding wraps ([`sliding_wrap`]) are also run
 //! under [`RopeModelOptions::CORRECTED`] (β = 0.2), where they hold too; under
 //! [`RopeModelOptions::SWEPT`] (sharp corners and the drift sweep) three of them fail (round
 //! a disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; docs/physics.md,
@@ -37,7 +47,24 @@ use crate::{
 use serde::Serialize;
 use std::f64::consts::PI;
 
+mod resolution;
+pub use resolution::{
+    capstan_at_resolution, resolution_rows, tightening_convergence, tightening_end,
+    tightening_rows, tightening_worst_strain, CapstanMode, Refinement, TighteningEnd,
+    RESOLUTION_SEGMENTS, ROBOT_SEGMENT, WRAP_SEGMENT,
+};
+
 const G: f64 = STANDARD_GRAVITY;
+
+/// Which kind of row a [`LawRow`] is (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Group {
+    /// One of the engine's validated laws (a failure is a regression).
+    Law,
+    /// A convergence measurement at the scenes' resolution (issue 15; open).
+    Resolution,
+}
 
 /// One law: what it predicts, what the world did, and whether that is within tolerance.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -57,6 +84,8 @@ pub struct LawRow {
     pub pass: bool,
     /// The experiment's details and any failed side condition.
     pub note: String,
+    /// Whether the row is a validated law or a resolution measurement.
+    pub group: Group,
 }
 
 /// How a row's error is measured.
@@ -127,6 +156,7 @@ fn row(
                 tolerance,
                 pass,
                 note,
+                group: Group::Law,
             }
         }
         Err(reason) => LawRow {
@@ -137,6 +167,7 @@ fn row(
             tolerance,
             pass: false,
             note: format!("{prefix}experiment could not run: {reason}"),
+            group: Group::Law,
         },
     }
 }

@@ -129,11 +129,15 @@ fn energy(w: &World) -> f64 {
     w.kinetic_energy() + elastic
 }
 
-/// Fails today (known gap, issue 15): at 1 cm segments the energy falls from 1.98 J to
-/// 0.083 J in 3 steps and then rises to 0.468 J in one step, the rope's measured stretch
-/// (the elastic term) growing as the released tension snaps the bend straight.
+/// Fails today (known gap, issue 15), at every segment length: the energy falls from
+/// 1.98 J to a few mJ within the first steps, but single steps raise it, by up to 1.05 J at
+/// 1 cm segments, 0.035 J at 2 cm, 1.2e-4 J at 4 cm and 8e-5 J at 10 cm, always in the
+/// elastic term (the kinetic energy falls in those steps): the positions end the substep
+/// stretched beyond what the velocity solve closed, and the chain's bias β·C/h hands that
+/// stretch back as motion. `cargo run --release -p physics --example energy_probe` prints
+/// the rises under variants (docs/physics-convergence.md).
 #[test]
-#[ignore = "known gap, issue 15: an undriven rope of 1 cm segments gains energy (0.083 J to 0.468 J in one step)"]
+#[ignore = "fails: an undriven rope gains energy in single steps, up to 1.05 J at 1 cm segments and 1.2e-4 J at 4 cm, all elastic (issue 15)"]
 fn an_undriven_stretched_rope_never_gains_energy_and_never_trips_the_check() {
     for seg in [0.01f64, 0.02, 0.04, 0.1] {
         // Held by two fixed anchors 1 % further apart along a bend than its length, on a

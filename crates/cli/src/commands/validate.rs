@@ -2,12 +2,21 @@
 //! (`physics::validation::all`: friction thresholds, kinetic deceleration, the capstan law,
 //! rope stretch and tension, rest, energy, determinism) and reports one row per law.
 //!
-//! Exit code 0 when every law holds, 1 when any fails (after the full table or JSON is
-//! printed; the error message names the failing laws).
+//! The rows come in two groups (`physics::validation::Group`): the engine's validated
+//! *laws*, and the *resolution* rows that measure whether the rope is converged at the
+//! resolution the scenes run (the tightening scene against 4× the substeps and half the
+//! segment length, the worst segment strain in a wrap, the capstan round a box at the
+//! scenes' segment lengths; issue 15, open).
+//!
+//! Exit code 0 when every law holds, 1 when any law fails (after the full table or JSON is
+//! printed; the error message names the failing laws). A failing resolution row is shown
+//! with its measured value and counted, but exits 1 only under `--strict`: those rows are
+//! known open gaps, and failing on them would make the exit code report nothing about a
+//! law that regresses.
 
 use crate::error::{CliError, CliResult};
 use crate::output::print_json;
-use physics::validation::{self, LawRow};
+use physics::validation::{self, Group, LawRow};
 use serde::Serialize;
 
 /// Flags of `validate`.
@@ -17,6 +26,13 @@ pub struct ValidateArgs {
     /// could not be made is `null`) instead of a table.
     #[arg(long)]
     pub json: bool,
+    /// Exit 1 when any row fails, the resolution rows included (by default only a failing
+    /// law exits 1).
+    #[arg(long)]
+    pub strict: bool,
+    /// Run the laws only, not the resolution rows (they take a few seconds more).
+    #[arg(long)]
+    pub laws_only: bool,
 }
 
 /// The JSON report.
@@ -25,34 +41,84 @@ struct Report<'a> {
     rows: &'a [LawRow],
     passed: usize,
     failed: usize,
+    /// Passed and failed rows of the laws.
+    laws: Tally,
+    /// Passed and failed rows of the resolution group.
+    resolution: Tally,
+}
+
+/// Rows passed and failed in one group.
+#[derive(Serialize, Clone, Copy)]
+struct Tally {
+    passed: usize,
+    failed: usize,
+}
+
+fn tally(rows: &[LawRow], group: Group) -> Tally {
+    let (mut passed, mut failed) = (0, 0);
+    for r in rows.iter().filter(|r| r.group == group) {
+        if r.pass {
+            passed += 1;
+        } else {
+            failed += 1;
+        }
+    }
+    Tally { passed, failed }
 }
 
 /// Runs `cordon validate`.
 pub fn run(args: ValidateArgs) -> CliResult<()> {
-    let rows = validation::all();
-    let failed: Vec<&LawRow> = rows.iter().filter(|r| !r.pass).collect();
-    let passed = rows.len() - failed.len();
+    let mut rows = validation::all();
+    if !args.laws_only {
+        rows.extend(validation::resolution_rows());
+    }
+    let failed = rows.iter().filter(|r| !r.pass).count();
+    let (laws, resolution) = (tally(&rows, Group::Law), tally(&rows, Group::Resolution));
     if args.json {
         print_json(&Report {
             rows: &rows,
-            passed,
-            failed: failed.len(),
+            passed: rows.len() - failed,
+            failed,
+            laws,
+            resolution,
         })?;
     } else {
-        print_table(&rows);
+        let (law_rows, open_rows): (Vec<LawRow>, Vec<LawRow>) =
+            rows.iter().cloned().partition(|r| r.group == Group::Law);
+        println!("Laws: the engine's validated laws (a failure exits 1)");
+        print_table(&law_rows);
         println!(
-            "{} laws: {passed} passed, {} failed",
-            rows.len(),
-            failed.len()
+            "{} laws: {} passed, {} failed",
+            law_rows.len(),
+            laws.passed,
+            laws.failed
         );
+        if !open_rows.is_empty() {
+            println!();
+            println!(
+                "Resolution: convergence at the scenes' 16 substeps and 4-6 cm segments \
+                 (issue 15, open; a failure exits 1 only with --strict)"
+            );
+            print_table(&open_rows);
+            println!(
+                "{} resolution rows: {} passed, {} failed",
+                open_rows.len(),
+                resolution.passed,
+                resolution.failed
+            );
+        }
     }
-    if failed.is_empty() {
+    let fatal: Vec<&LawRow> = rows
+        .iter()
+        .filter(|r| !r.pass && (args.strict || r.group == Group::Law))
+        .collect();
+    if fatal.is_empty() {
         Ok(())
     } else {
-        let names: Vec<&str> = failed.iter().map(|r| r.law.as_str()).collect();
+        let names: Vec<&str> = fatal.iter().map(|r| r.law.as_str()).collect();
         Err(CliError::Failed(format!(
-            "{} of {} laws failed: {}",
-            failed.len(),
+            "{} of {} rows failed: {}",
+            fatal.len(),
             rows.len(),
             names.join("; ")
         )))

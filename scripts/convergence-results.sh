@@ -1,0 +1,43 @@
+#!/usr/bin/env bash
+# Regenerates the measured outputs of docs/physics-convergence.md under
+# docs/results/convergence/, from a build of the cordon binary.
+#
+#   scripts/convergence-results.sh [PROFILE]     (PROFILE: release (default) or ci)
+#
+# Each FILE.json is one command's --json output, FILE.json.time its `user system elapsed`
+# seconds (GNU time); energy-probe.jsonl is the energy probe's output, tow.txt the prebound
+# tow's measurements from the convergence tests.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+profile="${1:-release}"
+cargo build --profile "$profile" -p cli
+C="target/$profile/cordon"
+R=docs/results/convergence
+mkdir -p "$R"
+run() { # run FILE CMD... : the command's stdout into $R/FILE, atomically
+    local f="$1"; shift
+    echo "== $f: cordon $*" >&2
+    /usr/bin/time -f '%U %S %e' -o "$R/$f.time.tmp" "$C" "$@" >"$R/$f.tmp" ||
+        { local rc=$?; [[ $rc -eq 1 ]] || { rm -f "$R/$f.tmp" "$R/$f.time.tmp"; return $rc; }; }
+    mv "$R/$f.tmp" "$R/$f"
+    mv "$R/$f.time.tmp" "$R/$f.time"
+}
+run validate.json validate --json
+for scene in tightening:110 lasso:160; do
+    name="${scene%%:*}"; n="${scene##*:}"
+    run "sim-$name-defaults.json" sim "$name" --json
+    run "sim-$name-substeps64.json" sim "$name" --set world.substeps=64 --json
+    run "sim-$name-segments$((2 * n)).json" sim "$name" --set rope.segments=$((2 * n)) --json
+done
+# The fixed cost: the same scene at 28 to 220 segments, 20 s.
+for n in 28 55 110 220; do
+    run "sim-tightening-cost-$n.json" sim tightening --set rope.segments=$n --json
+done
+cargo run --profile "$profile" -p physics --example energy_probe >"$R/energy-probe.jsonl.tmp"
+mv "$R/energy-probe.jsonl.tmp" "$R/energy-probe.jsonl"
+cargo test --profile "$profile" -p lab --test convergence -- --include-ignored --nocapture \
+    prebound 2>&1 | grep "prebound tow" >"$R/tow.txt.tmp" || true
+mv "$R/tow.txt.tmp" "$R/tow.txt"
+uname -srm >"$R/machine.txt"
+echo "$(nproc) cores; load average $(cut -d' ' -f1-3 /proc/loadavg) at the end" >>"$R/machine.txt"
+git rev-parse --short HEAD >"$R/commit.txt"
