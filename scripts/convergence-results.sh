@@ -5,8 +5,10 @@
 #   scripts/convergence-results.sh [PROFILE]     (PROFILE: release (default) or ci)
 #
 # Each FILE.json is one command's --json output, FILE.json.time its `user system elapsed`
-# seconds (GNU time); energy-probe.jsonl is the energy probe's output, tow.txt the prebound
-# tow's measurements from the convergence tests.
+# seconds (GNU time); energy-probe.jsonl is the energy probe's output, convergence-tests.txt
+# the measurements the convergence tests print (the prebound tow's among them), and
+# perf-tightening-N.txt the flat profile (`perf record`, `perf report --no-children`) of the
+# tightening scene at N segments for 60 s. Then run scripts/convergence_tables.py.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 profile="${1:-release}"
@@ -36,8 +38,18 @@ done
 cargo run --profile "$profile" -p physics --example energy_probe >"$R/energy-probe.jsonl.tmp"
 mv "$R/energy-probe.jsonl.tmp" "$R/energy-probe.jsonl"
 cargo test --profile "$profile" -p lab --test convergence -- --include-ignored --nocapture \
-    prebound 2>&1 | grep "prebound tow" >"$R/tow.txt.tmp" || true
-mv "$R/tow.txt.tmp" "$R/tow.txt"
+    --test-threads 1 2>&1 | grep ": perimeter" | sed 's/^test [a-z_]* \.\.\. //' \
+    >"$R/convergence-tests.txt.tmp" || true
+mv "$R/convergence-tests.txt.tmp" "$R/convergence-tests.txt"
+if command -v perf >/dev/null; then
+    for n in 28 110; do
+        perf record -q -o "$R/perf.data" "$C" sim tightening --set rope.segments=$n \
+            --set world.duration=60 --json >/dev/null
+        perf report -i "$R/perf.data" --no-children --percent-limit 0.5 --stdio 2>/dev/null |
+            grep -E '^\s+[0-9]+\.[0-9]+%' >"$R/perf-tightening-$n.txt"
+        rm -f "$R/perf.data" "$R/perf.data.old"
+    done
+fi
 uname -srm >"$R/machine.txt"
 echo "$(nproc) cores; load average $(cut -d' ' -f1-3 /proc/loadavg) at the end" >>"$R/machine.txt"
 git rev-parse --short HEAD >"$R/commit.txt"

@@ -348,5 +348,14 @@ fn validate_reports_every_law_and_exits_by_the_verdict() {
     }
     let failed = v["failed"].as_u64().unwrap();
     assert_eq!(v["passed"].as_u64().unwrap() + failed, rows.len() as u64);
-    assert_eq!(out.status.code(), Some(if failed == 0 { 0 } else { 1 }));
+    // Only a failing law exits 1; the resolution rows (issue 15) are open.
+    let laws_failed = v["laws"]["failed"].as_u64().unwrap();
+    assert_eq!(
+        laws_failed + v["resolution"]["failed"].as_u64().unwrap(),
+        failed
+    );
+    assert_eq!(
+        out.status.code(),
+        Some(if laws_failed == 0 { 0 } else { 1 })
+    );
 }

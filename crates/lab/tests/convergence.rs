@@ -117,7 +117,10 @@ fn assert_converged(what: &str, coarse: &End, fine: &End) {
 /// The scenario's substeps and segments, for the refinements' `--set`s.
 fn resolution(name: &str) -> (usize, usize) {
     let sc = scenario(name, &[]);
-    (sc.file.world.substeps, sc.file.rope.as_ref().unwrap().segments)
+    (
+        sc.file.world.substeps,
+        sc.file.rope.as_ref().unwrap().segments,
+    )
 }
 
 fn substeps_x4(name: &str) -> Vec<String> {
@@ -132,13 +135,21 @@ fn half_segments(name: &str) -> Vec<String> {
 #[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.096 m at 64 (8.1 %), a box heading 34.4° apart (issue 15)"]
 fn tightening_is_converged_in_the_substeps() {
     let fine = sim_end("tightening", &substeps_x4("tightening"));
-    assert_converged("tightening, 16 vs 64 substeps", &sim_end("tightening", &[]), &fine);
+    assert_converged(
+        "tightening, 16 vs 64 substeps",
+        &sim_end("tightening", &[]),
+        &fine,
+    );
 }
 
 #[test]
 fn tightening_is_converged_in_the_segment_length() {
     let fine = sim_end("tightening", &half_segments("tightening"));
-    assert_converged("tightening, 110 vs 220 segments", &sim_end("tightening", &[]), &fine);
+    assert_converged(
+        "tightening, 110 vs 220 segments",
+        &sim_end("tightening", &[]),
+        &fine,
+    );
 }
 
 #[test]

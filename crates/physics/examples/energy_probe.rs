@@ -50,11 +50,32 @@ fn main() {
     let d = SolverParams::default();
     let variants: Vec<(&str, SolverParams)> = vec![
         ("defaults", d),
-        ("drift sweep on", SolverParams { rope_drift_projection: true, ..d }),
+        (
+            "drift sweep on",
+            SolverParams {
+                rope_drift_projection: true,
+                ..d
+            },
+        ),
         ("64 substeps", SolverParams { substeps: 64, ..d }),
-        ("drift rate 0.2", SolverParams { rope_drift_rate: 0.2, ..d }),
-        ("drift rate 1", SolverParams { rope_drift_rate: 1.0, ..d }),
-        ("segment contact", d.with_rope_model(RopeModelOptions::SEGMENTS)),
+        (
+            "drift rate 0.2",
+            SolverParams {
+                rope_drift_rate: 0.2,
+                ..d
+            },
+        ),
+        (
+            "drift rate 1",
+            SolverParams {
+                rope_drift_rate: 1.0,
+                ..d
+            },
+        ),
+        (
+            "segment contact",
+            d.with_rope_model(RopeModelOptions::SEGMENTS),
+        ),
     ];
     for &seg in &segs {
         for (name, params) in &variants {

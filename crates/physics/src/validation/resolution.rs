@@ -262,11 +262,14 @@ const STRAND: f64 = 1.5;
 /// (rounded to `corner` m, the rope's radius `rope_r` m out): its path, and the exit
 /// direction.
 fn box_wrap_path(phi_deg: f64, rope_r: f64, corner: f64) -> Result<(Vec<DVec2>, DVec2), String> {
-    let turns = match phi_deg {
-        x if x == 90.0 => 1,
-        x if x == 180.0 => 2,
-        x if x == 360.0 => 4,
-        _ => return Err(format!("a box wrap of {phi_deg}° (90, 180 or 360)")),
+    let turns = if phi_deg == 90.0 {
+        1
+    } else if phi_deg == 180.0 {
+        2
+    } else if phi_deg == 360.0 {
+        4
+    } else {
+        return Err(format!("a box wrap of {phi_deg}° (90, 180 or 360)"));
     };
     let (c, rr) = (BOX_HALF - corner, corner + rope_r);
     let centres = [
@@ -326,7 +329,8 @@ fn box_capstan_ratio(
     };
     let low = b.add_puller(PullerDef::new(path[0], start_drive));
     let high = b.add_puller(PullerDef::new(end, end_drive));
-    let mut rope = RopeDef::new(path, segments).with_ends(RopeEnd::Puller(low), RopeEnd::Puller(high));
+    let mut rope =
+        RopeDef::new(path, segments).with_ends(RopeEnd::Puller(low), RopeEnd::Puller(high));
     rope.body_friction = mu;
     rope.floor_friction = 0.0;
     rope.radius = rope_r;
@@ -400,7 +404,10 @@ pub fn capstan_at_resolution(mode: CapstanMode, mu: f64, phi_deg: f64, segment: 
         };
         Measured::new(
             hi / lo,
-            format!("fixed 0.4 m box, 16 substeps, {:.1} cm segments; {what}", 100.0 * segment),
+            format!(
+                "fixed 0.4 m box, 16 substeps, {:.1} cm segments; {what}",
+                100.0 * segment
+            ),
         )
     });
     let what = match mode {

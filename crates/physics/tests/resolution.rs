@@ -1,0 +1,75 @@
+//! The resolution rows of `cordon validate` (`physics::validation::resolution_rows`) as
+//! tests: whether the rope is converged at the resolution the scenes run (issue 15). Those
+//! that fail today are ignored with their measured gap (docs/physics-convergence.md).
+//! `cargo test --profile ci -p physics --test resolution -- --include-ignored` runs all.
+
+use physics::validation::{self, CapstanMode, LawRow, Refinement, ROBOT_SEGMENT, WRAP_SEGMENT};
+
+fn check(row: LawRow) {
+    assert!(
+        row.pass,
+        "{}: expected {}, measured {}, error {} > {}; {}",
+        row.law, row.expected, row.measured, row.rel_error, row.tolerance, row.note
+    );
+}
+
+fn tightening(refined: Refinement) -> [LawRow; 2] {
+    validation::tightening_convergence(&validation::tightening_end(16, 110), refined)
+}
+
+#[test]
+fn tightening_converges_in_the_segment_length() {
+    tightening(Refinement::Segments).into_iter().for_each(check);
+}
+
+#[test]
+#[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.096 m at 64 (8.1 %), a box heading 34.4° apart (issue 15)"]
+fn tightening_converges_in_the_substeps() {
+    tightening(Refinement::Substeps).into_iter().for_each(check);
+}
+
+#[test]
+#[ignore = "fails: a segment of the tightening wrap reaches 20.7 % strain at 42.5 N, bound 1 % (issue 15)"]
+fn the_worst_segment_strain_in_the_tightening_wrap_is_bounded() {
+    check(validation::tightening_worst_strain(
+        &validation::tightening_end(16, 110),
+    ));
+}
+
+/// The capstan rows at one segment length and mode, all angles and coefficients.
+fn capstan(mode: CapstanMode, seg: f64) {
+    let mut failed = Vec::new();
+    for mu in validation::CAPSTAN_MUS {
+        for phi in validation::CAPSTAN_ANGLES_DEG {
+            let r = validation::capstan_at_resolution(mode, mu, phi, seg);
+            eprintln!("{}: {:.4} vs {:.4}", r.law, r.measured, r.expected);
+            if !r.pass {
+                failed.push(format!("{} measured {:.4}", r.law, r.measured));
+            }
+        }
+    }
+    assert!(failed.is_empty(), "{}", failed.join("; "));
+}
+
+#[test]
+fn the_capstan_holds_while_sliding_at_the_robot_scenes_segments() {
+    capstan(CapstanMode::Sliding, ROBOT_SEGMENT);
+}
+
+#[test]
+#[ignore = "fails: onset of slip at 3.9 cm segments +9.2 % (μ 0.1, 360°), +7.2 % (μ 0.3, 180°), +9.9 % (μ 0.3, 360°) (issue 15)"]
+fn the_capstan_holds_at_the_onset_of_slip_at_the_robot_scenes_segments() {
+    capstan(CapstanMode::Onset, ROBOT_SEGMENT);
+}
+
+#[test]
+#[ignore = "fails: sliding at 6.3 cm segments +7.3 % (μ 0.3, 180°), +16.3 % (μ 0.3, 360°) (issue 15)"]
+fn the_capstan_holds_while_sliding_at_the_wrap_scenes_segments() {
+    capstan(CapstanMode::Sliding, WRAP_SEGMENT);
+}
+
+#[test]
+#[ignore = "fails: onset of slip at 6.3 cm segments +7.4 % (μ 0.1, 90°), +9.7 % / +9.4 % / +17.0 % (μ 0.3, 90° / 180° / 360°) (issue 15)"]
+fn the_capstan_holds_at_the_onset_of_slip_at_the_wrap_scenes_segments() {
+    capstan(CapstanMode::Onset, WRAP_SEGMENT);
+}
