@@ -83,6 +83,8 @@ def t_validate():
     v = load("validate.json")
     rows = []
     for r in v["rows"]:
+        if r.get("group", "law") != "law":
+            continue  # the resolution rows: docs/physics-convergence.md
         absolute = (r.get("note") or "").startswith("absolute")
         if r["rel_error"] is None:
             err, tol = "—", g(r["tolerance"])
@@ -92,7 +94,7 @@ def t_validate():
             err, tol = f"{100 * r['rel_error']:.2f} %", f"{100 * r['tolerance']:g} %"
         rows.append([r["law"], g(r["expected"]), g(r["measured"]), err, tol, "yes" if r["pass"] else "**no**"])
     return table(["law (unit)", "expected", "measured", "error", "tolerance", "pass"], rows) + (
-        f"\n\n{v['passed']} pass, {v['failed']} fail (`cordon validate --json`).")
+        f"\n\n{v.get('laws', v)['passed']} pass, {v.get('laws', v)['failed']} fail (`cordon validate --json`).")
 
 
 def act_table(act):
