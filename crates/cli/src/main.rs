@@ -56,7 +56,8 @@ enum Command {
     /// List the built-in scenarios, or print one.
     Scenarios(commands::scenarios::ScenariosArgs),
     /// Check the physics engine against its analytic laws (friction, capstan, rope stretch,
-    /// rest, energy, determinism); exit 1 if any fails.
+    /// rest, energy, determinism), then its convergence at the scenes' resolution; exit 1 if
+    /// a law fails (any row with --strict).
     Validate(commands::validate::ValidateArgs),
 }
 

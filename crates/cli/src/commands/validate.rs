@@ -22,8 +22,9 @@ use serde::Serialize;
 /// Flags of `validate`.
 #[derive(clap::Args, Debug)]
 pub struct ValidateArgs {
-    /// Print JSON on stdout (`{"rows": [...], "passed": N, "failed": M}`; a measurement that
-    /// could not be made is `null`) instead of a table.
+    /// Print JSON on stdout (`{"rows": [...], "passed": N, "failed": M, "laws": {...},
+    /// "resolution": {...}}`; a measurement that could not be made is `null`) instead of a
+    /// table.
     #[arg(long)]
     pub json: bool,
     /// Exit 1 when any row fails, the resolution rows included (by default only a failing
