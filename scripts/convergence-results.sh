@@ -37,8 +37,8 @@ for n in 28 55 110 220; do
 done
 cargo run --profile "$profile" -p physics --example energy_probe >"$R/energy-probe.jsonl.tmp"
 mv "$R/energy-probe.jsonl.tmp" "$R/energy-probe.jsonl"
-cargo test --profile "$profile" -p lab --test convergence -- --include-ignored --nocapture \
-    --test-threads 1 2>&1 | grep ": perimeter" | sed 's/^test [a-z_]* \.\.\. //' \
+cargo test --profile "$profile" -p lab --test it convergence:: -- --include-ignored --nocapture \
+    --test-threads 1 2>&1 | grep ": perimeter" | sed 's/^test [a-z_:]* \.\.\. //' \
     >"$R/convergence-tests.txt.tmp" || true
 mv "$R/convergence-tests.txt.tmp" "$R/convergence-tests.txt"
 if command -v perf >/dev/null; then

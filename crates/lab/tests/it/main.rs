@@ -4,6 +4,7 @@
 
 mod bind_arc;
 mod bind_gaps;
+mod convergence;
 mod e2e;
 mod faults;
 mod figures;

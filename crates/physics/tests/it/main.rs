@@ -2,6 +2,7 @@
 //! this folder is a module: a new test file `NAME.rs` here needs a `mod NAME;` line below.
 
 mod laws;
+mod resolution;
 mod segment_contact;
 mod stability;
 mod world_drive;

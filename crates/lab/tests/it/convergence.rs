@@ -7,8 +7,9 @@
 //! in their `#[ignore]` reason (measured at the merge base of issue 15's branch; the
 //! outputs are in docs/results/convergence/, docs/physics-convergence.md). Passing today:
 //! `tightening` at half the segment length (0.29 %, 2.1°), `lasso` at 4× the substeps
-//! (0.15 %, 2.1°), the tow at half the segment length (0.00 %, 0.9°). `cargo test --profile ci -p lab --test convergence --
-//! --include-ignored --nocapture` prints every measurement.
+//! (0.15 %, 2.1°), the tow at half the segment length (0.00 %, 0.9°).
+//! `cargo test --profile ci -p lab --test it convergence:: -- --include-ignored --nocapture`
+//! prints every measurement.
 
 use analysis::boxes::{hull_perimeter, PoseReport};
 use geom::Pose;

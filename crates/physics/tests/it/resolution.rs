@@ -1,7 +1,7 @@
 //! The resolution rows of `cordon validate` (`physics::validation::resolution_rows`) as
 //! tests: whether the rope is converged at the resolution the scenes run (issue 15). Those
 //! that fail today are ignored with their measured gap (docs/physics-convergence.md).
-//! `cargo test --profile ci -p physics --test resolution -- --include-ignored` runs all.
+//! `cargo test --profile ci -p physics --test it resolution:: -- --include-ignored` runs all.
 
 use physics::validation::{self, CapstanMode, LawRow, Refinement, ROBOT_SEGMENT, WRAP_SEGMENT};
 
