@@ -278,24 +278,53 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
     }
 }
 
-/// The *segments* rope contact's pass (`SolverParams::rope_segment_contact`): every
-/// segment of every rope against the corners of every body the rope meets
-/// ([`RopePass::segment_body`]), after the particles' own contacts.
-pub(crate) fn solve_segment_contacts(model: &Model, state: &mut State, scratch: &mut Scratch) {
+/// Finds the corner contacts of rope `ri`'s segments for this substep's chain solve (the
+/// *segments* rope contact, `SolverParams::rope_segment_contact`): for each segment, the
+/// nearest body corner ([`RopePass::segment_corner`]) within the speculative margin, kept
+/// in the chain's buffers (`rope::ChainScratch::corner_*`). Positions as the substep starts.
+pub(crate) fn find_segment_contacts(model: &Model, state: &State, scratch: &mut Scratch, ri: usize) {
+    let r = &model.ropes[ri];
+    let rope = RopePass {
+        r,
+        margin: SPECULATIVE_MARGIN * r.radius,
+        s0: scratch.segment_first[ri],
+        tied: [r.start, r.end].map(|end| match end {
+            RopeEnd::Body { body, .. } => Some(body),
+            _ => None,
+        }),
+    };
+    for k in 0..r.segments {
+        scratch.chain.corner_body[rope.s0 + k] = usize::MAX;
+        for j in 0..scratch.rope_bodies.len() {
+            let b = scratch.rope_bodies[j];
+            rope.segment_corner(model, state, scratch, k, b);
+        }
+    }
+}
+
+/// How far outside a corner, in rope radii, a segment's contact with it enters the chain
+/// solve (speculatively: its row lets the segment close the gap, no more).
+const SPECULATIVE_MARGIN: f64 = 1.0;
+
+/// Marks the particles either side of every segment–corner contact of this substep's chain
+/// solve as resting on the body there (those not resting on a body already), so that the
+/// rope's turn at them carries friction. After [`solve_particle_contacts`], which clears and
+/// sets the particles' own.
+pub(crate) fn mark_segment_rest(model: &Model, scratch: &mut Scratch) {
     for (ri, r) in model.ropes.iter().enumerate() {
-        let rope = RopePass {
-            r,
-            margin: REST_MARGIN * r.radius,
-            s0: scratch.segment_first[ri],
-            tied: [r.start, r.end].map(|end| match end {
-                RopeEnd::Body { body, .. } => Some(body),
-                _ => None,
-            }),
-        };
+        let s0 = scratch.segment_first[ri];
+        let ch = &mut scratch.chain;
         for k in 0..r.segments {
-            for j in 0..scratch.rope_bodies.len() {
-                let b = scratch.rope_bodies[j];
-                rope.segment_body(model, state, scratch, k, b);
+            let b = ch.corner_body[s0 + k];
+            if b == usize::MAX || ch.corner_turn[s0 + k] == 0.0 {
+                continue;
+            }
+            for i in [r.first + k, r.first + k + 1] {
+                if model.particle_inv_mass[i] > 0.0 && ch.rest_normal[i] == DVec2::ZERO {
+                    ch.rest_normal[i] = ch.corner_normal[s0 + k];
+                    ch.rest_body[i] = b;
+                    ch.rest_local[i] = ch.corner_local[s0 + k];
+                }
             }
         }
     }
@@ -427,16 +456,15 @@ impl RopePass<'_> {
     /// (`SolverParams::rope_segment_contact`): the segment is a capsule of the rope's
     /// radius, a corner a disk (`Scratch::rope_corners`). Where the closest point of the
     /// segment to a corner lies strictly inside the segment (an end is the particle's own
-    /// contact) and the capsule overlaps the corner, the segment is pushed out along the
-    /// normal, its two particles by the barycentric weights (1 − t, t) of that point, the
-    /// body back at the corner. The particles either side of a corner within the resting
-    /// margin rest on the body there (unless they rest on something already), so the
-    /// rope's turn at them carries friction. One corner per segment and body per substep.
+    /// contact) and the capsule is within the margin of the corner, the contact is kept for
+    /// the chain solve if it is the segment's deepest so far: the body, the barycentric
+    /// weight t of that point, the normal from the corner to the segment (world frame), the
+    /// contact point on the body (body frame, m) and the separation (m, negative inside).
     #[inline(always)]
-    fn segment_body(
+    fn segment_corner(
         &self,
         model: &Model,
-        state: &mut State,
+        state: &State,
         scratch: &mut Scratch,
         k: usize,
         b: usize,
@@ -446,21 +474,6 @@ impl RopePass<'_> {
         }
         let (r, margin) = (self.r, self.margin);
         let (ia, ib) = (r.first + k, r.first + k + 1);
-        let (wa, wb) = (
-            if model.particle_inv_mass[ia] > 0.0 {
-                scratch.chain.particle_w(ia)
-            } else {
-                0.0
-            },
-            if model.particle_inv_mass[ib] > 0.0 {
-                scratch.chain.particle_w(ib)
-            } else {
-                0.0
-            },
-        );
-        if wa == 0.0 && wb == 0.0 {
-            return;
-        }
         let bm = &model.bodies[b];
         let xb = state.body_position[b];
         let (pa, pb) = (state.particle_position[ia], state.particle_position[ib]);
@@ -470,8 +483,8 @@ impl RopePass<'_> {
         if (0.5 * (pa + pb)).distance_squared(xb) > reach * reach {
             return;
         }
+        let ch = &scratch.chain;
         if bm.rope_contact == RopeContact::WhenTaut {
-            let ch = &scratch.chain;
             let taut = ch.tension_prev[self.s0 + k] >= RopeContact::TAUT_TENSION;
             if !taut || ch.under_body[ia] == b || ch.under_body[ib] == b {
                 return;
@@ -486,6 +499,7 @@ impl RopePass<'_> {
             return;
         }
         let reach = r.radius + rho;
+        let row = self.s0 + k;
         for &(v, outward) in &scratch.rope_corners[lo..hi] {
             let t = (v - la).dot(d) / len2;
             if !(1e-9..=1.0 - 1e-9).contains(&t) {
@@ -503,36 +517,25 @@ impl RopePass<'_> {
                 (perp(d).normalize(), 0.0)
             };
             if outward != DVec2::ZERO && nrm.dot(outward) < 0.0 {
-                if !scratch.rope_colliders[b].0.contains_local(q) {
+                // The segment cuts this corner only if the corner and the body's centre
+                // lie either side of its line.
+                let cut = geom::cross(d, v - la) * geom::cross(d, -la) < 0.0;
+                if !cut || !scratch.rope_colliders[b].0.contains_local(q) {
                     continue;
                 }
                 nrm = -nrm;
                 gap = -gap;
             }
             let sep = gap - reach;
-            if sep >= margin {
+            let ch = &scratch.chain;
+            if sep >= 0.0 || (ch.corner_body[row] != usize::MAX && sep >= ch.corner_sep[row]) {
                 continue;
             }
-            let point = v + nrm * rho;
-            let (nw, off) = (rot.rotate(nrm), rot.rotate(point));
             let ch = &mut scratch.chain;
-            for (i, w) in [(ia, wa), (ib, wb)] {
-                if w > 0.0 && ch.rest_normal[i] == DVec2::ZERO {
-                    ch.rest_normal[i] = nw;
-                    ch.rest_body[i] = b;
-                    ch.rest_local[i] = point;
-                }
-            }
-            if sep < 0.0 {
-                let w = (1.0 - t) * (1.0 - t) * wa + t * t * wb + body_mobility(bm, off, nw);
-                let lambda = -sep / w;
-                state.particle_position[ia] += nw * (lambda * (1.0 - t) * wa);
-                state.particle_position[ib] += nw * (lambda * t * wb);
-                if !bm.is_fixed() {
-                    body_shift(model, state, b, -nw * lambda, off);
-                }
-            }
-            return;
+            ch.corner_body[row] = b;
+            ch.corner_normal[row] = rot.rotate(nrm);
+            ch.corner_local[row] = v + nrm * reach;
+            ch.corner_sep[row] = sep;
         }
     }
 }

@@ -63,6 +63,23 @@ pub(crate) struct ChainScratch {
     /// it is clear of the outline, so a strand that tautens under a robot is not snapped
     /// out across the body.
     pub under_body: Vec<usize>,
+    /// Per segment: the body whose corner it wraps in this substep's chain solve
+    /// (`SolverParams::rope_segment_contact`), `usize::MAX` if none; see
+    /// `contact::find_segment_contacts`.
+    pub corner_body: Vec<usize>,
+    /// Per segment: the outward normal at the corner it wraps, world frame.
+    pub corner_normal: Vec<DVec2>,
+    /// Per segment: the point on the rope's centreline at the corner it wraps (the corner
+    /// offset by its radius and the rope's), body frame, m.
+    pub corner_local: Vec<DVec2>,
+    /// Per segment: the straight segment's separation from the corner as the substep
+    /// starts, m (negative: the corner is inside the rope, and the segment wraps it).
+    pub corner_sep: Vec<f64>,
+    /// Per segment: the turn the rope takes at the corner it wraps, rad (0 if none).
+    pub corner_turn: Vec<f64>,
+    /// Per segment: its direction at its end node k + 1 (`dir` is the one at node k; they
+    /// differ where the segment wraps a corner).
+    dir_b: Vec<DVec2>,
 }
 
 impl ChainScratch {
@@ -81,6 +98,12 @@ impl ChainScratch {
             cp: vec![0.0; segments],
             dp: vec![0.0; segments],
             lambda: vec![0.0; segments],
+            corner_body: vec![usize::MAX; segments],
+            corner_normal: vec![DVec2::ZERO; segments],
+            corner_local: vec![DVec2::ZERO; segments],
+            corner_sep: vec![0.0; segments],
+            corner_turn: vec![0.0; segments],
+            dir_b: vec![DVec2::ZERO; segments],
         }
     }
 
@@ -210,6 +233,9 @@ pub(crate) fn solve_chain_velocities(
         // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
         let beta = model.params.rope_drift_rate;
         let alpha = beta * r.segment_compliance * inv_h * inv_h;
+        if model.params.rope_segment_contact {
+            crate::contact::find_segment_contacts(model, state, scratch, ri);
+        }
         let ch = &mut scratch.chain;
         // Geometric stiffness, lumped (Tournier et al. 2015): in the chain solve a particle
         // weighs its mass times 1 + γ, γ ≥ h²·(T₋ + T₊)/(L·m), which makes the tension's
@@ -247,34 +273,40 @@ pub(crate) fn solve_chain_velocities(
             ch.impulse[first + k] = DVec2::ZERO;
         }
         let (start, end) = (node(0), node(n));
-        solve_chain_system(model, state, ch, r, s0, start, end, alpha, beta, inv_h);
+        let corners = model.params.rope_segment_contact;
+        solve_chain_system(model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners);
         let rows = s0..s0 + n;
         let dp = &ch.dp[rows.clone()];
         let dir = &ch.dir[rows.clone()];
-        // Apply: row k kicks node k by −dₖλₖ and node k+1 by +dₖλₖ.
+        let dir_b = &ch.dir_b[rows.clone()];
+        // Apply: row k kicks node k by −dₖλₖ and node k+1 by +d′ₖλₖ (d′ = d but where the
+        // segment wraps a corner).
         let impulse = &mut ch.impulse[first..first + n + 1];
         let lambda = &mut ch.lambda[rows.clone()];
         let tension_sum = &mut scratch.tension_sum[rows];
         for k in 0..n {
             let l = dp[k];
             lambda[k] = l;
-            let p = dir[k] * l;
+            let (p, q) = (dir[k] * l, dir_b[k] * l);
             if k == 0 {
                 node_kick(model, impulse, first, state, start, -p);
             } else {
                 impulse[k] += -p;
             }
             if k + 1 == n {
-                node_kick(model, impulse, first, state, end, p);
+                node_kick(model, impulse, first, state, end, q);
             } else {
-                impulse[k + 1] += p;
+                impulse[k + 1] += q;
             }
             tension_sum[k] -= l * inv_h;
+        }
+        if corners {
+            apply_corner_impulses(model, state, ch, r, s0);
         }
         // A taut segment has λ < 0: the start anchor is pulled along +d₀, the end anchor
         // along −dₙ₋₁.
         scratch.start_force_sum[ri] -= ch.dir[s0] * (ch.dp[s0] * inv_h);
-        scratch.end_force_sum[ri] += ch.dir[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
+        scratch.end_force_sum[ri] += ch.dir_b[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
         apply_particle_impulses(model, state, scratch, first, n);
     }
 }
@@ -346,6 +378,18 @@ fn set_chain_masses(
 /// One solve of rope `r`'s chain (rows `s0..s0 + n`) with the particles' current
 /// stabilised masses: directions, active rows, diagonal and right-hand side from the
 /// current positions and velocities, then the Thomas sweep. Leaves λ (N·s) in `ch.dp`.
+///
+/// With `corners` (the *segments* rope contact) a segment whose straight capsule has a
+/// body's corner inside it (`ChainScratch::corner_body`) *wraps* the corner: its row is a
+/// pulley, the length ℓ = |C − A| + |B − C| of the path from its node A over the corner's
+/// point C (on the rope's centreline) to its node B, with the Jacobian −u_a on A, +u_b on
+/// B and u_a − u_b on the body at C (u_a, u_b the unit directions A→C and C→B). The
+/// tension is the same either side of C, as over a frictionless corner; the body takes
+/// the push T·(u_b − u_a); the row's bias closes ℓ − L as a straight segment's closes its
+/// stretch, so the corner is pushed out of the rope by the rope's own stiffness. At
+/// contact (C on the segment) the pulley row is the straight one, so the switch is
+/// continuous. The system stays scalar tridiagonal: rows k and k + 1 still share only
+/// node k + 1 (off-diagonal −w·(u_b,k · u_a,k+1)).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn solve_chain_system(
@@ -359,6 +403,7 @@ fn solve_chain_system(
     alpha: f64,
     beta: f64,
     inv_h: f64,
+    corners: bool,
 ) {
     let (n, first) = (r.segments, r.first);
     // Directions, diagonal and right-hand side. The interior nodes are particles, read
@@ -371,10 +416,14 @@ fn solve_chain_system(
     let w = &ch.node_w[nodes];
     let rows = s0..s0 + n;
     let dir = &mut ch.dir[rows.clone()];
+    let dir_b = &mut ch.dir_b[rows.clone()];
     let active = &mut ch.active[rows.clone()];
     let diag = &mut ch.diag[rows.clone()];
     let dp = &mut ch.dp[rows.clone()];
-    let cp = &mut ch.cp[rows];
+    let cp = &mut ch.cp[rows.clone()];
+    let corner_body = &ch.corner_body[rows.clone()];
+    let corner_local = &ch.corner_local[rows.clone()];
+    let corner_turn = &mut ch.corner_turn[rows];
     let mut pa = node_position(state, start);
     let mut va = node_velocity(state, start);
     let mut prev_u = DVec2::X;
@@ -387,27 +436,56 @@ fn solve_chain_system(
         let d = pb - pa;
         let len = d.length();
         let u = if len > 1e-12 { d / len } else { prev_u };
-        dir[k] = u;
-        prev_u = u;
+        // The wrapped corner, if any: its body, the offset of its point C from the body's
+        // centre, m, the directions A→C and C→B, and the path's length, m.
+        let wrap = if corners && corner_body[k] != usize::MAX {
+            let b = corner_body[k];
+            let off = DVec2::from_angle(state.body_angle[b]).rotate(corner_local[k]);
+            let c = state.body_position[b] + off;
+            let (ac, cb) = (c - pa, pb - c);
+            let (la, lb) = (ac.length(), cb.length());
+            (la > 1e-12 && lb > 1e-12).then(|| (b, off, ac / la, cb / lb, la + lb))
+        } else {
+            None
+        };
+        let (ua, ub, len) = match wrap {
+            Some((_, _, ua, ub, l)) => (ua, ub, l),
+            None => (u, u, len),
+        };
+        dir[k] = ua;
+        dir_b[k] = ub;
+        corner_turn[k] = if wrap.is_some() {
+            geom::cross(ua, ub).abs().atan2(ua.dot(ub))
+        } else {
+            0.0
+        };
+        prev_u = ub;
         // A rope pulls, it does not push: a segment is in the solve only when taut
         // (within rounding of its length or longer).
         let on = len - r.segment_length > -1e-9 * r.segment_length;
         active[k] = on;
         if on {
             let wa = if k == 0 {
-                node_mobility(model, w, first, start, u)
+                node_mobility(model, w, first, start, ua)
             } else {
                 w[k]
             };
             let wb = if k + 1 == n {
-                node_mobility(model, w, first, end, u)
+                node_mobility(model, w, first, end, ub)
             } else {
                 w[k + 1]
             };
             diag[k] = wa + wb + alpha;
             // Velocity error plus the position error it must close within the substep;
             // with the compliance on the diagonal the steady state is C = α·T (elastic).
-            dp[k] = -u.dot(vb - va) - beta * (len - r.segment_length) * inv_h;
+            let mut jv = ub.dot(vb) - ua.dot(va);
+            if let Some((b, off, ua, ub, _)) = wrap {
+                let j = ua - ub;
+                diag[k] += body_mobility(&model.bodies[b], off, j.normalize_or_zero())
+                    * j.length_squared();
+                jv += j.dot(body_point_velocity(state, b, off));
+            }
+            dp[k] = -jv - beta * (len - r.segment_length) * inv_h;
         } else {
             diag[k] = 1.0;
             dp[k] = 0.0;
@@ -423,7 +501,7 @@ fn solve_chain_system(
     for k in 0..n {
         let m = diag[k] - prev_off * prev_c;
         let off = if k + 1 < n && active[k] && active[k + 1] {
-            -w[k + 1] * dir[k].dot(dir[k + 1])
+            -w[k + 1] * dir_b[k].dot(dir[k + 1])
         } else {
             0.0
         };
@@ -444,6 +522,31 @@ fn solve_chain_system(
             dp[k] = l;
             below = l;
         }
+    }
+}
+
+/// Gives the bodies whose corners rope `r`'s segments wrap their push: λ·(u_a − u_b) at
+/// the corner (λ < 0 when taut, so the push is T·(u_b − u_a), into the body).
+fn apply_corner_impulses(
+    model: &Model,
+    state: &mut State,
+    ch: &ChainScratch,
+    r: &RopeModel,
+    s0: usize,
+) {
+    for row in s0..s0 + r.segments {
+        let b = ch.corner_body[row];
+        if b == usize::MAX || ch.corner_turn[row] == 0.0 || !ch.active[row] {
+            continue;
+        }
+        let bm = &model.bodies[b];
+        if bm.is_fixed() {
+            continue;
+        }
+        let p = (ch.dir[row] - ch.dir_b[row]) * ch.dp[row];
+        let off = DVec2::from_angle(state.body_angle[b]).rotate(ch.corner_local[row]);
+        state.body_velocity[b] += p * bm.inv_mass;
+        state.body_angular_velocity[b] += bm.inv_inertia * geom::cross(off, p);
     }
 }
 
@@ -552,7 +655,7 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
             let bm = &model.bodies[b];
             // The chain's pull on the particle, N, and its part into the body.
             let pull = (ch.dir[s0 + k] * ch.lambda[s0 + k]
-                - ch.dir[s0 + k - 1] * ch.lambda[s0 + k - 1])
+                - ch.dir_b[s0 + k - 1] * ch.lambda[s0 + k - 1])
                 * -inv_h;
             let load = (-pull.dot(nrm)).max(0.0);
             let t = perp(nrm);
@@ -582,8 +685,10 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
 /// (T₋ + T₊)·tanh(μ·Δθ/2), i.e. T₊/T₋ ≤ e^(μ·Δθ): the capstan law over the turn the rope
 /// takes at that node, exact for any turn, where Coulomb's μ·N with N = (T₋ + T₊)·sin(Δθ/2)
 /// (for T₋ ≈ T₊) falls short at a corner (1.54 against e^(0.3·π/2) = 1.60 over a 90°
-/// corner at μ = 0.3). Zero when the chain does not press the particle on the body
-/// (`load`, N, ≤ 0).
+/// corner at μ = 0.3). A segment that wraps a corner turns there without friction (its
+/// row is a pulley, one tension), so each of its two nodes takes half of that turn into
+/// its own Δθ: over a wrap the turns still add up to φ. Zero when the chain does not
+/// press the particle on the body (`load`, N, ≤ 0) and neither segment wraps a corner.
 fn capstan_bound(
     ch: &ChainScratch,
     row: usize,
@@ -592,15 +697,16 @@ fn capstan_bound(
     fallback: DVec2,
     inv_h: f64,
 ) -> (DVec2, f64) {
-    let (u0, u1) = (ch.dir[row - 1], ch.dir[row]);
+    let (u0, u1) = (ch.dir_b[row - 1], ch.dir[row]);
     let tangent = (u0 + u1).try_normalize().unwrap_or(fallback);
-    if load <= 0.0 {
+    let shared = 0.5 * (ch.corner_turn[row - 1] + ch.corner_turn[row]);
+    if load <= 0.0 && shared == 0.0 {
         return (tangent, 0.0);
     }
     let (t0, t1) = (
         (-ch.lambda[row - 1] * inv_h).max(0.0),
         (-ch.lambda[row] * inv_h).max(0.0),
     );
-    let turn = geom::cross(u0, u1).abs().atan2(u0.dot(u1));
+    let turn = geom::cross(u0, u1).abs().atan2(u0.dot(u1)) + shared;
     (tangent, (t0 + t1) * (0.5 * mu * turn).tanh())
 }

@@ -365,7 +365,7 @@ impl World {
             contact::solve_body_contacts(&self.model, &mut self.state, &mut self.scratch);
             contact::solve_particle_contacts(&self.model, &mut self.state, &mut self.scratch);
             if self.model.params.rope_segment_contact {
-                contact::solve_segment_contacts(&self.model, &mut self.state, &mut self.scratch);
+                contact::mark_segment_rest(&self.model, &mut self.scratch);
             }
             self.update_velocities(h);
             self.solve_drives(h);

@@ -353,3 +353,28 @@ fn capstan_grid() {
     }
     eprintln!("{fails} failing");
 }
+
+/// One rig from `CORDON_RIG="model mu phi_deg seg_m substeps"` (model: default, sharp or
+/// segments), onset and sliding (prints the lines).
+#[test]
+#[ignore = "a probe: set CORDON_RIG"]
+fn probe() {
+    let Ok(spec) = std::env::var("CORDON_RIG") else {
+        return;
+    };
+    for one in spec.split(';') {
+        let f: Vec<&str> = one.split_whitespace().collect();
+        let rope = match f[0] {
+            "default" => MODELS[0],
+            "sharp" => MODELS[1],
+            _ => MODELS[2],
+        };
+        let num = |i: usize| f[i].parse::<f64>().expect("a number");
+        let rig = Rig {
+            rope,
+            ..Rig::segments(num(1), num(2), num(3), num(4) as usize)
+        };
+        report("onset", &rig, &onset(&rig));
+        report("sliding", &rig, &sliding(&rig));
+    }
+}
