@@ -534,7 +534,8 @@ impl RopePass<'_> {
             let ch = &mut scratch.chain;
             ch.corner_body[row] = b;
             ch.corner_normal[row] = rot.rotate(nrm);
-            ch.corner_local[row] = v + nrm * reach;
+            ch.corner_local[row] = v;
+            ch.corner_radius[row] = reach;
             ch.corner_sep[row] = sep;
         }
     }

@@ -69,9 +69,11 @@ pub(crate) struct ChainScratch {
     pub corner_body: Vec<usize>,
     /// Per segment: the outward normal at the corner it wraps, world frame.
     pub corner_normal: Vec<DVec2>,
-    /// Per segment: the point on the rope's centreline at the corner it wraps (the corner
-    /// offset by its radius and the rope's), body frame, m.
+    /// Per segment: the centre of the corner it wraps, body frame, m.
     pub corner_local: Vec<DVec2>,
+    /// Per segment: the radius of the circle the rope's centreline wraps at that corner
+    /// (the corner's radius plus the rope's), m.
+    pub corner_radius: Vec<f64>,
     /// Per segment: the straight segment's separation from the corner as the substep
     /// starts, m (negative: the corner is inside the rope, and the segment wraps it).
     pub corner_sep: Vec<f64>,
@@ -101,6 +103,7 @@ impl ChainScratch {
             corner_body: vec![usize::MAX; segments],
             corner_normal: vec![DVec2::ZERO; segments],
             corner_local: vec![DVec2::ZERO; segments],
+            corner_radius: vec![0.0; segments],
             corner_sep: vec![0.0; segments],
             corner_turn: vec![0.0; segments],
             dir_b: vec![DVec2::ZERO; segments],
@@ -423,6 +426,8 @@ fn solve_chain_system(
     let cp = &mut ch.cp[rows.clone()];
     let corner_body = &ch.corner_body[rows.clone()];
     let corner_local = &ch.corner_local[rows.clone()];
+    let corner_radius = &ch.corner_radius[rows.clone()];
+    let corner_normal = &ch.corner_normal[rows.clone()];
     let corner_turn = &mut ch.corner_turn[rows];
     let mut pa = node_position(state, start);
     let mut va = node_velocity(state, start);
@@ -436,29 +441,32 @@ fn solve_chain_system(
         let d = pb - pa;
         let len = d.length();
         let u = if len > 1e-12 { d / len } else { prev_u };
-        // The wrapped corner, if any: its body, the offset of its point C from the body's
-        // centre, m, the directions A→C and C→B, and the path's length, m.
+        // The wrapped corner, if any: its body, the offset of its centre from the body's
+        // centre, m, the directions in and out (tangent to the corner's circle), and the
+        // wrapped path's length, m.
         let wrap = if corners && corner_body[k] != usize::MAX {
             let b = corner_body[k];
             let off = DVec2::from_angle(state.body_angle[b]).rotate(corner_local[k]);
             let c = state.body_position[b] + off;
-            let (ac, cb) = (c - pa, pb - c);
-            let (la, lb) = (ac.length(), cb.length());
-            (la > 1e-12 && lb > 1e-12).then(|| (b, off, ac / la, cb / lb, la + lb))
+            let (radius, nrm) = (corner_radius[k], corner_normal[k]);
+            match (tangent(pa, c, radius, nrm), tangent(pb, c, radius, nrm)) {
+                (Some((ua, la)), Some((wb, lb))) => {
+                    let ub = -wb;
+                    let turn = geom::cross(ua, ub).abs().atan2(ua.dot(ub));
+                    Some((b, off, ua, ub, la + lb + radius * turn, turn))
+                }
+                _ => None,
+            }
         } else {
             None
         };
         let (ua, ub, len) = match wrap {
-            Some((_, _, ua, ub, l)) => (ua, ub, l),
+            Some((_, _, ua, ub, l, _)) => (ua, ub, l),
             None => (u, u, len),
         };
         dir[k] = ua;
         dir_b[k] = ub;
-        corner_turn[k] = if wrap.is_some() {
-            geom::cross(ua, ub).abs().atan2(ua.dot(ub))
-        } else {
-            0.0
-        };
+        corner_turn[k] = wrap.map_or(0.0, |w| w.5);
         prev_u = ub;
         // A rope pulls, it does not push: a segment is in the solve only when taut
         // (within rounding of its length or longer).
@@ -478,8 +486,12 @@ fn solve_chain_system(
             diag[k] = wa + wb + alpha;
             // Velocity error plus the position error it must close within the substep;
             // with the compliance on the diagonal the steady state is C = α·T (elastic).
-            let mut jv = ub.dot(vb) - ua.dot(va);
-            if let Some((b, off, ua, ub, _)) = wrap {
+            let mut jv = if wrap.is_some() {
+                ub.dot(vb) - ua.dot(va)
+            } else {
+                u.dot(vb - va)
+            };
+            if let Some((b, off, ua, ub, _, _)) = wrap {
                 let j = ua - ub;
                 diag[k] += body_mobility(&model.bodies[b], off, j.normalize_or_zero())
                     * j.length_squared();
@@ -523,6 +535,26 @@ fn solve_chain_system(
             below = l;
         }
     }
+}
+
+/// The tangent from point `p` to the circle of centre `c` and radius `radius` (m) that
+/// touches it on the side of `side` (a unit direction from the centre): the unit direction
+/// from `p` to the tangent point and the distance to it, m. None when `p` lies inside the
+/// circle.
+#[inline(always)]
+fn tangent(p: DVec2, c: DVec2, radius: f64, side: DVec2) -> Option<(DVec2, f64)> {
+    let e = c - p;
+    let d = e.length();
+    if d <= radius * (1.0 + 1e-9) || d < 1e-12 {
+        return None;
+    }
+    let e = e / d;
+    let s = radius / d;
+    let cos = (1.0 - s * s).sqrt();
+    let len = d * cos;
+    let (u1, u2) = (e * cos + perp(e) * s, e * cos - perp(e) * s);
+    let side_of = |u: DVec2| (p + u * len - c).dot(side);
+    Some(if side_of(u1) >= side_of(u2) { (u1, len) } else { (u2, len) })
 }
 
 /// Gives the bodies whose corners rope `r`'s segments wrap their push: λ·(u_a − u_b) at
