@@ -278,15 +278,20 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
     }
 }
 
-/// Finds the corner contacts of rope `ri`'s segments for this substep's chain solve (the
+/// Finds the corners rope `ri`'s segments wrap in this substep's chain solve (the
 /// *segments* rope contact, `SolverParams::rope_segment_contact`): for each segment, the
-/// nearest body corner ([`RopePass::segment_corner`]) within the speculative margin, kept
-/// in the chain's buffers (`rope::ChainScratch::corner_*`). Positions as the substep starts.
-pub(crate) fn find_segment_contacts(model: &Model, state: &State, scratch: &mut Scratch, ri: usize) {
+/// deepest body corner inside its capsule ([`RopePass::segment_corner`]), kept in the
+/// chain's buffers (`rope::ChainScratch::corner_*`). Positions as the substep starts.
+pub(crate) fn find_segment_contacts(
+    model: &Model,
+    state: &State,
+    scratch: &mut Scratch,
+    ri: usize,
+) {
     let r = &model.ropes[ri];
     let rope = RopePass {
         r,
-        margin: SPECULATIVE_MARGIN * r.radius,
+        margin: r.radius,
         s0: scratch.segment_first[ri],
         tied: [r.start, r.end].map(|end| match end {
             RopeEnd::Body { body, .. } => Some(body),
@@ -301,10 +306,6 @@ pub(crate) fn find_segment_contacts(model: &Model, state: &State, scratch: &mut 
         }
     }
 }
-
-/// How far outside a corner, in rope radii, a segment's contact with it enters the chain
-/// solve (speculatively: its row lets the segment close the gap, no more).
-const SPECULATIVE_MARGIN: f64 = 1.0;
 
 /// Marks the particles either side of every segment–corner contact of this substep's chain
 /// solve as resting on the body there (those not resting on a body already), so that the
@@ -456,10 +457,11 @@ impl RopePass<'_> {
     /// (`SolverParams::rope_segment_contact`): the segment is a capsule of the rope's
     /// radius, a corner a disk (`Scratch::rope_corners`). Where the closest point of the
     /// segment to a corner lies strictly inside the segment (an end is the particle's own
-    /// contact) and the capsule is within the margin of the corner, the contact is kept for
-    /// the chain solve if it is the segment's deepest so far: the body, the barycentric
-    /// weight t of that point, the normal from the corner to the segment (world frame), the
-    /// contact point on the body (body frame, m) and the separation (m, negative inside).
+    /// contact) and the capsule holds the corner, the segment wraps it in the chain solve
+    /// if it is the segment's deepest corner so far: kept are the body, the normal from the
+    /// corner to the segment (world frame; the side the rope wraps), the corner's centre
+    /// (body frame, m), the radius the rope's centreline wraps it at (the corner's plus
+    /// the rope's, m) and the separation (m, negative).
     #[inline(always)]
     fn segment_corner(
         &self,

@@ -401,17 +401,19 @@ pub struct SolverParams {
     #[serde(default = "default_rope_drift_rate")]
     pub rope_drift_rate: f64,
     /// Whether the rope's *segments* meet bodies, not only its particles (the *segments*
-    /// rope contact, [`RopeModelOptions::SEGMENTS`]). Default false. On: each segment is a
-    /// capsule of the rope's radius, tested against every corner of the bodies it passes
-    /// (a rectangle's corners, rounded by their corner radius; a polygon's vertices; a
-    /// disk's centre with its radius), pushed out of it with the push shared between its
-    /// two particles by the contact point's barycentric weight, and the particles either
-    /// side of such a contact rest on the body. Every resting particle then carries the
-    /// *capstan* friction of its own turn: where the rope turns by Δθ at a particle
-    /// between tensions T₋ and T₊, friction holds |T₊ − T₋| up to (T₋ + T₊)·tanh(μ·Δθ/2),
-    /// which is T₊/T₋ ≤ e^(μ·Δθ) exactly, so the ratio over a whole wrap is e^(μφ) at any
-    /// segment length (the turn of a polyline lies at its nodes). Off: particles alone
-    /// meet bodies, with Coulomb friction μ·N on the chain's push N into the body.
+    /// rope contact, [`RopeModelOptions::SEGMENTS`]; experimental). Default false. On: a
+    /// segment whose capsule (the rope's radius round it) holds a body's corner (a
+    /// rectangle's corner, rounded by its corner radius; a polygon's vertex; a disk's
+    /// centre with its radius) *wraps* it in the chain's own velocity solve: its row is a
+    /// pulley whose length runs from its first node along the tangent to the corner's
+    /// circle (radius: the corner's plus the rope's), round the arc and out along the
+    /// tangent to its second node, so one tension runs round a frictionless corner at any
+    /// segment length and the body takes the rope's push there. Every resting particle
+    /// carries the *capstan* friction of its own turn (each node of a wrapping segment
+    /// takes half of the corner's turn): where the rope turns by Δθ at a particle between
+    /// tensions T₋ and T₊, friction holds |T₊ − T₋| up to (T₋ + T₊)·tanh(μ·Δθ/2), which is
+    /// T₊/T₋ ≤ e^(μ·Δθ) exactly. Off: particles alone meet bodies, with Coulomb friction
+    /// μ·N on the chain's push N into the body. What it holds: docs/physics-rope-contact.md.
     #[serde(default)]
     pub rope_segment_contact: bool,
 }
@@ -485,8 +487,8 @@ impl RopeModelOptions {
         segment_contact: false,
     };
     /// The *segments* rope contact (`SolverParams::rope_segment_contact`): the rope's
-    /// segments meet the bodies' corners and every resting particle carries the capstan
-    /// friction of its own turn; corners sharp unless a body rounds its own
+    /// segments wrap the bodies' corners as pulley rows of the chain solve and every
+    /// resting particle carries the capstan friction of its own turn; corners sharp unless a body rounds its own
     /// ([`BodyDef::corner_radius`]), the chain closing 0.4 of the stretch per substep.
     pub const SEGMENTS: Self = Self {
         corner_radius: 0.0,

@@ -277,7 +277,11 @@ pub(crate) fn solve_chain_velocities(
         }
         let (start, end) = (node(0), node(n));
         let corners = model.params.rope_segment_contact;
-        solve_chain_system(model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners);
+        let rot = &scratch.rotations;
+        let corners = corners.then_some(rot);
+        solve_chain_system(
+            model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+        );
         let rows = s0..s0 + n;
         let dp = &ch.dp[rows.clone()];
         let dir = &ch.dir[rows.clone()];
@@ -303,8 +307,8 @@ pub(crate) fn solve_chain_velocities(
             }
             tension_sum[k] -= l * inv_h;
         }
-        if corners {
-            apply_corner_impulses(model, state, ch, r, s0);
+        if model.params.rope_segment_contact {
+            apply_corner_impulses(model, state, ch, &scratch.rotations, r, s0);
         }
         // A taut segment has λ < 0: the start anchor is pulled along +d₀, the end anchor
         // along −dₙ₋₁.
@@ -382,17 +386,19 @@ fn set_chain_masses(
 /// stabilised masses: directions, active rows, diagonal and right-hand side from the
 /// current positions and velocities, then the Thomas sweep. Leaves λ (N·s) in `ch.dp`.
 ///
-/// With `corners` (the *segments* rope contact) a segment whose straight capsule has a
-/// body's corner inside it (`ChainScratch::corner_body`) *wraps* the corner: its row is a
-/// pulley, the length ℓ = |C − A| + |B − C| of the path from its node A over the corner's
-/// point C (on the rope's centreline) to its node B, with the Jacobian −u_a on A, +u_b on
-/// B and u_a − u_b on the body at C (u_a, u_b the unit directions A→C and C→B). The
-/// tension is the same either side of C, as over a frictionless corner; the body takes
-/// the push T·(u_b − u_a); the row's bias closes ℓ − L as a straight segment's closes its
-/// stretch, so the corner is pushed out of the rope by the rope's own stiffness. At
-/// contact (C on the segment) the pulley row is the straight one, so the switch is
-/// continuous. The system stays scalar tridiagonal: rows k and k + 1 still share only
-/// node k + 1 (off-diagonal −w·(u_b,k · u_a,k+1)).
+/// With `corners` (the bodies' rotations, given for the *segments* rope contact) a
+/// segment whose straight capsule holds a body's corner (`ChainScratch::corner_body`)
+/// *wraps* it: its row is a pulley, the length ℓ = |A − T₁| + R·Δθ + |T₂ − B| of the path
+/// from its node A along the tangent to the corner's circle (radius R, the corner's plus
+/// the rope's), round the arc and out along the tangent to its node B, with the Jacobian
+/// −u_a on A, +u_b on B and u_a − u_b on the body at the corner's centre (u_a, u_b the two
+/// tangent directions, Δθ the turn between them). The tension is the same either side of
+/// the corner, as over a frictionless corner; the body takes the push T·(u_b − u_a); the
+/// row's bias closes ℓ − L as a straight segment's closes its stretch, so the corner is
+/// kept out of the rope by the rope's own stiffness. Where the corner just touches the
+/// capsule the pulley row is the straight one, so the switch is continuous. The system
+/// stays scalar tridiagonal: rows k and k + 1 still share only node k + 1 (off-diagonal
+/// −w·(u_b,k · u_a,k+1)).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
 fn solve_chain_system(
@@ -406,7 +412,7 @@ fn solve_chain_system(
     alpha: f64,
     beta: f64,
     inv_h: f64,
-    corners: bool,
+    corners: Option<&Rotations>,
 ) {
     let (n, first) = (r.segments, r.first);
     // Directions, diagonal and right-hand side. The interior nodes are particles, read
@@ -444,9 +450,9 @@ fn solve_chain_system(
         // The wrapped corner, if any: its body, the offset of its centre from the body's
         // centre, m, the directions in and out (tangent to the corner's circle), and the
         // wrapped path's length, m.
-        let wrap = if corners && corner_body[k] != usize::MAX {
+        let wrap = if let Some(rot) = corners.filter(|_| corner_body[k] != usize::MAX) {
             let b = corner_body[k];
-            let off = DVec2::from_angle(state.body_angle[b]).rotate(corner_local[k]);
+            let off = rot.of(b, state.body_angle[b]).rotate(corner_local[k]);
             let c = state.body_position[b] + off;
             let (radius, nrm) = (corner_radius[k], corner_normal[k]);
             match (tangent(pa, c, radius, nrm), tangent(pb, c, radius, nrm)) {
@@ -554,7 +560,11 @@ fn tangent(p: DVec2, c: DVec2, radius: f64, side: DVec2) -> Option<(DVec2, f64)>
     let len = d * cos;
     let (u1, u2) = (e * cos + perp(e) * s, e * cos - perp(e) * s);
     let side_of = |u: DVec2| (p + u * len - c).dot(side);
-    Some(if side_of(u1) >= side_of(u2) { (u1, len) } else { (u2, len) })
+    Some(if side_of(u1) >= side_of(u2) {
+        (u1, len)
+    } else {
+        (u2, len)
+    })
 }
 
 /// Gives the bodies whose corners rope `r`'s segments wrap their push: λ·(u_a − u_b) at
@@ -563,6 +573,7 @@ fn apply_corner_impulses(
     model: &Model,
     state: &mut State,
     ch: &ChainScratch,
+    rot: &Rotations,
     r: &RopeModel,
     s0: usize,
 ) {
@@ -576,7 +587,7 @@ fn apply_corner_impulses(
             continue;
         }
         let p = (ch.dir[row] - ch.dir_b[row]) * ch.dp[row];
-        let off = DVec2::from_angle(state.body_angle[b]).rotate(ch.corner_local[row]);
+        let off = rot.of(b, state.body_angle[b]).rotate(ch.corner_local[row]);
         state.body_velocity[b] += p * bm.inv_mass;
         state.body_angular_velocity[b] += bm.inv_inertia * geom::cross(off, p);
     }

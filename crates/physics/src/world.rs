@@ -333,13 +333,15 @@ impl World {
     /// Each of the `substeps` substeps of length h runs, in order:
     /// 1. **integrate**: external forces into velocities;
     /// 2. **rope velocities**: the direct (tridiagonal) velocity solve of every rope, with
-    ///    the friction force each particle resting on a body carries;
+    ///    the friction force each particle resting on a body carries (with
+    ///    `SolverParams::rope_segment_contact`, segments holding a body's corner wrap it
+    ///    as pulley rows of this solve);
     /// 3. **predict** positions from velocities;
     /// 4. **rope drift**: one nonlinear projection sweep removes the chain's second-order
     ///    stretch (unless `SolverParams::rope_drift_projection` is off);
     /// 5. **body contacts**: body–body penetration projected out, two points per face;
     /// 6. **rope contacts**: particles projected out of bodies, and those resting on one
-    ///    found;
+    ///    found (and the nodes of wrapping segments);
     /// 7. **velocities** from the positions' change over the substep;
     /// 8. **drives**: velocity pullers' force-limited motors;
     /// 9. **contact friction**: Coulomb on every contact found, bounded by μ·λₙ/h;

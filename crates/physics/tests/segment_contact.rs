@@ -347,7 +347,7 @@ fn no_wrap_blows_up() {
 
 /// The grid's sample over two and four corners at every resolution, onset of slip.
 #[test]
-#[ignore = "fails: onset over 180-360 deg at 2 cm segments or 8 substeps is -35 % to -87 % of e^(mu phi), worst strain 6-47 % (issue 15)"]
+#[ignore = "fails: 3 of 5 rigs: -48 % of e^(mu phi) at 180 deg, 4 cm, 8 substeps; -26 % at 360 deg, 8 cm, 16; a segment at 4.1 % strain at 360 deg, 4 cm, 32 (issue 15)"]
 fn capstan_onset_over_sharp_corners_at_any_resolution() {
     let sample = [
         Rig::segments(0.3, 90.0, 0.02, 16),
@@ -365,7 +365,7 @@ fn capstan_onset_over_sharp_corners_at_any_resolution() {
 
 /// The same sample while sliding.
 #[test]
-#[ignore = "fails: sliding ratio -2 % to -78 % of e^(mu phi) (+100-180 % at 2 cm, 8 substeps), worst segment strain 3-63 % as a node passes a corner (issue 15)"]
+#[ignore = "fails: sliding ratios -2 % to -61 % of e^(mu phi), worst segment strain 7-25 % as a node passes a corner (issue 15)"]
 fn capstan_sliding_over_sharp_corners_at_any_resolution() {
     let sample = [
         Rig::segments(0.1, 90.0, 0.08, 8),
