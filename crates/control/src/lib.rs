@@ -19,6 +19,7 @@
 
 pub mod bind;
 pub mod floss;
+pub mod perception;
 pub mod ratchet;
 pub mod signals;
 
@@ -79,6 +80,33 @@ pub struct Observation {
     pub sonar_m: Vec<f64>,
     /// Battery level, 0 (flat) to 1 (full).
     pub battery: f64,
+    /// The planar range scanner's last sweep, when the robot carries one and its
+    /// controller asked for it ([`Controller::wants_scan`]); robot frame, from its centre.
+    pub scan: Option<Scan>,
+    /// The rope detector's sightings: points on the rope it sees, robot frame [forward,
+    /// left], m, in order along the rope; empty when it sees none, carries none, or was not
+    /// asked ([`Controller::wants_scan`]).
+    pub rope_seen_m: Vec<[f64; 2]>,
+    /// Standard deviation of each rope sighting's position, m (the detector's data sheet).
+    pub rope_noise_m: f64,
+}
+
+/// One sweep of a planar range scanner: ray `k` points at `start_rad + k·step_rad` (robot
+/// frame, 0 = ahead, counter-clockwise) and reads `ranges_m[k]` from the robot's centre, m
+/// (`f64::INFINITY`: no return within range).
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+pub struct Scan {
+    /// Bearing of the first ray, rad.
+    pub start_rad: f64,
+    /// Angle between neighbouring rays, rad.
+    pub step_rad: f64,
+    /// Range per ray, m.
+    pub ranges_m: Vec<f64>,
+    /// Per ray, the code of the retro-reflective band it returned from (every robot wears
+    /// one, coded with its number from 1), 0 for anything else.
+    pub marker: Vec<u8>,
+    /// Standard deviation of the range noise, m (the scanner's data sheet).
+    pub noise_m: f64,
 }
 
 impl Observation {
@@ -256,6 +284,12 @@ pub trait Controller {
 
     /// Whether the skill has finished for this robot (it then holds dormant).
     fn done(&self) -> bool;
+
+    /// Whether the next observation should carry a range scan and rope sightings (they cost
+    /// a sweep of rays; most states need neither). Default: no.
+    fn wants_scan(&self) -> bool {
+        false
+    }
 }
 
 /// A controller that is always dormant (a robot with no part in the current skill).

@@ -61,6 +61,59 @@ pub struct RobotSpec {
     pub sonar_beam_rad: f64,
     /// Whether it has a gripper with claw touch sensors (and a tool that catches the rope).
     pub gripper: bool,
+    /// Its planar range scanner, if it carries one (not a sensor of the paper's robots).
+    pub scanner: Option<ScannerSpec>,
+    /// Its rope detector, if it carries one (not a sensor of the paper's robots).
+    pub rope_detector: Option<RopeDetectorSpec>,
+}
+
+/// A planar range scanner on top of the robot, centred on it: rays fanned across the field
+/// of view centred straight ahead, each returning the nearest box or robot (its plane lies
+/// above the rope, so the rope is invisible to it), with Gaussian range noise.
+/// docs/sensors.md.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ScannerSpec {
+    /// Largest range that returns, m.
+    pub range_m: f64,
+    /// Full field of view, rad, centred ahead.
+    pub fov_rad: f64,
+    /// Angle between neighbouring rays, rad.
+    pub resolution_rad: f64,
+    /// Standard deviation of the range noise per ray, m.
+    pub noise_m: f64,
+}
+
+impl ScannerSpec {
+    /// The default: 8 m, 270°, 0.5° resolution, σ 1 cm (a laser scanner of the Hokuyo or SICK
+    /// kind).
+    pub const DEFAULT: ScannerSpec = ScannerSpec {
+        range_m: 8.0,
+        fov_rad: 270.0 * std::f64::consts::PI / 180.0,
+        resolution_rad: 0.5 * std::f64::consts::PI / 180.0,
+        noise_m: 0.01,
+    };
+}
+
+/// A rope detector (a camera picking out the rope): it reports the points of the rope within
+/// its range and field of view that no box or robot hides from its centre, each with a
+/// Gaussian position error. docs/sensors.md.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct RopeDetectorSpec {
+    /// Largest distance at which it sees the rope, m.
+    pub range_m: f64,
+    /// Full field of view, rad, centred ahead.
+    pub fov_rad: f64,
+    /// Standard deviation of each sighting's position, per axis, m.
+    pub noise_m: f64,
+}
+
+impl RopeDetectorSpec {
+    /// The default: 3 m, 120°, σ 1 cm.
+    pub const DEFAULT: RopeDetectorSpec = RopeDetectorSpec {
+        range_m: 3.0,
+        fov_rad: 120.0 * std::f64::consts::PI / 180.0,
+        noise_m: 0.01,
+    };
 }
 
 impl RobotSpec {
@@ -74,7 +127,7 @@ impl RobotSpec {
     /// calibration's 1 % search lands on breakaway itself, and a robot biased there turns on
     /// its own), so a few newtons on the 0.17 m rim turn a robot biased just below it; no
     /// rolling resistance (see `rolling_coeff`). Bump ring of 8 sectors closing at 1 cm, 16
-    /// sonars to 5 m.
+    /// sonars to 5 m; a range scanner ([`ScannerSpec::DEFAULT`]).
     pub fn b14() -> Self {
         Self {
             kind: RobotKind::B14,
@@ -93,6 +146,8 @@ impl RobotSpec {
             sonar_range_m: 5.0,
             sonar_beam_rad: 30f64.to_radians(),
             gripper: false,
+            scanner: Some(ScannerSpec::DEFAULT),
+            rope_detector: None,
         }
     }
 
@@ -100,7 +155,8 @@ impl RobotSpec {
     ///
     /// Drive: 60 N forward, 6 N·m turning at full power; sideways grip μ ≈ 0.6 (53 N);
     /// steering (differential) friction 0.5 N·m; no rolling resistance; no bump ring, 8 sonars
-    /// to 5 m, claw touch sensors on the gripper tool at its front.
+    /// to 5 m, claw touch sensors on the gripper tool at its front; a range scanner
+    /// ([`ScannerSpec::DEFAULT`]) and a rope detector ([`RopeDetectorSpec::DEFAULT`]).
     pub fn pioneer() -> Self {
         Self {
             kind: RobotKind::Pioneer,
@@ -119,6 +175,8 @@ impl RobotSpec {
             sonar_range_m: 5.0,
             sonar_beam_rad: 30f64.to_radians(),
             gripper: true,
+            scanner: Some(ScannerSpec::DEFAULT),
+            rope_detector: Some(RopeDetectorSpec::DEFAULT),
         }
     }
 

@@ -72,6 +72,8 @@ pub struct PlanReport {
     pub wall_seconds: f64,
     /// Simulated seconds per wall second.
     pub real_time_factor: f64,
+    /// What each robot carries ([`crate::sense::report`]).
+    pub sensors: Vec<crate::sense::SensorReport>,
 }
 
 /// Time limits of one plan item, s of simulated time.
@@ -158,5 +160,6 @@ pub fn run_plan(
         sim_seconds: sim,
         wall_seconds: wall_s,
         real_time_factor: if wall_s > 0.0 { sim / wall_s } else { 0.0 },
+        sensors: crate::sense::rig_report(rig),
     }
 }

@@ -134,6 +134,12 @@ pub fn drive_for(spec: &RobotSpec, battery: f64, cmd: &Command) -> (BodyDrive, f
     )
 }
 
+/// The code of the retro-reflective band robot number `index` (from 0) wears: its number
+/// from 1, as the other robots' scanners read it (255 for the 255th robot on).
+pub fn marker_code(index: usize) -> u8 {
+    u8::try_from(index + 1).unwrap_or(u8::MAX)
+}
+
 /// A world with robots, boxes and a rope, and the event log of what the robots did.
 #[derive(Debug, Clone)]
 pub struct Rig {
@@ -200,14 +206,16 @@ impl Rig {
         self.world.set_body_wrench(r.body, DVec2::ZERO, bias);
     }
 
-    fn observe(&mut self, i: usize) {
-        let others: Vec<usize> = self
+    /// Builds robot `i`'s observation; `look`: with its scanner's and rope detector's
+    /// readings.
+    fn observe(&mut self, i: usize, look: bool) {
+        let (others, markers): (Vec<usize>, Vec<u8>) = self
             .robots
             .iter()
             .enumerate()
             .filter(|(j, _)| *j != i)
-            .map(|(_, r)| r.body)
-            .collect();
+            .map(|(j, r)| (r.body, marker_code(j)))
+            .unzip();
         let r = &mut self.robots[i];
         r.sensors.observe(
             &self.world,
@@ -216,7 +224,9 @@ impl Rig {
             r.battery,
             &self.boxes,
             &others,
+            &markers,
             self.rope,
+            look,
             &mut r.obs,
         );
     }
@@ -241,7 +251,11 @@ impl Rig {
                     self.next_control_s = self.world.time() + period;
                 }
                 for i in 0..self.robots.len() {
-                    self.observe(i);
+                    let look = controllers
+                        .get(i)
+                        .and_then(|c| c.as_ref())
+                        .is_some_and(|c| c.wants_scan());
+                    self.observe(i, look);
                     let cmd = match controllers.get_mut(i).and_then(|c| c.as_mut()) {
                         Some(c) => {
                             let r = &self.robots[i];

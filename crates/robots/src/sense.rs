@@ -14,8 +14,19 @@
 //!   (`RobotSpec::sonar_beam_rad`, a fan of rays from the centre 2.5° apart at most), up to
 //!   the range, less the B14's radius.
 //!
-//! Noise is drawn from a ChaCha8 stream seeded from the scenario seed and the robot's index,
-//! so a run is deterministic for a seed.
+//! - **Range scanner** (`RobotSpec::scanner`, not a sensor of the paper's robots): a fan of
+//!   rays from the centre across its field of view, each reading the nearest box or other
+//!   robot within range plus Gaussian noise, and the code of the band a robot wears (its
+//!   number from 1). Swept only when the controller asks (`Controller::wants_scan`).
+//! - **Rope detector** (`RobotSpec::rope_detector`, not a sensor of the paper's robots):
+//!   the rope's nodes within its range and field of view whose line of sight from the
+//!   robot's centre no box or other robot crosses (the last 2 cm before the node excepted:
+//!   a rope lies against the faces it touches), each with Gaussian noise per axis. Looked
+//!   with only when the controller asks.
+//!
+//! Noise is drawn from ChaCha8 streams seeded from the scenario seed and the robot's index
+//! (one for the encoders, one for the scanner and rope detector, so that looking does not
+//! shift the encoders' draws), so a run is deterministic for a seed.
 
 use crate::model::{RobotKind, RobotSpec};
 use control::{Observation, OdoPose};
@@ -62,6 +73,8 @@ pub struct Sensors {
     last_turn: f64,
     /// What the sonar's rays can meet, rebuilt each observation (kept to reuse its buffer).
     ray_targets: Vec<RayTarget>,
+    /// The scanner's and rope detector's noise stream.
+    look_rng: ChaCha8Rng,
 }
 
 fn normal(rng: &mut ChaCha8Rng) -> f64 {
@@ -97,6 +110,9 @@ impl Sensors {
             last_forward: 0.0,
             last_turn: 0.0,
             ray_targets: Vec::new(),
+            look_rng: ChaCha8Rng::seed_from_u64(
+                seed ^ (0x5851_f42d_4c95_7f2du64.wrapping_mul(index as u64 + 1)),
+            ),
         }
     }
 
@@ -138,7 +154,9 @@ impl Sensors {
     }
 
     /// Builds the observation of robot `me` (body `body`, spec `spec`, `battery` 0–1) into
-    /// `obs`, reusing its buffers. `others` are the bodies of the other robots.
+    /// `obs`, reusing its buffers. `others` are the bodies of the other robots and
+    /// `other_markers` the codes of the bands they wear; `look`: sweep the scanner and the
+    /// rope detector too.
     #[allow(clippy::too_many_arguments)]
     pub fn observe(
         &mut self,
@@ -148,7 +166,9 @@ impl Sensors {
         battery: f64,
         boxes: &[usize],
         others: &[usize],
+        other_markers: &[u8],
         rope: Option<usize>,
+        look: bool,
         obs: &mut Observation,
     ) {
         let (f, w) = self.take_speeds();
@@ -226,8 +246,76 @@ impl Sensors {
                 f64::INFINITY
             });
         }
+        // Scanner (the sonar's ray targets: boxes, then the other robots).
+        obs.scan = None;
+        obs.rope_seen_m.clear();
+        obs.rope_noise_m = spec.rope_detector.map_or(0.0, |d| d.noise_m);
+        if !look {
+            return;
+        }
+        if let Some(sc) = spec.scanner {
+            let step = sc.resolution_rad.max(1e-4);
+            let n = (sc.fov_rad.clamp(0.0, std::f64::consts::TAU) / step).floor() as usize + 1;
+            let start = -0.5 * step * (n - 1) as f64;
+            let mut scan = control::Scan {
+                start_rad: start,
+                step_rad: step,
+                ranges_m: Vec::with_capacity(n),
+                marker: Vec::with_capacity(n),
+                noise_m: sc.noise_m,
+            };
+            for k in 0..n {
+                let dir = DVec2::from_angle(a + start + k as f64 * step);
+                let (mut best, mut code) = (f64::INFINITY, 0u8);
+                for (j, t) in self.ray_targets.iter().enumerate() {
+                    let d = t.distance(c, dir);
+                    if d < best {
+                        best = d;
+                        code = if j < boxes.len() {
+                            0
+                        } else {
+                            other_markers.get(j - boxes.len()).copied().unwrap_or(0)
+                        };
+                    }
+                }
+                if best <= sc.range_m {
+                    let r = best + sc.noise_m * normal(&mut self.look_rng);
+                    scan.ranges_m.push(r.max(0.0));
+                    scan.marker.push(code);
+                } else {
+                    scan.ranges_m.push(f64::INFINITY);
+                    scan.marker.push(0);
+                }
+            }
+            obs.scan = Some(scan);
+        }
+        if let (Some(det), Some(r)) = (spec.rope_detector, rope) {
+            let rot = DVec2::from_angle(-a);
+            for &p in world.rope_nodes(r) {
+                let l = rot.rotate(p - c);
+                let dist = l.length();
+                if dist > det.range_m || dist <= 0.0 || l.y.atan2(l.x).abs() > 0.5 * det.fov_rad {
+                    continue;
+                }
+                let dir = (p - c) / dist;
+                let hidden = self
+                    .ray_targets
+                    .iter()
+                    .any(|t| t.distance(c, dir) < dist - ROPE_SIGHT_CLEARANCE_M);
+                if hidden {
+                    continue;
+                }
+                let ex = det.noise_m * normal(&mut self.look_rng);
+                let ey = det.noise_m * normal(&mut self.look_rng);
+                obs.rope_seen_m.push([l.x + ex, l.y + ey]);
+            }
+        }
     }
 }
+
+/// The stretch of a rope sighting's line of sight next to the rope that may pass through a
+/// body (the rope lies against the faces it touches), m.
+const ROPE_SIGHT_CLEARANCE_M: f64 = 0.02;
 
 /// World corners of a rectangle body, counter-clockwise.
 fn corners(world: &World, body: usize) -> Option<[DVec2; 4]> {
@@ -335,4 +423,115 @@ impl RayTarget {
             RayTarget::Unseen => f64::INFINITY,
         }
     }
+}
+
+/// One sensor in a run's `sensors` report.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct SensorReport {
+    /// `odometry`, `bump_ring`, `sonar`, `claw_touch`, `range_scanner`, `rope_detector`.
+    pub sensor: String,
+    /// Whether the paper's robots had it (the scanner and rope detector are cordon's).
+    pub in_paper: bool,
+    /// The robots carrying it, by name, in file order.
+    pub carried_by: Vec<String>,
+    /// Range, m (null: not a ranging sensor).
+    pub range_m: Option<f64>,
+    /// Full field of view, degrees (null: not a ranging sensor).
+    pub fov_deg: Option<f64>,
+    /// σ of its noise, in `noise_unit` (null: noiseless).
+    pub noise: Option<f64>,
+    /// The unit of `noise`: `m` (a range or a position), `fraction` (odometry's scale
+    /// error, forward); empty when noiseless.
+    pub noise_unit: String,
+}
+
+/// The sensors of robots `(name, spec)`, each sensor carried by at least one of them: a
+/// run's `sensors` report.
+pub fn report(robots: &[(String, RobotSpec)]) -> Vec<SensorReport> {
+    let by = |pred: &dyn Fn(&RobotSpec) -> bool| -> Vec<String> {
+        robots
+            .iter()
+            .filter(|(_, s)| pred(s))
+            .map(|(n, _)| n.clone())
+            .collect()
+    };
+    let first = |pred: &dyn Fn(&RobotSpec) -> bool| robots.iter().map(|(_, s)| *s).find(|s| pred(s));
+    let mut out = Vec::new();
+    let odo = by(&|_| true);
+    if !odo.is_empty() {
+        out.push(SensorReport {
+            sensor: "odometry".into(),
+            in_paper: true,
+            carried_by: odo,
+            range_m: None,
+            fov_deg: None,
+            noise: Some(0.01),
+            noise_unit: "fraction".into(),
+        });
+    }
+    let bump = by(&|s| s.bump_sectors > 0);
+    if !bump.is_empty() {
+        out.push(SensorReport {
+            sensor: "bump_ring".into(),
+            in_paper: true,
+            carried_by: bump,
+            range_m: None,
+            fov_deg: Some(360.0),
+            noise: None,
+            noise_unit: "".into(),
+        });
+    }
+    if let Some(s) = first(&|s| s.sonars > 0) {
+        out.push(SensorReport {
+            sensor: "sonar".into(),
+            in_paper: true,
+            carried_by: by(&|s| s.sonars > 0),
+            range_m: Some(s.sonar_range_m),
+            fov_deg: Some(s.sonar_beam_rad.to_degrees()),
+            noise: None,
+            noise_unit: "".into(),
+        });
+    }
+    let claws = by(&|s| s.gripper);
+    if !claws.is_empty() {
+        out.push(SensorReport {
+            sensor: "claw_touch".into(),
+            in_paper: true,
+            carried_by: claws,
+            range_m: None,
+            fov_deg: None,
+            noise: None,
+            noise_unit: "".into(),
+        });
+    }
+    if let Some(sc) = first(&|s| s.scanner.is_some()).and_then(|s| s.scanner) {
+        out.push(SensorReport {
+            sensor: "range_scanner".into(),
+            in_paper: false,
+            carried_by: by(&|s| s.scanner.is_some()),
+            range_m: Some(sc.range_m),
+            fov_deg: Some(sc.fov_rad.to_degrees()),
+            noise: Some(sc.noise_m),
+            noise_unit: "m".into(),
+        });
+    }
+    if let Some(d) = first(&|s| s.rope_detector.is_some()).and_then(|s| s.rope_detector) {
+        out.push(SensorReport {
+            sensor: "rope_detector".into(),
+            in_paper: false,
+            carried_by: by(&|s| s.rope_detector.is_some()),
+            range_m: Some(d.range_m),
+            fov_deg: Some(d.fov_rad.to_degrees()),
+            noise: Some(d.noise_m),
+            noise_unit: "m".into(),
+        });
+    }
+    out
+}
+
+/// The `sensors` report of the robots of `rig`.
+pub fn rig_report(rig: &crate::Rig) -> Vec<SensorReport> {
+    let robots: Vec<(String, RobotSpec)> =
+        rig.robots.iter().map(|r| (r.name.clone(), r.spec)).collect();
+    report(&robots)
 }

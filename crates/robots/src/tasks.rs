@@ -16,7 +16,8 @@
 //!   robot's part finished, and no robot timed out.
 //!
 //! A failed task's [`TaskResult::failure`] says why, in the first failed rule's words
-//! ([`ratchet_failure`], [`floss_failure`] and the binding's rules list them).
+//! ([`ratchet_failure`], [`floss_failure`] and the binding's rules list them), and its
+//! [`TaskResult::failure_kind`] names the rule without the numbers ([`FailureKind`]).
 
 use crate::rig::{Rig, RunEnd};
 use control::bind::{
@@ -38,6 +39,101 @@ pub const BEN_CLEARANCE_M: f64 = 0.05;
 /// Slack on a handshake's window for the control period in which a signal lands, s.
 const WINDOW_SLACK_S: f64 = 1e-6;
 
+/// Which rule a failed task broke: [`TaskResult::failure`] without its numbers, serialised
+/// as a stable snake_case string (`"stop_signal_missed"`), so that failures can be counted
+/// by kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum FailureKind {
+    /// A stop signal not noticed within the sender's dig-in, or never.
+    StopSignalMissed,
+    /// A stop noticed before the partner sent it.
+    PrematureStop,
+    /// The active robot never noticed the passive robot's tug, and the plan's time ran out.
+    TugMissed,
+    /// A phase or the plan timed out (`"timeout in <phase>"`).
+    Timeout,
+    /// A ratchet iteration advanced the group less than [`RATCHET_MIN_ADVANCE_M`].
+    ShortAdvance,
+    /// A floss stroke turned the group less than [`FLOSS_MIN_TURN_DEG`].
+    ShortTurn,
+    /// A floss stroke turned the group the same way as the stroke before.
+    SameWayTurn,
+    /// A box left the loop during a ratchet iteration or floss stroke.
+    BoxLeftLoop,
+    /// Binding or staging ended with a box outside the loop.
+    BoxNotEnclosed,
+    /// The rope does not cross itself: there is no loop.
+    NoLoop,
+    /// Ben ended binding in the group's path.
+    BenInTheWay,
+    /// Ben's scanner and rope detector showed no corner touched by the rope.
+    NoCornerSeen,
+    /// Ben crept to his corner and touched no rope.
+    NoRopeAtCorner,
+    /// A reason this classifier does not know (a bug: every reason this module writes has
+    /// a kind).
+    Other,
+}
+
+impl FailureKind {
+    /// The kind of a [`TaskResult::failure`] text written by this module.
+    pub fn of(failure: &str) -> FailureKind {
+        let f = failure;
+        if f.starts_with("stop signal missed") {
+            FailureKind::StopSignalMissed
+        } else if f.starts_with("premature stop") {
+            FailureKind::PrematureStop
+        } else if f.starts_with("tug missed") {
+            FailureKind::TugMissed
+        } else if f.starts_with("timeout in") {
+            FailureKind::Timeout
+        } else if f.starts_with("advanced ") {
+            FailureKind::ShortAdvance
+        } else if f.starts_with("turned ") && f.contains("less than") {
+            FailureKind::ShortTurn
+        } else if f.starts_with("turned ") && f.contains("the same way") {
+            FailureKind::SameWayTurn
+        } else if f.starts_with("box ") && f.ends_with("left the loop") {
+            FailureKind::BoxLeftLoop
+        } else if f.starts_with("box ")
+            && (f.ends_with("is not in the loop") || f.ends_with("is outside the loop"))
+        {
+            FailureKind::BoxNotEnclosed
+        } else if f == "the rope has no loop" {
+            FailureKind::NoLoop
+        } else if f.contains("is in the group's way") {
+            FailureKind::BenInTheWay
+        } else if f.contains("sees no corner touched by the rope") {
+            FailureKind::NoCornerSeen
+        } else if f.contains("found no rope at the corner") {
+            FailureKind::NoRopeAtCorner
+        } else {
+            FailureKind::Other
+        }
+    }
+
+    /// The snake_case name, as serialised.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            FailureKind::StopSignalMissed => "stop_signal_missed",
+            FailureKind::PrematureStop => "premature_stop",
+            FailureKind::TugMissed => "tug_missed",
+            FailureKind::Timeout => "timeout",
+            FailureKind::ShortAdvance => "short_advance",
+            FailureKind::ShortTurn => "short_turn",
+            FailureKind::SameWayTurn => "same_way_turn",
+            FailureKind::BoxLeftLoop => "box_left_loop",
+            FailureKind::BoxNotEnclosed => "box_not_enclosed",
+            FailureKind::NoLoop => "no_loop",
+            FailureKind::BenInTheWay => "ben_in_the_way",
+            FailureKind::NoCornerSeen => "no_corner_seen",
+            FailureKind::NoRopeAtCorner => "no_rope_at_corner",
+            FailureKind::Other => "other",
+        }
+    }
+}
+
 /// One task of a plan (a ratchet iteration, a floss stroke, a binding) and how it went.
 #[derive(Debug, Clone, Serialize)]
 pub struct TaskResult {
@@ -48,6 +144,13 @@ pub struct TaskResult {
     /// Why it failed, in the first failed rule's words (`"stop signal missed"`, `"premature
     /// stop"`, `"timeout in tow"`, `"box 2 left the loop"`, ...); null when it succeeded.
     pub failure: Option<String>,
+    /// The rule `failure` names, without its numbers; null when it succeeded.
+    pub failure_kind: Option<FailureKind>,
+    /// Binding: how far the corner Ben sensed lies from the corner the true rope touches
+    /// first from Bonnie's end, m (a judge's figure, never a controller's); null for the
+    /// other skills, or when either corner is missing.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub perception_error_m: Option<f64>,
     /// Simulated duration, s.
     pub duration_s: f64,
     /// Wall time it took, s.
@@ -122,7 +225,9 @@ fn result(
         },
         skill: skill.to_string(),
         success: failure.is_none(),
+        failure_kind: failure.as_deref().map(FailureKind::of),
         failure,
+        perception_error_m: None,
         duration_s: to.t - from.t,
         displacement_m: [d.x, d.y],
         rotation_deg: rot,
@@ -507,7 +612,8 @@ pub struct BindParams {
     /// When Bonnie and Ben wake, s after binding starts (the paper's timing delay: Clyde's
     /// calibration and first arc are over by then).
     pub wake_s: f64,
-    /// How far from the corner, along the diagonal, Ben's front stops before creeping, m.
+    /// How far from the corner, along its outward bisector, Ben's front stops before
+    /// creeping, m.
     pub approach_m: f64,
 }
 
@@ -551,9 +657,11 @@ pub fn ben_corner(rig: &Rig) -> Option<(DVec2, DVec2)> {
 }
 
 /// Binding (paper Figure 1) with robots `bonnie`, `clyde`, `ben` (rig indices). Clyde
-/// starts alone; at `p.wake_s` Bonnie and Ben wake (the paper's timing delay), Ben given
-/// the approach point of [`ben_corner`] in his own odometry frame (the perception the
-/// paper does not detail). Succeeds when the rope crosses itself and the loop so formed
+/// starts alone; at `p.wake_s` Bonnie and Ben wake (the paper's timing delay), Bonnie
+/// turning to the box nearest her in her scan, Ben going for the corner his scan and rope
+/// detector show (`control::perception`; the perception the paper does not detail).
+/// [`ben_corner`] is the truth his corner is judged against
+/// ([`TaskResult::perception_error_m`]). Succeeds when the rope crosses itself and the loop so formed
 /// encloses every box, every robot's part finished, within `max_s` s.
 pub fn bind(
     rig: &mut Rig,
@@ -581,77 +689,63 @@ pub fn bind(
         slots[bonnie] = Some(&mut bonnie_cal);
         rig.run(&mut slots, p.wake_s.min(max_s), frame)?;
     }
-    // "Bonnie turns toward the box nearest to her": its bearing from her heading.
-    let face_box_rad = {
-        let s = rig.world.state();
-        let me = s.body_position[rig.robots[bonnie].body];
-        let nearest = rig
-            .boxes
-            .iter()
-            .map(|&b| s.body_position[b])
-            .min_by(|a, b| a.distance(me).total_cmp(&b.distance(me)));
-        nearest.map_or(0.0, |c| {
-            let d = (c - me).to_angle() - s.body_angle[rig.robots[bonnie].body];
-            (d + std::f64::consts::PI).rem_euclid(std::f64::consts::TAU) - std::f64::consts::PI
-        })
-    };
-    let target = ben_corner(rig).map(|(corner, diag)| {
+    // What Ben's perception will be judged against: the corner the true rope touches first
+    // from Bonnie's end (never handed to a controller), and his odometry frame now.
+    let truth = ben_corner(rig);
+    let odo_frame = {
         let r = &rig.robots[ben];
         let s = rig.world.state();
-        let front = r.spec.half_length() + p.approach_m;
-        let world_point = corner + diag * front;
-        let world_heading = (-diag).to_angle();
-        // World → odometry: the transform that takes his true pose now to his odometry now.
-        let odo = r.sensors.odometry();
-        let (x, a) = (s.body_position[r.body], s.body_angle[r.body]);
-        let q = (world_point - x).rotate(DVec2::from_angle(odo.heading - a));
-        (
-            [odo.x + q.x, odo.y + q.y],
-            odo.heading + (world_heading - a),
-        )
-    });
+        (r.sensors.odometry(), s.body_position[r.body], s.body_angle[r.body])
+    };
     // Why the robots' parts did not all finish, if they did not.
-    let mut unfinished =
-        Some("no corner of the group touches the rope (Ben has no target)".to_string());
-    if let Some((approach, heading)) = target {
-        rig.log
-            .sink(&rig.robots[ben].name, rig.world.time())
-            .emit("found the corner nearest the rope and Bonnie");
-        let mut bo = BonnieBind::new(BonnieParams {
-            face_box_rad,
-            circle_bias: bonnie_cal.power().unwrap_or(p.bonnie.circle_bias),
-            ..p.bonnie
-        });
-        let mut be = BenBind::new(BenParams {
-            approach,
-            heading,
-            ..p.ben
-        });
+    // Bonnie finds the box nearest her with her scanner, Ben his corner with his scanner
+    // and rope detector (`control::perception`), each on waking.
+    let mut bo = BonnieBind::new(BonnieParams {
+        circle_bias: bonnie_cal.power().unwrap_or(p.bonnie.circle_bias),
+        ..p.bonnie
+    });
+    let mut be = BenBind::new(BenParams {
+        partner_marker: crate::rig::marker_code(bonnie),
+        approach_m: p.approach_m,
+        half_length_m: rig.robots[ben].spec.half_length(),
+        ..p.ben
+    });
+    let end = {
         let mut slots: Vec<Option<&mut dyn Controller>> =
             (0..rig.robots.len()).map(|_| None).collect();
         slots[clyde] = Some(&mut c);
         slots[bonnie] = Some(&mut bo);
         slots[ben] = Some(&mut be);
-        let end = rig.run(&mut slots, (t_end - rig.world.time()).max(0.0), frame)?;
-        drop(slots);
-        let names = |k: usize| rig.robots[k].name.clone();
-        unfinished = if be.state() == BenState::Failed {
-            Some(format!("{} found no rope at the corner", names(ben)))
+        rig.run(&mut slots, (t_end - rig.world.time()).max(0.0), frame)?
+    };
+    // Ben's sensed corner in the world, through his odometry frame at waking.
+    let perception_error_m = be.corner_odometry().zip(truth).map(|(q, (corner, _))| {
+        let (odo, x, a) = odo_frame;
+        let d = DVec2::new(q[0] - odo.x, q[1] - odo.y).rotate(DVec2::from_angle(a - odo.heading));
+        (x + d).distance(corner)
+    });
+    let names = |k: usize| rig.robots[k].name.clone();
+    // Why the robots' parts did not all finish, if they did not.
+    let unfinished = if be.state() == BenState::Failed {
+        Some(if be.corner_odometry().is_none() {
+            format!("{} sees no corner touched by the rope", names(ben))
         } else {
-            [
-                (clyde, c.state() == ClydeState::Done, c.state_name()),
-                (bonnie, bo.state() == BonnieState::Done, bo.state_name()),
-                (ben, be.state() == BenState::Done, be.state_name()),
-            ]
-            .into_iter()
-            .find(|(_, done, _)| !done)
-            .map(|(k, _, state)| format!("timeout in bind: {} still in `{state}`", names(k)))
-            .or_else(|| (end != RunEnd::Done).then(|| "timeout in bind".to_string()))
-        };
-    }
+            format!("{} found no rope at the corner", names(ben))
+        })
+    } else {
+        [
+            (clyde, c.state() == ClydeState::Done, c.state_name()),
+            (bonnie, bo.state() == BonnieState::Done, bo.state_name()),
+            (ben, be.state() == BenState::Done, be.state_name()),
+        ]
+        .into_iter()
+        .find(|(_, done, _)| !done)
+        .map(|(k, _, state)| format!("timeout in bind: {} still in `{state}`", names(k)))
+        .or_else(|| (end != RunEnd::Done).then(|| "timeout in bind".to_string()))
+    };
     let names: Vec<String> = rig.robots.iter().map(|r| r.name.clone()).collect();
     let ben_gap = ben_clearance(rig, bonnie, clyde, ben);
-    Ok(result(rig, "bind", &from, None, |o| {
+    let mut r = result(rig, "bind", &from, None, |o| {
         if let Some(f) = loop_failure(&o.outside, "is not in the loop") {
             return Some(f);
         }
@@ -668,7 +762,9 @@ pub fn bind(
                 names[ben], names[clyde]
             )
         })
-    }))
+    });
+    r.perception_error_m = perception_error_m;
+    Ok(r)
 }
 
 /// The first timeout a binding robot logged: `"timeout: turned only 120°"` (an arc's) →

@@ -3,7 +3,7 @@
 //! trials loop ([`crate::commands::trials::collect`], with `[faults.battery]` set by
 //! `--set`), each level's lines in a file of their own in the output folder (so a killed run
 //! resumes); then per level and skill the successes out of attempts with their Wilson 95 %
-//! interval, the failures by reason, a summary (`summary.json`, `summary.md`) and a figure of
+//! interval, the failures by kind, a summary (`summary.json`, `summary.md`) and a figure of
 //! each skill's reliability against the starting level with the paper's rates marked
 //! (`reliability.svg`, `reliability.png`).
 
@@ -19,7 +19,7 @@ use std::path::{Path, PathBuf};
 #[derive(clap::Subcommand, Debug)]
 pub enum ExperimentCommand {
     /// Each skill's reliability against the robots' starting battery level (Figure 9), with
-    /// Wilson 95 % intervals, failures by reason and the paper's rates marked.
+    /// Wilson 95 % intervals, failures by kind and the paper's rates marked.
     Reliability(ReliabilityArgs),
 }
 
@@ -119,14 +119,18 @@ impl Rate {
     }
 }
 
-/// Failed tasks of one skill for one reason.
+/// Failed tasks of one skill for one kind of reason.
 #[derive(Debug, Clone, Serialize)]
 pub struct Failures {
     /// The skill.
     pub skill: String,
-    /// The task's `failure` when its line has one; otherwise `world error: ...` when the
-    /// world failed, else `missed success definition`.
-    pub reason: String,
+    /// The task's `failure_kind` (`robots::tasks::FailureKind`: `stop_signal_missed`,
+    /// `timeout`, ...; for a line without one, the kind of its `failure` text);
+    /// `world_error` when the world failed; `missed_success_definition` when the line gives
+    /// no reason.
+    pub kind: String,
+    /// The first of these tasks' `failure` texts (or the world's error), as an example.
+    pub example: String,
     /// How many tasks.
     pub count: u64,
 }
@@ -145,7 +149,7 @@ pub struct Level {
     /// Per skill, the successes of the k-th task of the skill in a trial (k from 1): how the
     /// rate changes from the first iteration to the last as the battery drains.
     pub by_iteration: Vec<Vec<Rate>>,
-    /// Failed tasks grouped by skill and reason.
+    /// Failed tasks grouped by skill and kind.
     pub failures: Vec<Failures>,
 }
 
@@ -220,7 +224,7 @@ fn trials_args(a: &ReliabilityArgs, level: f64, out: PathBuf) -> TrialsArgs {
 pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Level {
     let mut skills: Vec<(String, u64, u64)> = Vec::new();
     let mut iters: BTreeMap<String, Vec<(u64, u64)>> = BTreeMap::new();
-    let mut fails: BTreeMap<(String, String), u64> = BTreeMap::new();
+    let mut fails: BTreeMap<(String, String), (u64, String)> = BTreeMap::new();
     for l in lines {
         let mut seen: BTreeMap<&str, usize> = BTreeMap::new();
         for t in &l.tasks {
@@ -242,12 +246,23 @@ pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Le
             it[*i].1 += 1;
             *i += 1;
             if !t.success {
-                let reason = match (&l.error, &t.failure) {
-                    (Some(e), _) => format!("world error: {e}"),
-                    (None, Some(f)) => f.clone(),
-                    (None, None) => "missed success definition".to_string(),
+                let (kind, example) = match (&l.error, &t.failure) {
+                    (Some(e), _) => ("world_error".to_string(), format!("world error: {e}")),
+                    (None, Some(f)) => (
+                        t.failure_kind.clone().unwrap_or_else(|| {
+                            robots::tasks::FailureKind::of(f).as_str().to_string()
+                        }),
+                        f.clone(),
+                    ),
+                    (None, None) => (
+                        "missed_success_definition".to_string(),
+                        "missed success definition".to_string(),
+                    ),
                 };
-                *fails.entry((t.skill.clone(), reason)).or_insert(0) += 1;
+                fails
+                    .entry((t.skill.clone(), kind))
+                    .or_insert((0, example))
+                    .0 += 1;
             }
         }
     }
@@ -265,9 +280,10 @@ pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Le
             .collect(),
         failures: fails
             .into_iter()
-            .map(|((skill, reason), count)| Failures {
+            .map(|((skill, kind), (count, example))| Failures {
                 skill,
-                reason,
+                kind,
+                example,
                 count,
             })
             .collect(),
@@ -349,7 +365,7 @@ fn write(path: &Path, text: &str) -> CliResult<()> {
 }
 
 /// The summary as a Markdown table: per level and skill, successes/attempts, rate and
-/// interval, and the failures by reason.
+/// interval, and the failures by kind.
 pub fn markdown(s: &ReliabilitySummary) -> String {
     let pct = |r: &Rate| {
         format!(
@@ -400,7 +416,7 @@ pub fn markdown(s: &ReliabilitySummary) -> String {
         let f: Vec<String> = l
             .failures
             .iter()
-            .map(|f| format!("{} {}: {}", f.skill, f.reason, f.count))
+            .map(|f| format!("{} {}: {}", f.skill, f.kind, f.count))
             .collect();
         t += &format!(
             " {} |\n",

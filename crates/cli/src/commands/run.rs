@@ -265,6 +265,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         sim_seconds: 0.0,
         wall_seconds: 0.0,
         real_time_factor: 0.0,
+        sensors: robots::sense::rig_report(&rig),
     };
     for (k, step) in steps.iter().enumerate() {
         // `parse_plan` makes one step of each item, so the items label the steps.

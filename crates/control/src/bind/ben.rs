@@ -4,8 +4,10 @@
 //! retensioned rope pushes him back, back off and park (`BenParams::park`), out of the
 //! way.
 //!
-//! Finding the corner is perception the paper does not detail; cordon hands Ben the
-//! corner's approach point in his own odometry frame (see `robots::tasks::bind`).
+//! Finding the corner is perception the paper does not detail: on waking Ben takes one range
+//! scan and one look with his rope detector and picks the convex corner the rope touches
+//! nearest Bonnie ([`crate::perception::ben_target`]); his approach point and heading follow
+//! from it in his own odometry frame.
 
 use super::moves::{DriveBy, GoTo};
 use crate::signals::StopDetector;
@@ -14,10 +16,15 @@ use crate::{transition, Command, Controller, EventSink, Observation, OdoPose};
 /// Numbers of Ben's binding.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BenParams {
-    /// Approach point on the diagonal, odometry frame [x, y], m.
-    pub approach: [f64; 2],
-    /// Heading along the diagonal towards the corner, odometry frame, rad.
-    pub heading: f64,
+    /// The code of the band Bonnie wears (her robot number, from 1): the corner nearest her
+    /// is his.
+    pub partner_marker: u8,
+    /// How far from the corner, along its outward bisector, his front stops before
+    /// creeping, m.
+    pub approach_m: f64,
+    /// Half his length, m: the approach point is `half_length_m + approach_m` out from the
+    /// corner.
+    pub half_length_m: f64,
     /// Travel speed, m/s, and power.
     pub speed_mps: f64,
     /// Travel power, fraction of full force.
@@ -50,8 +57,9 @@ pub struct BenParams {
 impl Default for BenParams {
     fn default() -> Self {
         Self {
-            approach: [0.0, 0.0],
-            heading: 0.0,
+            partner_marker: 1,
+            approach_m: 0.3,
+            half_length_m: 0.225,
             speed_mps: 0.15,
             power: 0.6,
             creep_speed_mps: 0.03,
@@ -70,6 +78,8 @@ impl Default for BenParams {
 /// States of Ben's binding.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum BenState {
+    /// Looking for the corner (one scan and one rope sighting).
+    Look,
     /// Going to the approach point.
     Approach,
     /// Creeping towards the corner until a claw touches the rope.
@@ -102,6 +112,8 @@ pub struct BenBind {
     mark: OdoPose,
     started: bool,
     driving_home: bool,
+    /// The corner he found, odometry frame, m.
+    corner: Option<[f64; 2]>,
 }
 
 impl BenBind {
@@ -109,20 +121,27 @@ impl BenBind {
     pub fn new(p: BenParams) -> Self {
         Self {
             p,
-            state: BenState::Approach,
+            state: BenState::Look,
             since: 0.0,
-            go: GoTo::new(p.approach, p.heading, p.speed_mps, p.power),
+            go: GoTo::new([0.0, 0.0], 0.0, p.speed_mps, p.power),
             drive: None,
             stall: StopDetector::new(1.0, 1.0),
             mark: OdoPose::default(),
             started: false,
             driving_home: false,
+            corner: None,
         }
     }
 
     /// The state.
     pub fn state(&self) -> BenState {
         self.state
+    }
+
+    /// The corner he found on waking, in his odometry frame [x, y], m (`None` before he
+    /// looked, or when he saw none).
+    pub fn corner_odometry(&self) -> Option<[f64; 2]> {
+        self.corner
     }
 }
 
@@ -133,11 +152,45 @@ impl Controller for BenBind {
         if !self.started {
             self.started = true;
             self.since = t;
-            ev.emit("awake: going to the corner");
+            ev.emit("awake: looking for the corner");
         }
         let touch = obs.claw_touch[0] || obs.claw_touch[1];
         loop {
             let next = match self.state {
+                BenState::Look => match crate::perception::ben_target(obs, p.partner_marker) {
+                    None => {
+                        ev.emit("no corner touched by the rope in sight");
+                        BenState::Failed
+                    }
+                    Some((corner, partner_seen)) => {
+                        // Robot frame → odometry frame, by his own odometry pose now.
+                        let o = obs.odometry;
+                        let (c, s) = (o.heading.cos(), o.heading.sin());
+                        let to_odo = |v: [f64; 2]| [c * v[0] - s * v[1], s * v[0] + c * v[1]];
+                        let reach = p.half_length_m + p.approach_m;
+                        let local = [
+                            corner.at[0] + corner.out[0] * reach,
+                            corner.at[1] + corner.out[1] * reach,
+                        ];
+                        let q = to_odo(local);
+                        let k = to_odo(corner.at);
+                        self.corner = Some([o.x + k[0], o.y + k[1]]);
+                        let heading = o.heading + (-corner.out[1]).atan2(-corner.out[0]);
+                        ev.emit(format!(
+                            "corner found at [{:.3}, {:.3}] m ahead/left{}: going to it",
+                            corner.at[0],
+                            corner.at[1],
+                            if partner_seen {
+                                ", the one nearest Bonnie"
+                            } else {
+                                ", nearest himself (Bonnie not in sight)"
+                            }
+                        ));
+                        self.go =
+                            GoTo::new([o.x + q[0], o.y + q[1]], heading, p.speed_mps, p.power);
+                        BenState::Approach
+                    }
+                },
                 BenState::Approach => {
                     if let Some(c) = self.go.step(obs) {
                         if !touch {
@@ -220,6 +273,7 @@ impl Controller for BenBind {
 
     fn state_name(&self) -> &'static str {
         match self.state {
+            BenState::Look => "looking for the corner",
             BenState::Approach => "going to the corner",
             BenState::Creep => "creeping to the rope",
             BenState::Pause => "stopped on the rope",
@@ -228,11 +282,15 @@ impl Controller for BenBind {
             BenState::BackOff => "backing off",
             BenState::Home => "going to park",
             BenState::Done => "dormant",
-            BenState::Failed => "dormant: no rope found",
+            BenState::Failed => "dormant: no corner or no rope found",
         }
     }
 
     fn done(&self) -> bool {
         matches!(self.state, BenState::Done | BenState::Failed)
+    }
+
+    fn wants_scan(&self) -> bool {
+        self.state == BenState::Look
     }
 }

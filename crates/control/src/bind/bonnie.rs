@@ -16,7 +16,9 @@ use crate::{transition, Command, Controller, EventSink, Observation};
 /// Numbers of Bonnie's binding.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BonnieParams {
-    /// Turn on waking, towards the box nearest her, rad (counter-clockwise positive).
+    /// Turn on waking when her scan shows no box, rad (counter-clockwise positive). With a
+    /// box in her scan she turns to the bearing of the nearest
+    /// ([`crate::perception::nearest_box_bearing`]).
     pub face_box_rad: f64,
     /// Translational compliance while Ben comes, fraction of full force.
     pub compliance_power: f64,
@@ -133,6 +135,8 @@ pub struct BonnieBind {
     /// Odometry heading that faces the group, rad (set when the move round ends).
     face_heading: Option<f64>,
     arc: Option<CompliantArc>,
+    /// The turn towards the nearest box, rad, once her scan has been read.
+    box_bearing: Option<f64>,
 }
 
 impl BonnieBind {
@@ -149,6 +153,7 @@ impl BonnieBind {
             face: None,
             face_heading: None,
             arc: None,
+            box_bearing: None,
         }
     }
 
@@ -174,10 +179,27 @@ impl Controller for BonnieBind {
         loop {
             let h0 = *self.start_heading.get_or_insert(obs.odometry.heading);
             let next = match self.state {
-                BonnieState::FaceBox => match turn_to(obs, h0 + p.face_box_rad, 0.3) {
-                    Some(c) => return c,
-                    None => BonnieState::Compliant,
-                },
+                BonnieState::FaceBox => {
+                    let turn = *self.box_bearing.get_or_insert_with(|| {
+                        match crate::perception::nearest_box_bearing(obs) {
+                            Some(b) => {
+                                ev.emit(format!(
+                                    "nearest box at {:.1}° in her scan: turning to it",
+                                    b.to_degrees()
+                                ));
+                                b
+                            }
+                            None => {
+                                ev.emit("no box in her scan: turning the default");
+                                p.face_box_rad
+                            }
+                        }
+                    });
+                    match turn_to(obs, h0 + turn, 0.3) {
+                        Some(c) => return c,
+                        None => BonnieState::Compliant,
+                    }
+                }
                 BonnieState::Compliant => {
                     // Armed once the turn's own tug on the rope has died away.
                     if !self.moved.armed() && t - self.since >= p.settle_s {
@@ -312,5 +334,9 @@ impl Controller for BonnieBind {
 
     fn done(&self) -> bool {
         self.state == BonnieState::Done
+    }
+
+    fn wants_scan(&self) -> bool {
+        self.state == BonnieState::FaceBox && self.box_bearing.is_none()
     }
 }

@@ -10,6 +10,7 @@ pub mod faults;
 pub mod generate;
 mod overrides;
 mod schema;
+pub mod sensors;
 
 pub use generate::{generate, GenerateParams, GeneratedScene, SceneSummary};
 pub use overrides::apply_overrides;
@@ -253,7 +254,7 @@ impl Scenario {
             .map(|(k, (r, &body))| {
                 let mut robot = robots::Robot::new(
                     r.name.clone(),
-                    robots::RobotSpec::of(r.kind),
+                    self.robot_spec(r.kind),
                     body,
                     r.battery,
                     f.seed,
@@ -285,6 +286,14 @@ impl Scenario {
             rope,
             f.control_rate_hz,
         ))
+    }
+
+    /// The spec of a robot of `kind` in this scenario: the kind's, with `[sensors]` applied.
+    pub fn robot_spec(&self, kind: robots::RobotKind) -> robots::RobotSpec {
+        self.file
+            .sensors
+            .unwrap_or_default()
+            .apply(robots::RobotSpec::of(kind))
     }
 
     /// The robot holding the rope's start and the one holding its end (indices among the

@@ -50,6 +50,10 @@ pub struct ScenarioFile {
     /// ([`super::faults`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub faults: Option<super::faults::FaultsSection>,
+    /// `[sensors]`: the range scanner's and rope detector's numbers, defaults when absent
+    /// ([`super::sensors`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensors: Option<super::sensors::SensorsSection>,
 }
 
 /// Checks a protocol section field by field, by the unit its name ends in: `_power` a
@@ -570,6 +574,9 @@ impl ScenarioFile {
         self.check_robots()?;
         if let Some(fa) = &self.faults {
             fa.validate()?;
+        }
+        if let Some(se) = &self.sensors {
+            se.validate()?;
         }
         if let Some(k) = held.iter().position(|h| !h) {
             return Err(err(

@@ -23,6 +23,14 @@ pub struct TrialTask {
     /// Why the task failed (null when it succeeded).
     #[serde(default)]
     pub failure: Option<String>,
+    /// The rule `failure` names, without its numbers (`robots::tasks::FailureKind`, snake
+    /// case: `stop_signal_missed`, `timeout`, ...); absent when the task succeeded.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub failure_kind: Option<String>,
+    /// Binding: how far Ben's sensed corner lies from the true one, m (absent for the other
+    /// skills).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub perception_error_m: Option<f64>,
     /// Simulated duration, s.
     pub duration_s: f64,
     /// Wall time the task took, s (measures the machine, not the trial).
@@ -176,6 +184,10 @@ pub struct TrialLine {
     /// none, so lines of scenes without faults are unchanged.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub faults: Option<FaultDraw>,
+    /// What each robot carried: sensor, whether the paper's robots had it, range, field of
+    /// view, noise (`robots::sense::SensorReport`).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub sensors: Vec<robots::sense::SensorReport>,
 }
 
 impl TrialLine {
@@ -205,6 +217,8 @@ impl TrialLine {
                     skill: t.skill.clone(),
                     success: t.success,
                     failure: t.failure.clone(),
+                    failure_kind: t.failure_kind.map(|k| k.as_str().to_string()),
+                    perception_error_m: t.perception_error_m,
                     duration_s: t.duration_s,
                     wall_seconds: t.wall_seconds,
                     displacement_m: t.displacement_m,
@@ -217,6 +231,7 @@ impl TrialLine {
             wall_seconds: r.wall_seconds,
             real_time_factor: r.real_time_factor,
             faults,
+            sensors: r.sensors.clone(),
         }
     }
 
