@@ -169,7 +169,10 @@ pub fn perceive(scan: &Scan) -> Percept {
     }
     for (m, pts) in clusters {
         if m != 0 {
-            let c = scale(pts.iter().fold([0.0, 0.0], |s, p| add(s, *p)), 1.0 / pts.len() as f64);
+            let c = scale(
+                pts.iter().fold([0.0, 0.0], |s, p| add(s, *p)),
+                1.0 / pts.len() as f64,
+            );
             out.robots.push(Sighting { marker: m, at: c });
             continue;
         }
@@ -211,7 +214,10 @@ pub fn perceive(scan: &Scan) -> Percept {
                     continue; // concave: two faces seen from inside their angle
                 }
                 let out_dir = unit(scale(add(unit(sub(fa, x)), unit(sub(fb, x))), -1.0));
-                out.corners.push(Corner { at: x, out: out_dir });
+                out.corners.push(Corner {
+                    at: x,
+                    out: out_dir,
+                });
             }
         }
         out.box_clusters.push(pts);

@@ -455,7 +455,8 @@ pub fn report(robots: &[(String, RobotSpec)]) -> Vec<SensorReport> {
             .map(|(n, _)| n.clone())
             .collect()
     };
-    let first = |pred: &dyn Fn(&RobotSpec) -> bool| robots.iter().map(|(_, s)| *s).find(|s| pred(s));
+    let first =
+        |pred: &dyn Fn(&RobotSpec) -> bool| robots.iter().map(|(_, s)| *s).find(|s| pred(s));
     let mut out = Vec::new();
     let odo = by(&|_| true);
     if !odo.is_empty() {
@@ -531,7 +532,10 @@ pub fn report(robots: &[(String, RobotSpec)]) -> Vec<SensorReport> {
 
 /// The `sensors` report of the robots of `rig`.
 pub fn rig_report(rig: &crate::Rig) -> Vec<SensorReport> {
-    let robots: Vec<(String, RobotSpec)> =
-        rig.robots.iter().map(|r| (r.name.clone(), r.spec)).collect();
+    let robots: Vec<(String, RobotSpec)> = rig
+        .robots
+        .iter()
+        .map(|r| (r.name.clone(), r.spec))
+        .collect();
     report(&robots)
 }

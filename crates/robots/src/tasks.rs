@@ -695,7 +695,11 @@ pub fn bind(
     let odo_frame = {
         let r = &rig.robots[ben];
         let s = rig.world.state();
-        (r.sensors.odometry(), s.body_position[r.body], s.body_angle[r.body])
+        (
+            r.sensors.odometry(),
+            s.body_position[r.body],
+            s.body_angle[r.body],
+        )
     };
     // Why the robots' parts did not all finish, if they did not.
     // Bonnie finds the box nearest her with her scanner, Ben his corner with his scanner

@@ -24,7 +24,10 @@ fn each_reason_has_its_kind_whatever_its_numbers() {
             "tug missed: timeout in ratchet (the plan's 400 s; the active robot towing)",
             TugMissed,
         ),
-        ("timeout in ratchet (the plan's 400 s; the active robot towing)", Timeout),
+        (
+            "timeout in ratchet (the plan's 400 s; the active robot towing)",
+            Timeout,
+        ),
         ("timeout in approach", Timeout),
         ("timeout in Clyde's turn (14° short)", Timeout),
         ("timeout in Clyde's turn (3° short)", Timeout),
@@ -32,7 +35,10 @@ fn each_reason_has_its_kind_whatever_its_numbers() {
         ("advanced 0.041 m, less than 0.1 m", ShortAdvance),
         ("advanced -0.200 m, less than 0.1 m", ShortAdvance),
         ("turned 2.0°, less than 10°", ShortTurn),
-        ("turned 35.1°, the same way as the stroke before", SameWayTurn),
+        (
+            "turned 35.1°, the same way as the stroke before",
+            SameWayTurn,
+        ),
         ("box 2 left the loop", BoxLeftLoop),
         ("box 1 is not in the loop", BoxNotEnclosed),
         ("box 3 is outside the loop", BoxNotEnclosed),
@@ -65,7 +71,11 @@ fn the_rules_own_texts_classify() {
     assert_eq!(FailureKind::of(&f), FailureKind::StopSignalMissed, "{f}");
     // Noticed before it was sent.
     let e = vec![
-        ev(1.0, "Clyde", "stop signal noticed: 0.01 m/s of 0.1 commanded"),
+        ev(
+            1.0,
+            "Clyde",
+            "stop signal noticed: 0.01 m/s of 0.1 commanded",
+        ),
         ev(5.0, "Bonnie", "stop signal sent: digging in"),
     ];
     let f = ratchet_failure(&e, "Clyde", "Bonnie", &p).unwrap();
