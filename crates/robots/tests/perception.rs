@@ -129,3 +129,20 @@ fn what_bens_sensors_cannot_see_does_not_change_his_decision() {
     let (k1, k3) = (d1.1.unwrap(), d3.1.unwrap());
     assert!((k3[0] - k1[0] - 0.03).abs() < 0.02, "{k1:?} → {k3:?}");
 }
+
+#[test]
+fn the_sensors_report_names_the_sensors_the_paper_did_not_have() {
+    let rig = robots::scenes::PaperScene::default().build().unwrap();
+    let report = robots::sense::rig_report(&rig);
+    let get = |name: &str| report.iter().find(|s| s.sensor == name).unwrap();
+    let scanner = get("range_scanner");
+    assert!(!scanner.in_paper);
+    assert_eq!(scanner.carried_by, ["Bonnie", "Clyde", "Ben"]);
+    assert_eq!(scanner.noise, Some(0.01));
+    assert_eq!(scanner.noise_unit, "m");
+    let rope = get("rope_detector");
+    assert!(!rope.in_paper);
+    assert_eq!(rope.carried_by, ["Ben"]);
+    assert!(get("sonar").in_paper);
+    assert_eq!(get("bump_ring").carried_by, ["Bonnie", "Clyde"]);
+}
