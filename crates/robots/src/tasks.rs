@@ -701,7 +701,6 @@ pub fn bind(
             s.body_angle[r.body],
         )
     };
-    // Why the robots' parts did not all finish, if they did not.
     // Bonnie finds the box nearest her with her scanner, Ben his corner with his scanner
     // and rope detector (`control::perception`), each on waking.
     let mut bo = BonnieBind::new(BonnieParams {
