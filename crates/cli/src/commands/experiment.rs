@@ -515,3 +515,32 @@ fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
     line_plot(path, &series, &axes, &[])
         .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(seed: u64, failure: &str, kind: Option<&str>) -> TrialLine {
+        let kind = kind.map_or(String::new(), |k| format!(r#","failure_kind":"{k}""#));
+        serde_json::from_str(&format!(
+            r#"{{"schema_version":1,"scenario":"paper","scenario_hash":"h","plan":["bind"],"seed_start":1,"runs":3,"seed":{seed},"success":false,"error":null,"tasks":[{{"skill":"bind","success":false,"failure":"{failure}"{kind},"duration_s":1.0,"wall_seconds":1.0,"displacement_m":[0.0,0.0],"rotation_deg":0.0,"enclosed":true}}],"sim_seconds":1.0,"wall_seconds":1.0,"real_time_factor":1.0}}"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn failures_group_by_kind_not_by_their_numbers() {
+        let lines = [
+            line(1, "timeout in Clyde's turn (14° short)", Some("timeout")),
+            line(2, "timeout in Clyde's turn (37° short)", Some("timeout")),
+            // A line without `failure_kind`: the kind of its text.
+            line(3, "timeout in Bonnie's turn (1° short)", None),
+        ];
+        let refs: Vec<&TrialLine> = lines.iter().collect();
+        let l = level_outcome(1.0, "f", &refs);
+        assert_eq!(l.failures.len(), 1, "{:?}", l.failures);
+        assert_eq!(l.failures[0].kind, "timeout");
+        assert_eq!(l.failures[0].count, 3);
+        assert_eq!(l.failures[0].example, "timeout in Clyde's turn (14° short)");
+    }
+}
