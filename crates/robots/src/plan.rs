@@ -76,6 +76,8 @@ pub struct PlanReport {
     /// same scenario and seed give the same hash on the same platform, so a committed hash
     /// checks a run's determinism without running it twice.
     pub state_hash: String,
+    /// What each robot carries ([`crate::sense::report`]).
+    pub sensors: Vec<crate::sense::SensorReport>,
 }
 
 /// [`physics::State::hash`] of `rig`'s world as 16 hex digits.
@@ -172,5 +174,6 @@ pub fn run_plan(
         wall_seconds: wall_s,
         real_time_factor: if wall_s > 0.0 { sim / wall_s } else { 0.0 },
         state_hash: state_hash(rig),
+        sensors: crate::sense::rig_report(rig),
     }
 }

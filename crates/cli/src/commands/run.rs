@@ -266,6 +266,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
         wall_seconds: 0.0,
         real_time_factor: 0.0,
         state_hash: robots::plan::state_hash(&rig),
+        sensors: robots::sense::rig_report(&rig),
     };
     for (k, step) in steps.iter().enumerate() {
         // `parse_plan` makes one step of each item, so the items label the steps.

@@ -15,4 +15,5 @@ mod ratchet_tow;
 mod replay;
 mod robots_scenario;
 mod scenario;
+mod sensors_section;
 mod tightening;

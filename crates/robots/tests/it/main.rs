@@ -4,5 +4,7 @@
 mod battery;
 mod calibrate;
 mod drive;
+mod failure_kind;
+mod perception;
 mod sensors;
 mod strict;
