@@ -10,6 +10,7 @@
 #![warn(missing_docs)]
 
 pub mod atomic;
+pub mod binding;
 pub mod figures;
 pub mod replay;
 pub mod scenario;

@@ -36,7 +36,8 @@ pub struct TighteningTrial {
     pub sim_final_speed: f64,
 }
 
-fn touching(dims: &[BoxDims], poses: &[Pose], tol: f64) -> Vec<[usize; 2]> {
+/// Touching pairs (1-based, in order) of boxes at `poses`: separating-axis gap at most `tol`, m.
+pub fn touching(dims: &[BoxDims], poses: &[Pose], tol: f64) -> Vec<[usize; 2]> {
     let corners: Vec<_> = dims.iter().zip(poses).map(|(d, p)| d.corners(p)).collect();
     let mut out = Vec::new();
     for i in 0..dims.len() {

@@ -21,6 +21,9 @@ pub enum ExperimentCommand {
     /// Each skill's reliability against the robots' starting battery level (Figure 9), with
     /// Wilson 95 % intervals, failures by reason and the paper's rates marked.
     Reliability(ReliabilityArgs),
+    /// Where boxes end after a lasso (and with --robots the robots' binding) pulls them tight,
+    /// against the wrapping analysis' prediction: agreement, jammed ends, perimeter error.
+    Binding(crate::commands::experiment_binding::BindingArgs),
 }
 
 /// Flags of `experiment reliability`.
@@ -48,6 +51,10 @@ pub struct ReliabilityArgs {
         allow_negative_numbers = true
     )]
     pub drain: f64,
+    /// A sweep of the drain instead of `--drain`: comma-separated J/J, each in [0, 1000].
+    /// Each drain's lines go in `DIR/drain-D/` (D as given).
+    #[arg(long, value_name = "D,D,...", conflicts_with = "drain")]
+    pub drains: Option<String>,
     /// Energy of a full battery, J, in (0, 1e9].
     #[arg(
         long,
@@ -81,6 +88,7 @@ pub struct ReliabilityArgs {
 pub fn dispatch(cmd: ExperimentCommand) -> CliResult<()> {
     match cmd {
         ExperimentCommand::Reliability(a) => reliability(a),
+        ExperimentCommand::Binding(a) => crate::commands::experiment_binding::run(a),
     }
 }
 
@@ -103,7 +111,8 @@ pub struct Rate {
 }
 
 impl Rate {
-    fn new(skill: &str, successes: u64, attempts: u64) -> Self {
+    /// `successes` of `attempts` of `skill`, with the Wilson 95 % interval.
+    pub fn new(skill: &str, successes: u64, attempts: u64) -> Self {
         let (lo, hi) = wilson95(successes, attempts);
         Self {
             skill: skill.to_string(),
@@ -134,6 +143,8 @@ pub struct Failures {
 /// One battery level's outcome.
 #[derive(Debug, Clone, Serialize)]
 pub struct Level {
+    /// J drawn per J of motor work in this level's trials.
+    pub drain: f64,
     /// Every robot's starting battery level, fraction.
     pub battery_start: f64,
     /// The file of this level's trial lines, relative to the output folder.
@@ -162,8 +173,10 @@ pub struct ReliabilitySummary {
     pub seed_start: u64,
     /// Trials per level.
     pub runs: u64,
-    /// J per J of motor work.
+    /// J per J of motor work (the first of `drains`).
     pub drain: f64,
+    /// The drains swept, J/J (one unless `--drains`).
+    pub drains: Vec<f64>,
     /// A full battery, J.
     pub capacity_j: f64,
     /// The levels, in the order given.
@@ -195,10 +208,34 @@ fn parse_levels(text: &str) -> CliResult<Vec<f64>> {
     Ok(out)
 }
 
-fn trials_args(a: &ReliabilityArgs, level: f64, out: PathBuf) -> TrialsArgs {
+fn parse_drains(a: &ReliabilityArgs) -> CliResult<Vec<f64>> {
+    let Some(text) = &a.drains else {
+        return Ok(vec![a.drain]);
+    };
+    let mut out = Vec::new();
+    for item in text.split(',') {
+        let v: f64 = item
+            .trim()
+            .parse()
+            .map_err(|_| CliError::input("--drains", format!("`{item}` is not a number")))?;
+        if !(v.is_finite() && (0.0..=1000.0).contains(&v)) {
+            return Err(CliError::input(
+                "--drains",
+                format!("{v} is outside [0, 1000]"),
+            ));
+        }
+        if out.contains(&v) {
+            return Err(CliError::input("--drains", format!("{v} is given twice")));
+        }
+        out.push(v);
+    }
+    Ok(out)
+}
+
+fn trials_args(a: &ReliabilityArgs, level: f64, drain: f64, out: PathBuf) -> TrialsArgs {
     let mut set = a.set.clone();
     set.push(format!("faults.battery.start={level:?}"));
-    set.push(format!("faults.battery.drain={:?}", a.drain));
+    set.push(format!("faults.battery.drain={drain:?}"));
     set.push(format!("faults.battery.capacity_j={:?}", a.capacity_j));
     TrialsArgs {
         scenario: a.scenario.clone(),
@@ -217,7 +254,7 @@ fn trials_args(a: &ReliabilityArgs, level: f64, out: PathBuf) -> TrialsArgs {
 }
 
 /// The outcome of one level's lines.
-pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Level {
+pub fn level_outcome(battery_start: f64, drain: f64, file: &str, lines: &[&TrialLine]) -> Level {
     let mut skills: Vec<(String, u64, u64)> = Vec::new();
     let mut iters: BTreeMap<String, Vec<(u64, u64)>> = BTreeMap::new();
     let mut fails: BTreeMap<(String, String), u64> = BTreeMap::new();
@@ -252,6 +289,7 @@ pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Le
         }
     }
     Level {
+        drain,
         battery_start,
         trials_file: file.to_string(),
         trials: lines.len() as u64,
@@ -276,6 +314,7 @@ pub fn level_outcome(battery_start: f64, file: &str, lines: &[&TrialLine]) -> Le
 
 fn reliability(a: ReliabilityArgs) -> CliResult<()> {
     let levels = parse_levels(&a.battery_levels)?;
+    let drains = parse_drains(&a)?;
     if !(a.drain.is_finite() && (0.0..=1000.0).contains(&a.drain)) {
         return Err(CliError::input(
             "--drain",
@@ -295,23 +334,36 @@ fn reliability(a: ReliabilityArgs) -> CliResult<()> {
         ));
     }
     // Every level's flags are checked (by a trials run's own validation) before any runs.
-    for &l in &levels {
-        trials::check(&trials_args(&a, l, a.out_dir.join("check.jsonl")))?;
+    for &d in &drains {
+        for &l in &levels {
+            trials::check(&trials_args(&a, l, d, a.out_dir.join("check.jsonl")))?;
+        }
     }
     std::fs::create_dir_all(&a.out_dir)
         .map_err(|e| CliError::Failed(format!("cannot create {}: {e}", a.out_dir.display())))?;
     let mut out = Vec::new();
     let mut plan = Vec::new();
     let mut fault = None;
-    for &l in &levels {
-        let file = format!("trials-battery-{:03}.jsonl", (l * 100.0).round() as u32);
-        eprintln!("cordon experiment reliability: battery {l}: {file}");
-        let done = trials::collect(&trials_args(&a, l, a.out_dir.join(&file)))?;
-        plan = done.summary.plan.clone();
-        let lines: Vec<&TrialLine> = done.lines.values().collect();
-        out.push(level_outcome(l, &file, &lines));
-        if fault.is_none() {
-            fault = done.fault;
+    for &d in &drains {
+        let sub = if a.drains.is_some() {
+            let sub = format!("drain-{d}/");
+            std::fs::create_dir_all(a.out_dir.join(&sub)).map_err(|e| {
+                CliError::Failed(format!("cannot create {}: {e}", a.out_dir.display()))
+            })?;
+            sub
+        } else {
+            String::new()
+        };
+        for &l in &levels {
+            let file = format!("{sub}trials-battery-{:03}.jsonl", (l * 100.0).round() as u32);
+            eprintln!("cordon experiment reliability: drain {d}, battery {l}: {file}");
+            let done = trials::collect(&trials_args(&a, l, d, a.out_dir.join(&file)))?;
+            plan = done.summary.plan.clone();
+            let lines: Vec<&TrialLine> = done.lines.values().collect();
+            out.push(level_outcome(l, d, &file, &lines));
+            if fault.is_none() {
+                fault = done.fault;
+            }
         }
     }
     let summary = ReliabilitySummary {
@@ -320,7 +372,8 @@ fn reliability(a: ReliabilityArgs) -> CliResult<()> {
         plan,
         seed_start: a.seed_start,
         runs: a.runs,
-        drain: a.drain,
+        drain: drains[0],
+        drains: drains.clone(),
         capacity_j: a.capacity_j,
         levels: out,
         paper: PAPER.iter().map(|&(s, k, n)| Rate::new(s, k, n)).collect(),
@@ -372,24 +425,30 @@ pub fn markdown(s: &ReliabilitySummary) -> String {
         }
         v
     };
+    let sweep = s.drains.len() > 1;
+    let drains: Vec<String> = s.drains.iter().map(|d| d.to_string()).collect();
     let mut t = format!(
         "Scenario `{}`, plan `{}`, {} trials per level (seeds {}..={}), drain {} J/J, capacity {} J. \
-         Successes/attempts (rate, Wilson 95 % interval).\n\n| battery start |",
+         Successes/attempts (rate, Wilson 95 % interval).\n\n|{} battery start |",
         s.scenario,
         s.plan.join(","),
         s.runs,
         s.seed_start,
         s.seed_start + s.runs.saturating_sub(1),
-        s.drain,
-        s.capacity_j
+        drains.join(", "),
+        s.capacity_j,
+        if sweep { " drain (J/J) |" } else { "" }
     );
     for k in &skills {
         t += &format!(" {k} |");
     }
     t += " failures |\n|---|";
-    t += &"---|".repeat(skills.len() + 1);
+    t += &"---|".repeat(skills.len() + 1 + usize::from(sweep));
     t.push('\n');
     for l in &s.levels {
+        if sweep {
+            t += &format!("| {} ", l.drain);
+        }
         t += &format!("| {:.0} % |", 100.0 * l.battery_start);
         for k in &skills {
             match l.skills.iter().find(|r| &r.skill == k) {
@@ -411,7 +470,7 @@ pub fn markdown(s: &ReliabilitySummary) -> String {
             }
         );
     }
-    t += "| paper |";
+    t += if sweep { "| | paper |" } else { "| paper |" };
     for k in &skills {
         match s.paper.iter().find(|r| &r.skill == k) {
             Some(r) => t += &format!(" {} |", pct(r)),
@@ -439,36 +498,45 @@ fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
             continue;
         }
         let flat = |y: f64| vec![(x0, 100.0 * y), (x1.max(x0 + 1e-9), 100.0 * y)];
-        series.push(Series {
-            name: p.skill.clone(),
-            points: s
-                .levels
-                .iter()
-                .map(|l| {
-                    let r = l.skills.iter().find(|r| r.skill == p.skill);
-                    (
-                        100.0 * l.battery_start,
-                        r.map_or(f64::NAN, |r| 100.0 * r.rate),
-                    )
-                })
-                .collect(),
-        });
-        series.push(Series {
-            name: format!("{} 95 % interval", p.skill),
-            points: s
-                .levels
-                .iter()
-                .flat_map(|l| {
-                    let r = l.skills.iter().find(|r| r.skill == p.skill);
-                    let x = 100.0 * l.battery_start;
-                    [
-                        (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[0])),
-                        (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[1])),
-                        (f64::NAN, f64::NAN),
-                    ]
-                })
-                .collect(),
-        });
+        let nd = s.drains.len().max(1);
+        for (j, &d) in s.drains.iter().enumerate() {
+            // Several drains: each drawn a little to the side, so that the bars do not overlap.
+            let dx = (j as f64 - 0.5 * (nd as f64 - 1.0)) * 0.8;
+            let levels: Vec<&Level> = s.levels.iter().filter(|l| l.drain == d).collect();
+            let label = if nd > 1 {
+                format!("{}, drain {d} J/J", p.skill)
+            } else {
+                p.skill.clone()
+            };
+            series.push(Series {
+                name: label.clone(),
+                points: levels
+                    .iter()
+                    .map(|l| {
+                        let r = l.skills.iter().find(|r| r.skill == p.skill);
+                        (
+                            100.0 * l.battery_start + dx,
+                            r.map_or(f64::NAN, |r| 100.0 * r.rate),
+                        )
+                    })
+                    .collect(),
+            });
+            series.push(Series {
+                name: format!("{label} 95 % interval"),
+                points: levels
+                    .iter()
+                    .flat_map(|l| {
+                        let r = l.skills.iter().find(|r| r.skill == p.skill);
+                        let x = 100.0 * l.battery_start + dx;
+                        [
+                            (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[0])),
+                            (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[1])),
+                            (f64::NAN, f64::NAN),
+                        ]
+                    })
+                    .collect(),
+            });
+        }
         series.push(Series {
             name: format!(
                 "paper {} {}/{} ({:.1} %)",
@@ -490,7 +558,12 @@ fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
     let axes = Axes::new(
         &format!(
             "Reliability against starting battery ({}, drain {} J/J)",
-            s.scenario, s.drain
+            s.scenario,
+            s.drains
+                .iter()
+                .map(|d| d.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
         ),
         "starting battery level (%)",
         "tasks succeeded (%)",

@@ -4,6 +4,7 @@ pub mod analyze_demo;
 pub mod demo;
 pub mod enumerate;
 pub mod experiment;
+pub mod experiment_binding;
 pub mod run;
 pub mod scenarios;
 pub mod settle;

@@ -231,6 +231,12 @@ pub fn snapshot_name(k: usize, item: &str) -> String {
 /// run with the report's `error` set (not an `Err`); `Err` is an output that could not be
 /// written.
 pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
+    execute_rig(p, out).map(|(report, _)| report)
+}
+
+/// [`execute`], returning the rig as the run left it (its world's end state) beside the
+/// report.
+pub fn execute_rig(p: Prepared, out: Outputs) -> CliResult<(PlanReport, Rig)> {
     let Prepared {
         scenario: sc,
         steps,
@@ -315,7 +321,7 @@ pub fn execute(p: Prepared, out: Outputs) -> CliResult<PlanReport> {
             .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))?;
     }
     total.real_time_factor = rate(total.sim_seconds, total.wall_seconds);
-    Ok(total)
+    Ok((total, rig))
 }
 
 /// Simulated seconds per wall second (0 when no wall time was measured).
