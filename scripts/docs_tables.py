@@ -310,12 +310,155 @@ def t_lasso():
             "(`docs/results/tightening-test.txt`):\n\n```text\n" + "\n".join(keep) + "\n```")
 
 
+def pct(r):
+    """`k/n (rate %, lo–hi %)` of a rate with its Wilson 95 % interval."""
+    if r is None:
+        return "—"
+    lo, hi = r["wilson95"]
+    return f"{r['successes']}/{r['attempts']} ({100 * r['rate']:.1f} %, {100 * lo:.1f}–{100 * hi:.1f} %)"
+
+
+BINDING_RUNS = [
+    ("binding", "lasso", "generated groups, lasso"),
+    ("binding-robots", "lasso", "generated groups (first 20), lasso"),
+    ("binding-robots", "robots", "generated groups (first 20), robots' binding"),
+    ("binding-tightening", "lasso", "tightening starts, lasso 25 s"),
+    ("binding-tightening-60s", "lasso", "tightening starts, lasso 60 s"),
+]
+
+
+def t_binding_summary():
+    rows = []
+    for folder, key, label in BINDING_RUNS:
+        try:
+            e = load(f"{folder}/summary.json")[key]
+        except FileNotFoundError:
+            continue
+        if e is None:
+            continue
+        pe = e["perimeter_error"]
+        causes = "; ".join(f"{c}: {k}" for c, k in e["causes"].items()) or "none"
+        rows.append([f"{label} (`{folder}`)", e["groups"], pct(e["agree"]), pct(e["agree_enumerate"]),
+                     pct(e["jammed"]), pct(e["not_at_rest"]),
+                     f"{100 * pe['mean']:+.2f} / {100 * pe['median']:+.2f} / {100 * pe['p90_abs']:.2f}",
+                     causes])
+    if not rows:
+        raise FileNotFoundError("binding/summary.json")
+    return table(["ends", "groups", "agree (same touching pairs, perimeter within 2 %)",
+                  "perimeter within 2 % of the nearest enumerated minimum",
+                  "jammed (relaxed end falls > 1 %)", "not at rest (> 1 mm/s)",
+                  "perimeter error mean / median / 90 % of |error| (%)", "disagreements by cause"], rows)
+
+
+def t_binding_thresholds():
+    rows = []
+    for folder, key, label in BINDING_RUNS:
+        try:
+            e = load(f"{folder}/summary.json")[key]
+        except FileNotFoundError:
+            continue
+        if e is None:
+            continue
+        rows.append([label] + [pct(r) for _, r in e["jammed_at"]])
+    ths = load("binding/summary.json")["lasso"]["jammed_at"]
+    return table(["ends"] + [f"jammed at a fall > {100 * t:g} %" for t, _ in ths], rows)
+
+
+def t_binding_claim():
+    e = load("binding/summary.json")["lasso"]
+    j = e["jammed"]
+    lo, hi = j["wilson95"]
+    if hi < 0.10:
+        verdict = ("**confirmed**: the upper end of the interval is below 10 %, so a lasso pulled tight "
+                   "round a group in general position ends jammed in fewer than one group in ten")
+    elif lo > 0.10:
+        verdict = ("**refuted**: the lower end of the interval is above 10 %, so more than one group in ten "
+                   "ends jammed")
+    else:
+        verdict = "**not decided** at this size: the interval spans 10 %"
+    r = load("binding-robots/summary.json")["robots"] if (RES / "binding-robots/summary.json").exists() else None
+    out = (f"Jammed ends of the lasso over {e['groups']} generated groups: {pct(j)}. With \"very rarely\" "
+           f"read as fewer than one in ten, the claim is {verdict}.")
+    if r is not None:
+        out += (f" The robots' binding over {r['groups']} groups: jammed {pct(r['jammed'])}; its binding "
+                f"task met the strict success rules in {pct(r['bind_success'])}.")
+    return out
+
+
+def t_binding_tightening():
+    a = load("binding-tightening/trials.jsonl")
+    b = {l["seed"]: l for l in load("binding-tightening-60s/trials.jsonl")}
+    rows = []
+    for l in a:
+        e, f = l["lasso"], b[l["seed"]]["lasso"]
+        p = l["prediction"]
+
+        def cell(x):
+            c = x["cause"] or "agrees"
+            return (f"{x['perimeter']:.3f} m, {c} (fall {100 * x['relax_drop']:.1f} %, "
+                    f"{1000 * x['speed_end']:.1f} mm/s)")
+        nm = e.get("nearest_minimum")
+        rows.append([l["seed"], f"{l['start_perimeter']:.3f}", f"{p['perimeter']:.3f}", cell(e), cell(f),
+                     "same" if e["contacts"] == p["contacts"] else f"{e['contacts']} vs {p['contacts']}",
+                     "—" if nm is None else f"{nm['settled_perimeter']:.3f} m, {nm['distance_m']:.3f} m away"])
+    return table(["start", "start perimeter (m)", "predicted (m)", "lasso 25 s", "lasso 60 s",
+                  "touching pairs (25 s vs predicted)", "nearest enumerated minimum (settled)"], rows)
+
+
+def t_reliability_match():
+    s = load("reliability/summary.json")
+    paper = {r["skill"]: r for r in s["paper"]}
+    rows = []
+    for l in s["levels"]:
+        cells = []
+        ok = True
+        for k in ("ratchet", "floss"):
+            r = next((x for x in l["skills"] if x["skill"] == k), None)
+            if r is None:
+                cells.append("—")
+                ok = False
+                continue
+            inside = r["wilson95"][0] <= paper[k]["rate"] <= r["wilson95"][1]
+            ok &= inside
+            cells.append(f"{100 * r['rate']:.1f} % ({'covers' if inside else 'misses'} "
+                         f"{100 * paper[k]['rate']:.1f} %)")
+        prem = sum(f["count"] for f in l["failures"] if f["reason"].startswith("premature stop"))
+        first = [it[0] for it in l["by_iteration"] if it and it[0]["skill"] == "ratchet"]
+        late = [r for it in l["by_iteration"] if it and it[0]["skill"] == "ratchet" for r in it[1:]]
+        fr = (f"{first[0]['attempts'] - first[0]['successes']} / "
+              f"{sum(r['attempts'] - r['successes'] for r in late)}") if first else "—"
+        rows.append([f"{l['drain']:g}", f"{100 * l['battery_start']:.0f} %"] + cells +
+                     ["yes" if ok else "no", prem, fr])
+    return table(["drain (J/J)", "battery start", "ratchet", "floss", "both cover the paper's rates",
+                  "premature stops", "ratchet failures: first iteration / later"], rows)
+
+
+def t_reliability_faults():
+    rows = []
+    base = RES / "reliability-faults"
+    if not base.exists():
+        raise FileNotFoundError("reliability-faults")
+    for d in sorted(base.iterdir()):
+        f = d / "summary.json"
+        if not f.exists():
+            continue
+        s = json.loads(f.read_text())
+        l = s["levels"][0]
+        sk = {r["skill"]: r for r in l["skills"]}
+        fails = "; ".join(f"{x['skill']} {x['reason']}: {x['count']}" for x in l["failures"]) or "none"
+        rows.append([d.name, pct(sk.get("ratchet")), pct(sk.get("floss")), fails])
+    return table(["fault (battery 100 %, no drain)", "ratchet", "floss", "failures"], rows)
+
+
 TABLES = {
     "battery": t_battery, "settle": t_settle, "lasso": t_lasso,
     "validate": t_validate, "demo": t_demo, "trials-paper": t_trials_paper,
     "trials-prebound": t_trials_prebound, "rope-friction": t_rope_friction, "sim": t_sim,
     "robot-runs": t_robot_runs, "enumerate": t_enumerate, "minima": t_minima,
     "classes": t_classes, "two-box": t_two_box, "machine": t_machine,
+    "binding-summary": t_binding_summary, "binding-thresholds": t_binding_thresholds,
+    "binding-claim": t_binding_claim, "binding-tightening": t_binding_tightening,
+    "reliability-match": t_reliability_match, "reliability-faults": t_reliability_faults,
 }
 
 
