@@ -388,7 +388,20 @@ fn reliability(a: ReliabilityArgs) -> CliResult<()> {
     write(&a.out_dir.join("summary.md"), &table)?;
     eprint!("{table}");
     for ext in ["svg", "png"] {
-        figure(&a.out_dir.join(format!("reliability.{ext}")), &summary)?;
+        figure(&a.out_dir.join(format!("reliability.{ext}")), &summary, None)?;
+        for (skill, _, _) in PAPER {
+            if summary
+                .levels
+                .iter()
+                .any(|l| l.skills.iter().any(|r| r.skill == skill))
+            {
+                figure(
+                    &a.out_dir.join(format!("reliability-{skill}.{ext}")),
+                    &summary,
+                    Some(skill),
+                )?;
+            }
+        }
     }
     match fault {
         Some(e) => Err(e),
@@ -481,7 +494,10 @@ pub fn markdown(s: &ReliabilitySummary) -> String {
     t
 }
 
-fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
+/// Each skill's rate against the starting level, one line per drain with its Wilson 95 %
+/// intervals as vertical bars in the same colour, and the paper's rate with its interval
+/// bounds as horizontal lines; `only` draws one skill.
+fn figure(path: &Path, s: &ReliabilitySummary, only: Option<&str>) -> CliResult<()> {
     let xs: Vec<f64> = s.levels.iter().map(|l| 100.0 * l.battery_start).collect();
     let (x0, x1) = xs
         .iter()
@@ -489,7 +505,7 @@ fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
             (a.min(x), b.max(x))
         });
     let mut series = Vec::new();
-    for p in &s.paper {
+    for p in s.paper.iter().filter(|p| only.is_none_or(|k| k == p.skill)) {
         if !s
             .levels
             .iter()
@@ -508,56 +524,48 @@ fn figure(path: &Path, s: &ReliabilitySummary) -> CliResult<()> {
             } else {
                 p.skill.clone()
             };
+            let mut points: Vec<(f64, f64)> = levels
+                .iter()
+                .map(|l| {
+                    let r = l.skills.iter().find(|r| r.skill == p.skill);
+                    (
+                        100.0 * l.battery_start + dx,
+                        r.map_or(f64::NAN, |r| 100.0 * r.rate),
+                    )
+                })
+                .collect();
+            for l in &levels {
+                let r = l.skills.iter().find(|r| r.skill == p.skill);
+                let x = 100.0 * l.battery_start + dx;
+                points.push((f64::NAN, f64::NAN));
+                points.push((x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[0])));
+                points.push((x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[1])));
+            }
             series.push(Series {
-                name: label.clone(),
-                points: levels
-                    .iter()
-                    .map(|l| {
-                        let r = l.skills.iter().find(|r| r.skill == p.skill);
-                        (
-                            100.0 * l.battery_start + dx,
-                            r.map_or(f64::NAN, |r| 100.0 * r.rate),
-                        )
-                    })
-                    .collect(),
+                name: format!("{label}, 95 % intervals"),
+                points,
             });
-            series.push(Series {
-                name: format!("{label} 95 % interval"),
-                points: levels
-                    .iter()
-                    .flat_map(|l| {
-                        let r = l.skills.iter().find(|r| r.skill == p.skill);
-                        let x = 100.0 * l.battery_start + dx;
-                        [
-                            (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[0])),
-                            (x, r.map_or(f64::NAN, |r| 100.0 * r.wilson95[1])),
-                            (f64::NAN, f64::NAN),
-                        ]
-                    })
-                    .collect(),
-            });
+        }
+        let mut paper = flat(p.rate);
+        for y in p.wilson95 {
+            paper.push((f64::NAN, f64::NAN));
+            paper.extend(flat(y));
         }
         series.push(Series {
             name: format!(
-                "paper {} {}/{} ({:.1} %)",
+                "paper {} {}/{} ({:.1} %) and its 95 % interval",
                 p.skill,
                 p.successes,
                 p.attempts,
                 100.0 * p.rate
             ),
-            points: flat(p.rate),
-        });
-        let mut band = flat(p.wilson95[0]);
-        band.push((f64::NAN, f64::NAN));
-        band.extend(flat(p.wilson95[1]));
-        series.push(Series {
-            name: format!("paper {} 95 % interval", p.skill),
-            points: band,
+            points: paper,
         });
     }
     let axes = Axes::new(
         &format!(
-            "Reliability against starting battery ({}, drain {} J/J)",
+            "{} reliability against starting battery ({}, drain {} J/J)",
+            only.unwrap_or("Skill"),
             s.scenario,
             s.drains
                 .iter()
