@@ -320,8 +320,9 @@ def pct(r):
 
 BINDING_RUNS = [
     ("binding", "lasso", "generated groups, lasso"),
-    ("binding-robots", "lasso", "generated groups (first 20), lasso"),
-    ("binding-robots", "robots", "generated groups (first 20), robots' binding"),
+    ("binding-90s", "lasso", "generated groups (first 12), lasso 90 s"),
+    ("binding-robots", "lasso", "generated groups (first 6), lasso"),
+    ("binding-robots", "robots", "generated groups (first 6), robots' binding"),
     ("binding-tightening", "lasso", "tightening starts, lasso 25 s"),
     ("binding-tightening-60s", "lasso", "tightening starts, lasso 60 s"),
 ]
@@ -339,15 +340,17 @@ def t_binding_summary():
         pe = e["perimeter_error"]
         causes = "; ".join(f"{c}: {k}" for c, k in e["causes"].items()) or "none"
         rows.append([f"{label} (`{folder}`)", e["groups"], pct(e["agree"]), pct(e["agree_enumerate"]),
-                     pct(e["jammed"]), pct(e["not_at_rest"]),
+                     pct(e["jammed"]), pct(e.get("jammed_at_rest")), pct(e["not_at_rest"]),
                      f"{100 * pe['mean']:+.2f} / {100 * pe['median']:+.2f} / {100 * pe['p90_abs']:.2f}",
                      causes])
     if not rows:
         raise FileNotFoundError("binding/summary.json")
     return table(["ends", "groups", "agree (same touching pairs, perimeter within 2 %)",
                   "perimeter within 2 % of the nearest enumerated minimum",
-                  "jammed (relaxed end falls > 1 %)", "not at rest (> 1 mm/s)",
-                  "perimeter error mean / median / 90 % of |error| (%)", "disagreements by cause"], rows)
+                  "jammed (relaxed end falls > 1 %)", "jammed among the ends at rest",
+                  "not at rest (> 1 mm/s)",
+                  "perimeter error mean / median / 90th percentile of its size (%)",
+                  "disagreements by cause"], rows)
 
 
 def t_binding_thresholds():
@@ -364,9 +367,7 @@ def t_binding_thresholds():
     return table(["ends"] + [f"jammed at a fall > {100 * t:g} %" for t, _ in ths], rows)
 
 
-def t_binding_claim():
-    e = load("binding/summary.json")["lasso"]
-    j = e["jammed"]
+def verdict(j):
     lo, hi = j["wilson95"]
     if hi < 0.10:
         verdict = ("**confirmed**: the upper end of the interval is below 10 %, so a lasso pulled tight "
@@ -376,9 +377,16 @@ def t_binding_claim():
                    "ends jammed")
     else:
         verdict = "**not decided** at this size: the interval spans 10 %"
+    return verdict
+
+
+def t_binding_claim():
+    e = load("binding/summary.json")["lasso"]
+    j, jr = e["jammed"], e["jammed_at_rest"]
     r = load("binding-robots/summary.json")["robots"] if (RES / "binding-robots/summary.json").exists() else None
     out = (f"Jammed ends of the lasso over {e['groups']} generated groups: {pct(j)}. With \"very rarely\" "
-           f"read as fewer than one in ten, the claim is {verdict}.")
+           f"read as fewer than one in ten, the claim is {verdict(j)}. Counting only the ends at rest "
+           f"(no box faster than 1 mm/s), jammed: {pct(jr)}; the claim is {verdict(jr)}.")
     if r is not None:
         out += (f" The robots' binding over {r['groups']} groups: jammed {pct(r['jammed'])}; its binding "
                 f"task met the strict success rules in {pct(r['bind_success'])}.")
@@ -395,7 +403,8 @@ def t_binding_tightening():
 
         def cell(x):
             c = x["cause"] or "agrees"
-            return (f"{x['perimeter']:.3f} m, {c} (fall {100 * x['relax_drop']:.1f} %, "
+            fall = 0.0 if abs(x["relax_drop"]) < 5e-4 else x["relax_drop"]
+            return (f"{x['perimeter']:.3f} m, {c} (fall {100 * fall:.1f} %, "
                     f"{1000 * x['speed_end']:.1f} mm/s)")
         nm = e.get("nearest_minimum")
         rows.append([l["seed"], f"{l['start_perimeter']:.3f}", f"{p['perimeter']:.3f}", cell(e), cell(f),

@@ -45,7 +45,11 @@ fn a_tiny_binding_run_writes_lines_summary_and_figures_and_resumes() {
         d,
     ];
     let out = cordon(&args);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     for f in [
         "trials.jsonl",
         "summary.json",
@@ -58,7 +62,12 @@ fn a_tiny_binding_run_writes_lines_summary_and_figures_and_resumes() {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
     let ls = lines(&dir.join("trials.jsonl"));
-    assert_eq!(ls.iter().map(|l| l["seed"].as_u64().unwrap()).collect::<Vec<_>>(), [1, 2]);
+    assert_eq!(
+        ls.iter()
+            .map(|l| l["seed"].as_u64().unwrap())
+            .collect::<Vec<_>>(),
+        [1, 2]
+    );
     let mut agree = 0;
     let mut jammed = 0;
     for l in &ls {
@@ -98,7 +107,10 @@ fn a_tiny_binding_run_writes_lines_summary_and_figures_and_resumes() {
     let again = cordon(&args);
     assert!(again.status.success());
     assert!(!String::from_utf8_lossy(&again.stderr).contains("done ("));
-    assert_eq!(std::fs::read_to_string(dir.join("trials.jsonl")).unwrap(), before);
+    assert_eq!(
+        std::fs::read_to_string(dir.join("trials.jsonl")).unwrap(),
+        before
+    );
     // Other flags into the same folder are refused.
     let mut other = args.to_vec();
     other[3] = "3";
@@ -113,13 +125,28 @@ fn a_tiny_binding_run_writes_lines_summary_and_figures_and_resumes() {
 fn bad_binding_flags_are_refused_naming_the_flag() {
     for (extra, flag) in [
         (vec!["--runs", "0"], "--runs"),
-        (vec!["--runs", "1", "--enumerate-res", "0"], "--enumerate-res"),
-        (vec!["--runs", "1", "--enumerate-dtheta-deg", "200"], "--enumerate-dtheta-deg"),
+        (
+            vec!["--runs", "1", "--enumerate-res", "0"],
+            "--enumerate-res",
+        ),
+        (
+            vec!["--runs", "1", "--enumerate-dtheta-deg", "200"],
+            "--enumerate-dtheta-deg",
+        ),
         (vec!["--runs", "1", "--box-count", "1"], "--box-count"),
         (vec!["--runs", "1", "--gap-m", "0.2..0.1"], "--gap-m"),
-        (vec!["--runs", "1", "--groups", "tightening", "--robots"], "--robots"),
-        (vec!["--runs", "1", "--groups", "tightening", "--box-count", "3"], "--groups"),
-        (vec!["--runs", "1", "--lasso-set", "world.nonsense=1"], "--lasso-set"),
+        (
+            vec!["--runs", "1", "--groups", "tightening", "--robots"],
+            "--robots",
+        ),
+        (
+            vec!["--runs", "1", "--groups", "tightening", "--box-count", "3"],
+            "--groups",
+        ),
+        (
+            vec!["--runs", "1", "--lasso-set", "world.nonsense=1"],
+            "--lasso-set",
+        ),
         (vec!["--runs", "1", "--jobs", "0"], "--jobs"),
     ] {
         let dir = temp("binding-bad");
@@ -149,13 +176,26 @@ fn the_tightening_groups_are_the_lasso_check_starts() {
         "--out",
         dir.to_str().unwrap(),
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let l = &lines(&dir.join("trials.jsonl"))[0];
     // crates/lab/tests/tightening.rs, first start (docs/results/tightening-test.txt):
     // perimeter 3.764 -> sim 3.391 / settle 3.425, all three pairs touching, agree.
-    assert!((l["start_perimeter"].as_f64().unwrap() - 3.764).abs() < 5e-4, "{l}");
-    assert!((l["lasso"]["perimeter"].as_f64().unwrap() - 3.391).abs() < 5e-4, "{l}");
-    assert!((l["prediction"]["perimeter"].as_f64().unwrap() - 3.425).abs() < 5e-4, "{l}");
+    assert!(
+        (l["start_perimeter"].as_f64().unwrap() - 3.764).abs() < 5e-4,
+        "{l}"
+    );
+    assert!(
+        (l["lasso"]["perimeter"].as_f64().unwrap() - 3.391).abs() < 5e-4,
+        "{l}"
+    );
+    assert!(
+        (l["prediction"]["perimeter"].as_f64().unwrap() - 3.425).abs() < 5e-4,
+        "{l}"
+    );
     assert!(l["enumeration"].is_null());
     let _ = std::fs::remove_dir_all(&dir);
 }
@@ -183,8 +223,15 @@ fn a_drain_sweep_writes_a_folder_per_drain_and_a_level_per_cell() {
         "--out-dir",
         d,
     ]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
-    for f in ["drain-0/trials-battery-100.jsonl", "drain-5/trials-battery-100.jsonl"] {
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    for f in [
+        "drain-0/trials-battery-100.jsonl",
+        "drain-5/trials-battery-100.jsonl",
+    ] {
         assert!(dir.join(f).is_file(), "{f} missing");
     }
     let l = &lines(&dir.join("drain-5/trials-battery-100.jsonl"))[0];
@@ -215,7 +262,10 @@ fn a_drain_sweep_writes_a_folder_per_drain_and_a_level_per_cell() {
             dir.to_str().unwrap(),
         ]);
         assert_eq!(out.status.code(), Some(2), "{bad}");
-        assert!(String::from_utf8_lossy(&out.stderr).contains("--drains"), "{bad}");
+        assert!(
+            String::from_utf8_lossy(&out.stderr).contains("--drains"),
+            "{bad}"
+        );
         assert!(!dir.exists());
     }
 }

@@ -55,7 +55,13 @@ pub const LASSO_SEGMENTS_PER_M: f64 = 14.0;
 /// drives at (∓2R, 1.455R) that pull them apart along x at [`LASSO_SPEED`] with
 /// [`LASSO_FORCE_N`]. The built-in `lasso` is this with R = 1.1 m. The run lasts long enough
 /// for the drives to take in the loop twice over, at least 25 s.
-pub fn lasso_scene(name: &str, seed: u64, dims: &[BoxDims], poses: &[Pose], masses: &[f64]) -> String {
+pub fn lasso_scene(
+    name: &str,
+    seed: u64,
+    dims: &[BoxDims],
+    poses: &[Pose],
+    masses: &[f64],
+) -> String {
     let n = dims.len().max(1) as f64;
     let centroid = poses.iter().fold(DVec2::ZERO, |a, p| a + p.position) / n;
     let reach = dims
@@ -89,14 +95,23 @@ pub fn lasso_scene(name: &str, seed: u64, dims: &[BoxDims], poses: &[Pose], mass
         let c = p.position - centroid;
         let _ = writeln!(t, "\n[[box]]");
         let _ = writeln!(t, "size = [{}, {}]", d.length, d.width);
-        let _ = writeln!(t, "pose = [{:?}, {:?}, {:?}]", c.x, c.y, p.heading.to_degrees());
+        let _ = writeln!(
+            t,
+            "pose = [{:?}, {:?}, {:?}]",
+            c.x,
+            c.y,
+            p.heading.to_degrees()
+        );
         let _ = writeln!(t, "mass = {m}");
     }
     let _ = writeln!(t, "\n[rope]");
     let _ = writeln!(t, "segments = {segments}");
     let _ = writeln!(t, "friction = 0.3");
     let _ = writeln!(t, "floor_friction = 0.3");
-    let pts: Vec<String> = path.iter().map(|p| format!("[{:.6}, {:.6}]", p.x, p.y)).collect();
+    let pts: Vec<String> = path
+        .iter()
+        .map(|p| format!("[{:.6}, {:.6}]", p.x, p.y))
+        .collect();
     let _ = writeln!(t, "path = [{}]", pts.join(", "));
     let _ = writeln!(t, "start = {{ puller = 1 }}");
     let _ = writeln!(t, "end = {{ puller = 2 }}");
@@ -232,8 +247,9 @@ pub fn compare(
     } else if jammed {
         Some("jammed")
     } else if relaxed_contacts == prediction.contacts
-        && relaxed_perimeter
-            .is_some_and(|r| (r - prediction.perimeter).abs() <= AGREE_PERIMETER * prediction.perimeter)
+        && relaxed_perimeter.is_some_and(|r| {
+            (r - prediction.perimeter).abs() <= AGREE_PERIMETER * prediction.perimeter
+        })
     {
         Some("relaxes to the prediction")
     } else if perimeter_error.abs() <= AGREE_PERIMETER {
@@ -325,7 +341,8 @@ fn nearest(
                 .map(|((p, q), dim)| {
                     let p = image(p);
                     (p.position - DVec2::new(q.x, q.y)).length()
-                        + heading_gap(p.heading, q.heading_deg.to_radians()) * dim.radius_of_gyration()
+                        + heading_gap(p.heading, q.heading_deg.to_radians())
+                            * dim.radius_of_gyration()
                 })
                 .fold(0.0, f64::max);
             if best.is_none_or(|(_, b)| d < b) {
@@ -341,7 +358,8 @@ fn nearest(
             settled_perimeter: m.settled.perimeter,
             kind: m.kind,
             distance_m: d,
-            agree: (end_perimeter - m.settled.perimeter).abs() <= AGREE_PERIMETER * m.settled.perimeter,
+            agree: (end_perimeter - m.settled.perimeter).abs()
+                <= AGREE_PERIMETER * m.settled.perimeter,
         }
     })
 }

@@ -355,7 +355,10 @@ fn reliability(a: ReliabilityArgs) -> CliResult<()> {
             String::new()
         };
         for &l in &levels {
-            let file = format!("{sub}trials-battery-{:03}.jsonl", (l * 100.0).round() as u32);
+            let file = format!(
+                "{sub}trials-battery-{:03}.jsonl",
+                (l * 100.0).round() as u32
+            );
             eprintln!("cordon experiment reliability: drain {d}, battery {l}: {file}");
             let done = trials::collect(&trials_args(&a, l, d, a.out_dir.join(&file)))?;
             plan = done.summary.plan.clone();
@@ -388,7 +391,11 @@ fn reliability(a: ReliabilityArgs) -> CliResult<()> {
     write(&a.out_dir.join("summary.md"), &table)?;
     eprint!("{table}");
     for ext in ["svg", "png"] {
-        figure(&a.out_dir.join(format!("reliability.{ext}")), &summary, None)?;
+        figure(
+            &a.out_dir.join(format!("reliability.{ext}")),
+            &summary,
+            None,
+        )?;
         for (skill, _, _) in PAPER {
             if summary
                 .levels

@@ -105,11 +105,17 @@ fn check(a: &BindingArgs) -> CliResult<()> {
         ));
     }
     if a.seed_start.checked_add(a.runs).is_none() {
-        return Err(CliError::input("--seed-start", "the last seed overflows u64"));
+        return Err(CliError::input(
+            "--seed-start",
+            "the last seed overflows u64",
+        ));
     }
     if let Some(j) = a.jobs {
         if !(1..=1024).contains(&j) {
-            return Err(CliError::input("--jobs", format!("must be in 1..=1024, got {j}")));
+            return Err(CliError::input(
+                "--jobs",
+                format!("must be in 1..=1024, got {j}"),
+            ));
         }
     }
     if !(a.enumerate_dtheta_deg.is_finite() && (1.0..=90.0).contains(&a.enumerate_dtheta_deg)) {
@@ -284,7 +290,9 @@ fn box_speed(world: &physics::World, dims: &[BoxDims]) -> f64 {
     let s = world.state();
     dims.iter()
         .enumerate()
-        .map(|(i, d)| s.body_velocity[i].length() + s.body_angular_velocity[i].abs() * d.radius_of_gyration())
+        .map(|(i, d)| {
+            s.body_velocity[i].length() + s.body_angular_velocity[i].abs() * d.radius_of_gyration()
+        })
         .fold(0.0, f64::max)
 }
 
@@ -321,8 +329,12 @@ fn trial(a: &BindingArgs, cfg: &str, seed: u64, starts: &[Vec<Pose>]) -> CliResu
         None
     } else {
         let t0 = std::time::Instant::now();
-        let spec = Spec::new(g.dims.clone(), a.enumerate_dtheta_deg.to_radians(), a.enumerate_res)
-            .map_err(|e| CliError::Failed(format!("group {seed}: enumerate: {e}")))?;
+        let spec = Spec::new(
+            g.dims.clone(),
+            a.enumerate_dtheta_deg.to_radians(),
+            a.enumerate_res,
+        )
+        .map_err(|e| CliError::Failed(format!("group {seed}: enumerate: {e}")))?;
         let opts = Options {
             max_minima: 100,
             ..Options::default()
@@ -427,6 +439,9 @@ pub struct EndSummary {
     pub agree_enumerate: Option<Rate>,
     /// Ends not at a local minimum: the relaxed end falls more than 1 %.
     pub jammed: Rate,
+    /// Jammed among the ends at rest (no box faster than 1 mm/s): the rate a run's length
+    /// does not blur.
+    pub jammed_at_rest: Rate,
     /// The jammed rate at other thresholds of the fall: (threshold fraction, rate).
     pub jammed_at: Vec<(f64, Rate)>,
     /// Ends whose fastest box moves faster than 1 mm/s.
@@ -486,7 +501,11 @@ fn stats(v: &[f64]) -> Stats {
 }
 
 fn end_summary(lines: &[Value], key: &str) -> Option<EndSummary> {
-    let ends: Vec<&Value> = lines.iter().map(|l| &l[key]).filter(|v| v.is_object()).collect();
+    let ends: Vec<&Value> = lines
+        .iter()
+        .map(|l| &l[key])
+        .filter(|v| v.is_object())
+        .collect();
     let contacts_differ = lines
         .iter()
         .filter(|l| l[key].is_object() && l[key]["contacts"] != l["prediction"]["contacts"])
@@ -497,8 +516,14 @@ fn end_summary(lines: &[Value], key: &str) -> Option<EndSummary> {
     let n = ends.len() as u64;
     let count = |f: &dyn Fn(&Value) -> bool| ends.iter().filter(|v| f(v)).count() as u64;
     let rate = |name: &str, k: u64, n: u64| Rate::new(name, k, n);
-    let drops: Vec<f64> = ends.iter().filter_map(|v| v["relax_drop"].as_f64()).collect();
-    let errors: Vec<f64> = ends.iter().filter_map(|v| v["perimeter_error"].as_f64()).collect();
+    let drops: Vec<f64> = ends
+        .iter()
+        .filter_map(|v| v["relax_drop"].as_f64())
+        .collect();
+    let errors: Vec<f64> = ends
+        .iter()
+        .filter_map(|v| v["perimeter_error"].as_f64())
+        .collect();
     let with_min: Vec<&Value> = ends
         .iter()
         .map(|v| &v["nearest_minimum"])
@@ -510,18 +535,29 @@ fn end_summary(lines: &[Value], key: &str) -> Option<EndSummary> {
             *causes.entry(c.to_string()).or_insert(0) += 1;
         }
     }
-    let dist: Vec<f64> = with_min.iter().filter_map(|m| m["distance_m"].as_f64()).collect();
+    let dist: Vec<f64> = with_min
+        .iter()
+        .filter_map(|m| m["distance_m"].as_f64())
+        .collect();
     Some(EndSummary {
         groups: n,
         agree: rate("agree", count(&|v| v["agree"] == json!(true)), n),
         agree_enumerate: (!with_min.is_empty()).then(|| {
             rate(
                 "agree_enumerate",
-                with_min.iter().filter(|m| m["agree"] == json!(true)).count() as u64,
+                with_min
+                    .iter()
+                    .filter(|m| m["agree"] == json!(true))
+                    .count() as u64,
                 with_min.len() as u64,
             )
         }),
         jammed: rate("jammed", count(&|v| v["jammed"] == json!(true)), n),
+        jammed_at_rest: rate(
+            "jammed_at_rest",
+            count(&|v| v["jammed"] == json!(true) && at_rest(v)),
+            count(&at_rest),
+        ),
         jammed_at: JAM_THRESHOLDS
             .iter()
             .map(|&t| {
@@ -537,7 +573,11 @@ fn end_summary(lines: &[Value], key: &str) -> Option<EndSummary> {
             .collect(),
         not_at_rest: rate(
             "not_at_rest",
-            count(&|v| v["speed_end"].as_f64().is_some_and(|s| s > binding::REST_SPEED)),
+            count(&|v| {
+                v["speed_end"]
+                    .as_f64()
+                    .is_some_and(|s| s > binding::REST_SPEED)
+            }),
             n,
         ),
         causes,
@@ -553,6 +593,13 @@ fn end_summary(lines: &[Value], key: &str) -> Option<EndSummary> {
         bind_success: (key == "robots")
             .then(|| rate("bind", count(&|v| v["bind_success"] == json!(true)), n)),
     })
+}
+
+/// The end's fastest box is at most [`binding::REST_SPEED`].
+fn at_rest(v: &Value) -> bool {
+    v["speed_end"]
+        .as_f64()
+        .is_some_and(|s| s <= binding::REST_SPEED)
 }
 
 /// `summary.json`.
@@ -616,7 +663,9 @@ pub fn run(a: BindingArgs) -> CliResult<()> {
                 let mut f = file.lock().expect("lines file lock");
                 writeln!(f, "{text}")
                     .and_then(|()| f.flush())
-                    .map_err(|e| CliError::Failed(format!("cannot write {}: {e}", path.display())))?;
+                    .map_err(|e| {
+                        CliError::Failed(format!("cannot write {}: {e}", path.display()))
+                    })?;
             }
             let k = finished.fetch_add(1, std::sync::atomic::Ordering::Relaxed) + 1;
             eprintln!(
@@ -764,10 +813,15 @@ fn histogram(
         })
         .filter(|(_, v)| !v.is_empty())
         .collect();
-    let all: Vec<f64> = samples.iter().flat_map(|(_, v)| v.iter().copied()).collect();
+    let all: Vec<f64> = samples
+        .iter()
+        .flat_map(|(_, v)| v.iter().copied())
+        .collect();
     let (mut lo, mut hi) = all
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| {
+            (a.min(x), b.max(x))
+        });
     if !lo.is_finite() {
         (lo, hi) = (0.0, 1.0);
     }
