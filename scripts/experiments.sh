@@ -40,6 +40,8 @@ if [[ "${1:-}" != "--render-only" ]]; then
         set -- $f
         $C experiment reliability prebound --runs 2 --battery-levels 1.0 --set "$2" \
             --plan ratchet:3,floss:2 --jobs 1 --progress lines --out-dir "$R/reliability-faults/$1"
+        # One level each: the figures say nothing the summary does not.
+        rm -f "$R/reliability-faults/$1"/reliability*.svg "$R/reliability-faults/$1"/reliability*.png
     done
 fi
 python3 scripts/docs_tables.py

@@ -12,9 +12,11 @@
 /// above. `CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_drift_rate=0.2"`
 /// runs the same starts on the swept rope.
 /// `cargo test --release -p lab --test tightening -- --ignored
-/// --nocapture` prints each trial.
+/// --nocapture` prints each trial. Why each start disagrees (still moving, jammed by friction,
+/// or the descent stopping in a higher valley than the lasso finds): docs/binding.md, from
+/// `cordon experiment binding --groups tightening --runs 10`.
 #[test]
-#[ignore]
+#[ignore = "fails: 3 of 10 starts agree, 8 asked (docs/binding.md)"]
 fn lasso_ends_where_the_potential_settles() {
     // CORDON_TIGHTENING_SET="world.rope_corner_radius=0.039" runs the same starts with
     // overrides (separated by `;`, since values may hold commas).
