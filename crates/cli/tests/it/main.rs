@@ -6,6 +6,7 @@ mod analysis_cli;
 mod demo_cli;
 mod determinism;
 mod e2e;
+mod experiment_binding_cli;
 mod experiment_cli;
 mod generated_cli;
 mod issue_19_hostile_input;
