@@ -433,7 +433,7 @@ def t_reliability_match():
             ok &= inside
             cells.append(f"{100 * r['rate']:.1f} % ({'covers' if inside else 'misses'} "
                          f"{100 * paper[k]['rate']:.1f} %)")
-        prem = sum(f["count"] for f in l["failures"] if f["reason"].startswith("premature stop"))
+        prem = sum(f["count"] for f in l["failures"] if f["kind"] == "premature_stop")
         first = [it[0] for it in l["by_iteration"] if it and it[0]["skill"] == "ratchet"]
         late = [r for it in l["by_iteration"] if it and it[0]["skill"] == "ratchet" for r in it[1:]]
         fr = (f"{first[0]['attempts'] - first[0]['successes']} / "
@@ -456,7 +456,7 @@ def t_reliability_faults():
         s = json.loads(f.read_text())
         l = s["levels"][0]
         sk = {r["skill"]: r for r in l["skills"]}
-        fails = "; ".join(f"{x['skill']} {x['reason']}: {x['count']}" for x in l["failures"]) or "none"
+        fails = "; ".join(f"{x['skill']} {x['kind']}: {x['count']}" for x in l["failures"]) or "none"
         rows.append([d.name, pct(sk.get("ratchet")), pct(sk.get("floss")), fails])
     return table(["fault (battery 100 %, no drain)", "ratchet", "floss", "failures"], rows)
 
