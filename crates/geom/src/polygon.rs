@@ -175,3 +175,55 @@ pub fn polygon_depth(vertices: &[DVec2], p: DVec2) -> f64 {
     }
     d
 }
+
+/// Gap between two convex polygons (vertices in order, either turn), m: their Euclidean
+/// distance when apart, minus the penetration depth along the best separating axis when
+/// they overlap.
+pub fn convex_gap(a: &[DVec2], b: &[DVec2]) -> f64 {
+    fn axis_gap(a: &[DVec2], b: &[DVec2]) -> f64 {
+        let n = a.len();
+        let centroid = a.iter().copied().sum::<DVec2>() / n as f64;
+        let mut best = f64::NEG_INFINITY;
+        for i in 0..n {
+            let (p, q) = (a[i], a[(i + 1) % n]);
+            let e = q - p;
+            if e.length_squared() == 0.0 {
+                continue;
+            }
+            let mut nrm = DVec2::new(e.y, -e.x).normalize();
+            if nrm.dot(centroid - p) > 0.0 {
+                nrm = -nrm;
+            }
+            let gap = b
+                .iter()
+                .map(|&v| nrm.dot(v - p))
+                .fold(f64::INFINITY, f64::min);
+            best = best.max(gap);
+        }
+        best
+    }
+    let sat = if a.len() >= 3 && b.len() >= 3 {
+        axis_gap(a, b).max(axis_gap(b, a))
+    } else {
+        0.0
+    };
+    if sat < 0.0 {
+        return sat;
+    }
+    let point_segment = |p: DVec2, s: DVec2, t: DVec2| {
+        let st = t - s;
+        let u = if st.length_squared() > 0.0 {
+            ((p - s).dot(st) / st.length_squared()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        p.distance(s + st * u)
+    };
+    let one_way = |a: &[DVec2], b: &[DVec2]| {
+        let n = b.len();
+        a.iter()
+            .flat_map(|&p| (0..n).map(move |k| point_segment(p, b[k], b[(k + 1) % n])))
+            .fold(f64::INFINITY, f64::min)
+    };
+    one_way(a, b).min(one_way(b, a))
+}

@@ -816,5 +816,5 @@ pub fn ben_clearance(rig: &Rig, bonnie: usize, clyde: usize, ben: usize) -> f64 
     swept.extend(corners.iter().map(|&c| c + dir * reach));
     let hull = geom::convex_hull(&swept);
     let ben_body = crate::metrics::body_corners(&rig.world, rig.robots[ben].body);
-    crate::metrics::convex_gap(&ben_body, &hull)
+    geom::polygon::convex_gap(&ben_body, &hull)
 }

@@ -1,14 +1,8 @@
 //! The `cordon analyze enumerate | settle | slice | demo` commands as a user runs them: JSON fields,
 //! exit codes, and that bad input is refused with the flag named and nothing on stdout.
 
-use std::process::{Command, Output};
-
-fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
+use crate::common::cordon;
+use std::process::Output;
 
 fn json(out: &Output) -> serde_json::Value {
     assert!(

@@ -2,15 +2,8 @@
 //! a plan whose task fails still writes them and exits 3; bad input exits 2 naming the flag,
 //! with nothing written.
 
+use crate::common::cordon;
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-pub(crate) fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
 
 /// A fresh folder for one test; its `out` child is the demo's output folder.
 pub(crate) fn scratch(test: &str) -> PathBuf {

@@ -2,15 +2,8 @@
 //! tiny size: their files, the summary against the lines, resuming, and bad flags refused
 //! (exit 2, nothing written).
 
+use crate::common::cordon;
 use std::path::{Path, PathBuf};
-use std::process::Command;
-
-fn cordon(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
 
 fn temp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("cordon-{name}-{}", std::process::id()));

@@ -1,14 +1,7 @@
 //! `cordon experiment reliability` on a tiny size: its files, the summary's rates and
 //! intervals, the faults in each trial line, and bad flags refused (exit 2, nothing written).
 
-use std::process::Command;
-
-fn cordon(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
+use crate::common::cordon;
 
 #[test]
 fn a_tiny_reliability_run_writes_lines_summary_and_figures() {

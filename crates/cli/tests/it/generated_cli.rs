@@ -2,14 +2,7 @@
 //! `trials --generated` runs one scene per seed with its hash in each line, and bad flags
 //! are refused with exit 2 naming the flag, nothing written.
 
-use std::process::{Command, Output};
-
-fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
+use crate::common::cordon;
 
 #[test]
 fn a_generated_scene_runs_through_the_cli() {

@@ -3,6 +3,7 @@
 //! The end-to-end runs (tier 2) are in `e2e/`.
 
 mod analysis_cli;
+mod common;
 mod demo_cli;
 mod determinism;
 mod e2e;

@@ -1,14 +1,7 @@
 //! `cordon sim` with puller bodies: a bad `radius` exits 2 naming the field; a run draws
 //! the bodies in its figure.
 
-use std::process::{Command, Output};
-
-fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
+use crate::common::cordon;
 
 #[test]
 fn bad_puller_bodies_exit_2_and_name_the_field() {

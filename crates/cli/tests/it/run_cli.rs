@@ -1,14 +1,7 @@
 //! `cordon run`: bad input exits 2 naming the flag or field, and a short plan reports its
 //! tasks, events and timing in JSON.
 
-use std::process::{Command, Output};
-
-fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
+use crate::common::cordon;
 
 #[test]
 fn bad_input_exits_2_and_names_it() {

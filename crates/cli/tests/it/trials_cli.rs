@@ -4,17 +4,11 @@
 //! or a `kill -9`, `--shard` runs that `trials merge` combines into the unsharded summary, and
 //! merges that refuse overlapping or foreign files.
 
+use crate::common::cordon;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output, Stdio};
 use std::sync::OnceLock;
 use std::time::{Duration, Instant};
-
-fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("cordon runs")
-}
 
 /// Drops the fields that measure the machine, not the trial, at any depth.
 fn without_wall_clock(v: serde_json::Value) -> serde_json::Value {

@@ -1,13 +1,6 @@
 //! `cordon analyze two-box | classes | two-box-minima`, run as the built binary.
 
-use std::process::{Command, Output};
-
-fn cordon(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_cordon"))
-        .args(args)
-        .output()
-        .expect("run cordon")
-}
+use crate::common::cordon;
 
 fn json(args: &[&str]) -> serde_json::Value {
     let out = cordon(args);

@@ -206,3 +206,23 @@ fn invalid_polygons_are_refused() {
     let collinear = vec![DVec2::ZERO, DVec2::new(1.0, 0.0), DVec2::new(2.0, 0.0)];
     assert!(ConvexPolygon::hull_of(&collinear).is_err());
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(400))]
+
+    /// `convex_gap` is the signed separation parry measures, whichever way the vertices turn.
+    #[test]
+    fn convex_gap_agrees_with_parry(a in convex(), pa in pose(), b in convex(), pb in pose()) {
+        let (a, b) = (a.transformed(&pa), b.transformed(&pb));
+        // `separation` looks 1 m ahead; farther apart, parry's distance query is the oracle.
+        let id = PPose::IDENTITY;
+        let apart = query::distance(&id, &to_parry(&a), &id, &to_parry(&b)).unwrap().distance;
+        let expected = if apart > 0.5 { apart } else { separation(&a, &b) };
+        let scale = 1e-7 * (1.0 + expected.abs());
+        let gap = geom::polygon::convex_gap(a.vertices(), b.vertices());
+        prop_assert!((gap - expected).abs() <= scale, "gap {gap} vs parry {expected}");
+        let reversed: Vec<DVec2> = a.vertices().iter().rev().copied().collect();
+        let gap_cw = geom::polygon::convex_gap(&reversed, b.vertices());
+        prop_assert!((gap_cw - expected).abs() <= scale, "clockwise: {gap_cw} vs parry {expected}");
+    }
+}

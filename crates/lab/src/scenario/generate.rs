@@ -151,27 +151,6 @@ impl GenerateParams {
     }
 }
 
-/// Gap between two convex polygons, m: their Euclidean distance when apart, minus the
-/// penetration depth (separating axes) when they overlap.
-pub fn polygon_gap(a: &[DVec2], b: &[DVec2]) -> f64 {
-    let sat = analysis::contact::sat_gap(a, b);
-    if sat < 0.0 {
-        return sat;
-    }
-    fn point_segment(p: DVec2, a: DVec2, b: DVec2) -> f64 {
-        let ab = b - a;
-        let t = ((p - a).dot(ab) / ab.length_squared()).clamp(0.0, 1.0);
-        p.distance(a + ab * t)
-    }
-    let one_way = |a: &[DVec2], b: &[DVec2]| {
-        let n = b.len();
-        a.iter()
-            .flat_map(|&p| (0..n).map(move |k| point_segment(p, b[k], b[(k + 1) % n])))
-            .fold(f64::INFINITY, f64::min)
-    };
-    one_way(a, b).min(one_way(b, a))
-}
-
 /// Draws a uniform value from `(lo, hi)` (exactly `lo` when they are equal), rounded to a
 /// multiple of `step` and kept within the range, so that the file reads as it was drawn.
 fn draw(rng: &mut ChaCha8Rng, (lo, hi): (f64, f64), step: f64) -> f64 {
@@ -224,7 +203,7 @@ fn place_beside(
     let a = beside.corners();
     let gap_at = |t: f64| {
         let p = origin + u * t;
-        polygon_gap(&a, &dims.corners(&Pose::new(p.x, p.y, heading)))
+        geom::polygon::convex_gap(&a, &dims.corners(&Pose::new(p.x, p.y, heading)))
     };
     let (mut lo, mut hi) = (0.0, 10.0);
     if gap_at(lo) >= gap || gap_at(hi) < gap {
@@ -293,7 +272,7 @@ pub fn generate(p: &GenerateParams) -> Result<GeneratedScene, ScenarioError> {
             let clear = placed
                 .iter()
                 .enumerate()
-                .all(|(i, q)| i == j || polygon_gap(&q.corners(), &corners) >= 0.0);
+                .all(|(i, q)| i == j || geom::polygon::convex_gap(&q.corners(), &corners) >= 0.0);
             if clear {
                 found = Some((pose, gap));
                 break;

@@ -1,8 +1,9 @@
 //! Generated scenes: deterministic for a seed, and every scene of seeds 1..=200 parses,
 //! validates and has what `docs/generated-scenes.md` says it has.
 
+use geom::polygon::convex_gap;
 use geom::DVec2;
-use lab::scenario::generate::{polygon_gap, ROPE_BEYOND_HULL_M};
+use lab::scenario::generate::ROPE_BEYOND_HULL_M;
 use lab::scenario::{generate, load, GenerateParams};
 
 fn corners(b: &lab::scenario::BoxSection) -> [DVec2; 4] {
@@ -70,7 +71,7 @@ fn every_scene_of_seeds_1_to_200_validates_and_follows_the_distribution() {
         );
         // Every box within 0.1 m of another, none overlapping, the group connected.
         let c: Vec<[DVec2; 4]> = f.boxes.iter().map(corners).collect();
-        let near = |i: usize, j: usize| polygon_gap(&c[i], &c[j]) <= 0.1 + 1e-6;
+        let near = |i: usize, j: usize| convex_gap(&c[i], &c[j]) <= 0.1 + 1e-6;
         let mut reached = vec![false; n];
         let mut stack = vec![0];
         reached[0] = true;
@@ -88,7 +89,7 @@ fn every_scene_of_seeds_1_to_200_validates_and_follows_the_distribution() {
         );
         for i in 0..n {
             for j in i + 1..n {
-                assert!(polygon_gap(&c[i], &c[j]) >= -1e-9, "seed {seed}: overlap");
+                assert!(convex_gap(&c[i], &c[j]) >= -1e-9, "seed {seed}: overlap");
             }
         }
         for (k, gap) in g.summary.gaps_m.iter().enumerate() {
@@ -104,7 +105,7 @@ fn every_scene_of_seeds_1_to_200_validates_and_follows_the_distribution() {
         for w in rope.path.windows(2) {
             let seg = [DVec2::from(w[0]), DVec2::from(w[1])];
             for (k, box_corners) in c.iter().enumerate() {
-                let d = polygon_gap(&seg, box_corners);
+                let d = convex_gap(&seg, box_corners);
                 assert!(
                     d > 0.1,
                     "seed {seed}: the rope passes {d} m from box {}",
@@ -115,7 +116,7 @@ fn every_scene_of_seeds_1_to_200_validates_and_follows_the_distribution() {
         for r in &f.robots {
             let centre = DVec2::new(r.pose[0], r.pose[1]);
             for box_corners in &c {
-                let d = polygon_gap(&[centre], box_corners);
+                let d = convex_gap(&[centre], box_corners);
                 assert!(d > 0.5, "seed {seed}: {} is {d} m from a box", r.name);
             }
         }

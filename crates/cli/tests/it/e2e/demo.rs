@@ -1,7 +1,8 @@
 //! `cordon demo` with its defaults, end to end: the paper's experiment on `paper`, then the
 //! manipulation act on `prebound`.
 
-use crate::demo_cli::{cordon, scratch};
+use crate::common::cordon;
+use crate::demo_cli::scratch;
 
 /// The state hashes of the default demo's acts at their ends (`state_hash` in each act's
 /// report): `paper` seed 1 and `prebound` seed 1. They change when the physics, a robot or a
