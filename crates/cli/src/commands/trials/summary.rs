@@ -4,7 +4,9 @@
 use super::line::{Identity, TrialLine, TrialTask, SCHEMA_VERSION};
 use crate::commands::run::{self, SkillTally};
 use crate::error::{CliError, CliResult};
+use lab::stats::wilson95;
 use serde::Serialize;
+use std::collections::BTreeMap;
 use std::io::Write;
 
 /// How fast the trials ran. A run measures its own wall clock; a merge only has the trials'
@@ -78,6 +80,8 @@ pub struct TrialsSummary {
     pub trials: u64,
     /// Trials in which every task succeeded.
     pub trials_succeeded: u64,
+    /// Wilson 95 % interval of `trials_succeeded` out of `trials`, [low, high] as fractions.
+    pub trials_wilson95: [f64; 2],
     /// Trials whose world failed (numerically) before the plan's end.
     pub world_failures: u64,
     /// Whether every seed covered has its line.
@@ -86,10 +90,62 @@ pub struct TrialsSummary {
     pub missing_seeds: Vec<u64>,
     /// Per skill over all trials: successes out of attempts, and its real-time factor.
     pub skills: Vec<SkillTally>,
+    /// Per skill, in the order of `skills`: the success rate with its Wilson 95 % interval
+    /// and the failures counted by kind.
+    pub reliability: Vec<SkillReliability>,
     /// Simulated seconds of all trials.
     pub sim_seconds: f64,
     /// How fast they ran.
     pub throughput: Throughput,
+}
+
+/// One skill's reliability over the trials summarised (the paper's Figure 9 with its
+/// interval).
+#[derive(Debug, Serialize)]
+pub struct SkillReliability {
+    /// `bind`, `stage`, `ratchet` or `floss`.
+    pub skill: String,
+    /// Tasks of this skill that met their success definition.
+    pub successes: u64,
+    /// Tasks of this skill run.
+    pub attempts: u64,
+    /// `successes / attempts` (0 when none ran).
+    pub rate: f64,
+    /// Wilson 95 % interval of the rate, [low, high].
+    pub wilson95: [f64; 2],
+    /// Failed tasks by `failure_kind` (`unknown` for a line without one), in name order.
+    pub failures_by_kind: BTreeMap<String, u64>,
+}
+
+/// The reliability of each skill in `tallies`' order, counted from `lines`.
+fn reliability<'a>(
+    tallies: &[SkillTally],
+    lines: impl IntoIterator<Item = &'a TrialLine>,
+) -> Vec<SkillReliability> {
+    let mut out: Vec<SkillReliability> = tallies
+        .iter()
+        .map(|t| SkillReliability {
+            skill: t.skill.clone(),
+            successes: t.successes as u64,
+            attempts: t.attempts as u64,
+            rate: t.successes as f64 / t.attempts.max(1) as f64,
+            wilson95: {
+                let (lo, hi) = wilson95(t.successes as u64, t.attempts as u64);
+                [lo, hi]
+            },
+            failures_by_kind: BTreeMap::new(),
+        })
+        .collect();
+    for task in lines.into_iter().flat_map(|l| &l.tasks) {
+        if task.success {
+            continue;
+        }
+        if let Some(r) = out.iter_mut().find(|r| r.skill == task.skill) {
+            let kind = task.failure_kind.as_deref().unwrap_or("unknown");
+            *r.failures_by_kind.entry(kind.to_string()).or_insert(0) += 1;
+        }
+    }
+    out
 }
 
 /// Adds `tasks` to `tallies`, one tally per skill in order of first appearance.
@@ -119,20 +175,26 @@ impl TrialsSummary {
             shard,
             trials: 0,
             trials_succeeded: 0,
+            trials_wilson95: [0.0, 1.0],
             world_failures: 0,
             complete: missing.is_empty(),
             missing_seeds: missing,
             skills: Vec::new(),
+            reliability: Vec::new(),
             sim_seconds: 0.0,
             throughput,
         };
-        for l in lines {
+        let lines: Vec<&TrialLine> = lines.into_iter().collect();
+        for l in &lines {
             s.trials += 1;
             s.trials_succeeded += u64::from(l.success);
             s.world_failures += u64::from(l.error.is_some());
             s.sim_seconds += l.sim_seconds;
             tally(&mut s.skills, &l.tasks);
         }
+        let (lo, hi) = wilson95(s.trials_succeeded, s.trials);
+        s.trials_wilson95 = [lo, hi];
+        s.reliability = reliability(&s.skills, lines.iter().copied());
         s
     }
 
@@ -145,13 +207,31 @@ impl TrialsSummary {
 
     /// The summary as a table for people.
     pub fn table(&self) -> String {
-        let mut t = format!("{:<8} {:>9} {:>8}\n", "skill", "successes", "rate");
-        for s in &self.skills {
+        let mut t = format!(
+            "{:<8} {:>9} {:>8} {:>15}  failures by kind\n",
+            "skill", "successes", "rate", "Wilson 95 %"
+        );
+        for (s, r) in self.skills.iter().zip(&self.reliability) {
+            let kinds: Vec<String> = r
+                .failures_by_kind
+                .iter()
+                .map(|(k, n)| format!("{k} {n}"))
+                .collect();
             t += &format!(
-                "{:<8} {:>9} {:>7.1}%   (real-time factor {:.1})\n",
+                "{:<8} {:>9} {:>7.1}% {:>15}  {}   (real-time factor {:.1})\n",
                 s.skill,
                 format!("{}/{}", s.successes, s.attempts),
-                100.0 * s.successes as f64 / s.attempts.max(1) as f64,
+                100.0 * r.rate,
+                format!(
+                    "{:.1}-{:.1} %",
+                    100.0 * r.wilson95[0],
+                    100.0 * r.wilson95[1]
+                ),
+                if kinds.is_empty() {
+                    "-".to_string()
+                } else {
+                    kinds.join(", ")
+                },
                 s.real_time_factor
             );
         }
@@ -160,9 +240,11 @@ impl TrialsSummary {
             .as_ref()
             .map_or(String::new(), |s| format!(" (shard {s})"));
         t += &format!(
-            "{}/{} trials succeeded{shard}, {} world failures, {} seeds missing; {:.0} s simulated\n",
+            "{}/{} trials succeeded{shard} (Wilson 95 % {:.1}-{:.1} %), {} world failures, {} seeds missing; {:.0} s simulated\n",
             self.trials_succeeded,
             self.trials,
+            100.0 * self.trials_wilson95[0],
+            100.0 * self.trials_wilson95[1],
             self.world_failures,
             self.missing_seeds.len(),
             self.sim_seconds,
@@ -228,5 +310,78 @@ pub fn per_hour(trials: u64, hours: f64) -> f64 {
         trials as f64 / hours
     } else {
         0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn line(seed: u64, bind_ok: bool, ratchet: &[Option<&str>]) -> TrialLine {
+        let task = |skill: &str, kind: Option<&str>| {
+            serde_json::json!({
+                "skill": skill, "success": kind.is_none(), "failure": kind,
+                "failure_kind": kind, "duration_s": 1.0, "wall_seconds": 0.1,
+                "displacement_m": [0.0, 0.0], "rotation_deg": 0.0, "enclosed": true
+            })
+        };
+        let mut tasks = vec![task("bind", (!bind_ok).then_some("timeout"))];
+        tasks.extend(ratchet.iter().map(|k| task("ratchet", *k)));
+        serde_json::from_value(serde_json::json!({
+            "schema_version": SCHEMA_VERSION, "scenario": "s", "scenario_hash": "sha256:0",
+            "plan": ["bind", "ratchet:2"], "seed_start": 1, "runs": 3, "seed": seed,
+            "success": bind_ok && ratchet.iter().all(Option::is_none), "error": null,
+            "tasks": tasks, "sim_seconds": 3.0, "wall_seconds": 0.3, "real_time_factor": 10.0
+        }))
+        .expect("a trial line")
+    }
+
+    #[test]
+    fn the_summary_gives_each_skill_its_interval_and_its_failures_by_kind() {
+        let lines = [
+            line(1, true, &[None, None]),
+            line(2, false, &[Some("stop_signal_missed"), None]),
+            line(
+                3,
+                true,
+                &[Some("stop_signal_missed"), Some("premature_stop")],
+            ),
+        ];
+        let id = Identity {
+            scenario: "s".into(),
+            scenario_hash: "sha256:0".into(),
+            plan: vec!["bind".into(), "ratchet:2".into()],
+            seed_start: 1,
+            runs: 3,
+        };
+        let th = Throughput::Merged(MergedThroughput {
+            trial_wall_seconds: 0.9,
+            trials_per_core_hour: 12000.0,
+        });
+        let s = TrialsSummary::new(&id, None, &lines, vec![], th);
+        assert_eq!(s.trials_succeeded, 1);
+        let (lo, hi) = wilson95(1, 3);
+        assert_eq!(s.trials_wilson95, [lo, hi]);
+        let bind = &s.reliability[0];
+        assert_eq!(
+            (bind.skill.as_str(), bind.successes, bind.attempts),
+            ("bind", 2, 3)
+        );
+        assert_eq!(bind.failures_by_kind.get("timeout"), Some(&1));
+        let ratchet = &s.reliability[1];
+        assert_eq!((ratchet.successes, ratchet.attempts), (3, 6));
+        assert_eq!(ratchet.failures_by_kind.get("stop_signal_missed"), Some(&2));
+        assert_eq!(ratchet.failures_by_kind.get("premature_stop"), Some(&1));
+        assert!(
+            (ratchet.wilson95[0] - 0.1876).abs() < 1e-3,
+            "{:?}",
+            ratchet.wilson95
+        );
+        let table = s.table();
+        // Kinds in name order.
+        assert!(
+            table.contains("premature_stop 1, stop_signal_missed 2"),
+            "{table}"
+        );
     }
 }
