@@ -10,6 +10,7 @@ use crate::model::{
 use crate::state::State;
 use crate::world::World;
 use crate::DVec2;
+use crate::FloorPatch;
 
 /// Collects bodies, ropes and pullers, then [`build`](WorldBuilder::build)s a world.
 #[derive(Debug, Clone, Default)]
@@ -18,6 +19,7 @@ pub struct WorldBuilder {
     bodies: Vec<BodyDef>,
     ropes: Vec<RopeDef>,
     pullers: Vec<PullerDef>,
+    floor_patches: Vec<FloorPatch>,
 }
 
 fn finite(field: &str, x: f64) -> Result<f64, BuildError> {
@@ -87,6 +89,12 @@ impl WorldBuilder {
         self.ropes.len() - 1
     }
 
+    /// Adds a patch of floor with its own friction ([`FloorPatch`]); where patches overlap
+    /// the one added first holds.
+    pub fn add_floor_patch(&mut self, patch: FloorPatch) {
+        self.floor_patches.push(patch);
+    }
+
     /// Validates everything and builds the world.
     pub fn build(&self) -> Result<World, BuildError> {
         let p = &self.params;
@@ -101,6 +109,11 @@ impl WorldBuilder {
         positive("params.max_speed", p.max_speed)?;
         positive("params.max_angular_speed", p.max_angular_speed)?;
         non_negative("params.rope_corner_radius", p.rope_corner_radius)?;
+        for (k, patch) in self.floor_patches.iter().enumerate() {
+            finite_vec(&format!("floor_patches[{k}].centre"), patch.centre)?;
+            positive(&format!("floor_patches[{k}].radius"), patch.radius)?;
+            non_negative(&format!("floor_patches[{k}].scale"), patch.scale)?;
+        }
         if !(p.rope_drift_rate > 0.0 && p.rope_drift_rate <= 1.0) {
             return Err(invalid("params.rope_drift_rate", "must be in (0, 1]"));
         }
@@ -307,6 +320,7 @@ impl WorldBuilder {
             particle_inv_mass,
             particle_mass,
             particle_rope,
+            floor_patches: self.floor_patches.clone(),
         };
         Ok(World::from_parts(model, state))
     }
@@ -361,6 +375,9 @@ impl WorldBuilder {
         }
         non_negative(&f("contact_friction"), d.contact_friction)?;
         non_negative(&f("corner_radius"), d.corner_radius)?;
+        if let Some(mu) = d.rope_friction {
+            non_negative(&f("rope_friction"), mu)?;
+        }
         let m = match d.mass {
             MassSpec::Density(rho) => Some(positive(&f("mass.density"), rho)? * shape.area()),
             MassSpec::Mass(m) => Some(positive(&f("mass.mass"), m)?),
@@ -390,6 +407,8 @@ impl WorldBuilder {
             contact_friction: d.contact_friction,
             rope_contact: d.rope_contact,
             corner_radius: d.corner_radius,
+            rope_friction: d.rope_friction,
+            on_floor_patches: d.on_floor_patches,
             support_points,
             support_loads,
             support_steps,

@@ -444,7 +444,7 @@ impl RopePass<'_> {
                 local: c.point1,
                 normal: nrm,
                 lambda,
-                mu: r.body_friction,
+                mu: bm.rope_friction.unwrap_or(r.body_friction),
             });
         } else {
             scratch.dropped_contacts += 1;

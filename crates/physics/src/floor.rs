@@ -33,7 +33,17 @@
 //! at 2-4 mm/s for ever (the three-box loop with 8 kg boxes, and one box pushed at
 //! 0.8·μk·m·g: `validation::kinetic_hold`).
 //!
-//! Rope particles: each feels μ_floor·m·g against its velocity, the same way.
+//! **Floor patches** ([`crate::FloorPatch`]): a support point inside a patch has its μs and
+//! μk multiplied by the patch's scale, which is the same as its load Nᵢ weighing kᵢ·Nᵢ in the
+//! friction budget only (its share of the weight does not change). The stick test's share
+//! is then weighted by wᵢ = kᵢ·Nᵢ about the centre of friction c = Σ wᵢ·rᵢ / Σ wᵢ, no longer
+//! the centre of mass: fᵢ = (wᵢ/W)·P + wᵢ·(rᵢ − c)⊥·(L − c × P) / Σ wⱼ|rⱼ − c|², which
+//! gives the body exactly the momentum P and angular momentum L (and is the least-norm
+//! share in the weights 1/wᵢ). A body none of whose points lies in a patch, or one not
+//! [`crate::BodyDef::on_floor_patches`], is solved exactly as without patches.
+//!
+//! Rope particles: each feels μ_floor·m·g against its velocity, the same way (patches do not
+//! act on them).
 
 use crate::model::{BodyModel, Model};
 use crate::state::State;
@@ -65,7 +75,28 @@ pub(crate) fn solve_floor_friction(
         for (a, &q) in arms.iter_mut().zip(&bm.support_points) {
             *a = rot.rotate(q);
         }
-        let body = Support::new(bm, arms);
+        let patched = bm.on_floor_patches && !model.floor_patches.is_empty() && {
+            let at = state.body_position[b];
+            let w = &mut scratch.floor_load[..n];
+            let mut any = false;
+            for ((wi, &load), &r) in w.iter_mut().zip(&bm.support_loads).zip(arms.iter()) {
+                let k = crate::FloorPatch::scale_at(&model.floor_patches, at + r);
+                any |= k != 1.0;
+                *wi = k * load;
+            }
+            any
+        };
+        let body = if patched {
+            Support::weighted(bm, arms, &scratch.floor_load[..n])
+        } else {
+            Support::new(bm, arms)
+        };
+        if body.total <= 0.0 {
+            // Every support point on a frictionless patch: nothing holds the body.
+            state.body_sliding[b] = true;
+            p.iter_mut().for_each(|p| *p = DVec2::ZERO);
+            continue;
+        }
         let ff = bm.floor_friction;
         let sliding = state.body_sliding[b];
         let mu = if sliding {
@@ -144,10 +175,13 @@ struct Support<'a> {
     inertia: f64,
     inv_mass: f64,
     inv_inertia: f64,
-    /// Σ Nᵢ, N; Σ Nᵢ·|rᵢ|, N·m; Σ Nᵢ·|rᵢ|², N·m².
+    /// Σ Nᵢ, N; Σ Nᵢ·|rᵢ|, N·m; Σ Nᵢ·|rᵢ − c|², N·m² (loads weighted by floor patches).
     total: f64,
     reach: f64,
     spin: f64,
+    /// The centre of friction c, world-frame arm from the centre of mass, m, when floor
+    /// patches move it off the centre of mass; `None`: at it (c = 0).
+    centre: Option<DVec2>,
 }
 
 impl<'a> Support<'a> {
@@ -168,6 +202,39 @@ impl<'a> Support<'a> {
                 .zip(loads)
                 .map(|(r, n)| n * r.length_squared())
                 .sum(),
+            centre: None,
+        }
+    }
+
+    /// The support of `bm` with the points' friction loads `weights` (N: each load times
+    /// its floor patch's multiplier) in place of their loads.
+    fn weighted(bm: &'a BodyModel, arms: &'a [DVec2], weights: &'a [f64]) -> Self {
+        let total: f64 = weights.iter().sum();
+        let centre = if total > 0.0 {
+            arms.iter()
+                .zip(weights)
+                .map(|(&r, &w)| r * w)
+                .sum::<DVec2>()
+                / total
+        } else {
+            DVec2::ZERO
+        };
+        Self {
+            arms,
+            steps: &bm.support_steps,
+            loads: weights,
+            mass: bm.mass,
+            inertia: bm.inertia,
+            inv_mass: bm.inv_mass,
+            inv_inertia: bm.inv_inertia,
+            total,
+            reach: arms.iter().zip(weights).map(|(r, w)| w * r.length()).sum(),
+            spin: arms
+                .iter()
+                .zip(weights)
+                .map(|(&r, w)| w * (r - centre).length_squared())
+                .sum(),
+            centre: Some(centre),
         }
     }
 
@@ -203,9 +270,18 @@ impl<'a> Support<'a> {
     /// up to [`STOP_ROUNDING`]. If it can, `p` becomes those stopping impulses.
     fn try_stop(&self, p: &mut [DVec2], v: DVec2, w: f64, budget: f64) -> bool {
         let p_per_n = -v * (self.mass / self.total);
-        let l_per_spin = -w * self.inertia / self.spin;
+        let (c, l_per_spin) = match self.centre {
+            None => (DVec2::ZERO, -w * self.inertia / self.spin),
+            // A spin of 0 (all the friction at one point) cannot stop a turn: the points'
+            // solve takes the body.
+            Some(_) if self.spin <= 0.0 => return false,
+            Some(c) => (
+                c,
+                (-w * self.inertia - geom::cross(c, -v * self.mass)) / self.spin,
+            ),
+        };
         let limit = budget * (1.0 + STOP_ROUNDING);
-        let share = |r: DVec2, load: f64| (p_per_n + perp(r) * l_per_spin) * load;
+        let share = |r: DVec2, load: f64| (p_per_n + perp(r - c) * l_per_spin) * load;
         let ok = self
             .arms
             .iter()

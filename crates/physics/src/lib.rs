@@ -82,9 +82,9 @@ pub use builder::WorldBuilder;
 pub use error::{BuildError, Entity, StepError};
 pub use glam::DVec2;
 pub use model::{
-    BodyDef, BodyDrive, BodyModel, Drive, DriveFrame, FloorFriction, MassSpec, Model, PullerDef,
-    PullerModel, RopeContact, RopeDef, RopeEnd, RopeModel, RopeModelOptions, Shape, SolverParams,
-    STANDARD_GRAVITY,
+    BodyDef, BodyDrive, BodyModel, Drive, DriveFrame, FloorFriction, FloorPatch, MassSpec, Model,
+    PullerDef, PullerModel, RopeContact, RopeDef, RopeEnd, RopeModel, RopeModelOptions, Shape,
+    SolverParams, STANDARD_GRAVITY,
 };
 pub use state::State;
 pub use world::World;

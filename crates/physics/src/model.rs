@@ -134,6 +134,36 @@ pub struct BodyDef {
     /// quarter of its shorter side; ignored for disks and polygons). Default 0: sharp. The
     /// rope sees the larger of this and `SolverParams::rope_corner_radius`.
     pub corner_radius: f64,
+    /// Coulomb coefficient (dimensionless, ≥ 0) of a rope on this body, in place of the
+    /// rope's own [`RopeDef::body_friction`] (friction belongs to the pair of surfaces: a
+    /// rope grips a cardboard box and a painted one differently). Default `None`: the rope's.
+    pub rope_friction: Option<f64>,
+    /// Whether the world's [`FloorPatch`]es change this body's floor friction. Default true.
+    pub on_floor_patches: bool,
+}
+
+/// A circular patch of floor whose friction differs from the rest: a body's support point
+/// inside it has its static and kinetic coefficients multiplied by `scale` (a damp spot, a
+/// rug, a polished tile).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct FloorPatch {
+    /// Centre, m, world frame.
+    pub centre: DVec2,
+    /// Radius, m, > 0.
+    pub radius: f64,
+    /// Multiplier of the friction coefficients inside it (dimensionless, ≥ 0).
+    pub scale: f64,
+}
+
+impl FloorPatch {
+    /// The friction multiplier at world point `q` of the patches `patches`: the first patch
+    /// holding `q` (on its rim included), in list order; 1 outside them all.
+    pub fn scale_at(patches: &[FloorPatch], q: DVec2) -> f64 {
+        patches
+            .iter()
+            .find(|p| (q - p.centre).length_squared() <= p.radius * p.radius)
+            .map_or(1.0, |p| p.scale)
+    }
 }
 
 impl BodyDef {
@@ -151,6 +181,8 @@ impl BodyDef {
             contact_friction: 0.4,
             rope_contact: RopeContact::Always,
             corner_radius: 0.0,
+            rope_friction: None,
+            on_floor_patches: true,
         }
     }
 
@@ -532,6 +564,10 @@ pub struct BodyModel {
     pub rope_contact: RopeContact,
     /// Its own corner radius for the rope, m ([`BodyDef::corner_radius`]).
     pub corner_radius: f64,
+    /// The rope's friction on it in place of the rope's own ([`BodyDef::rope_friction`]).
+    pub rope_friction: Option<f64>,
+    /// Whether floor patches act on it ([`BodyDef::on_floor_patches`]).
+    pub on_floor_patches: bool,
     /// Radius of the smallest centred disk holding the shape, m (broad phase).
     pub bounding_radius: f64,
     /// Floor support points, body frame, m (empty for a fixed body).
@@ -579,7 +615,7 @@ pub struct RopeModel {
     pub axial_stiffness: f64,
     /// Compliance of one segment, m/N (= segment length / EA).
     pub segment_compliance: f64,
-    /// Coulomb coefficient on bodies.
+    /// Coulomb coefficient on bodies (unless a body has its own, [`BodyModel::rope_friction`]).
     pub body_friction: f64,
     /// Coulomb coefficient on the floor.
     pub floor_friction: f64,
@@ -629,6 +665,8 @@ pub struct Model {
     pub particle_mass: Vec<f64>,
     /// Which rope each particle belongs to.
     pub particle_rope: Vec<usize>,
+    /// Patches of the floor with their own friction ([`FloorPatch`]); empty: a uniform floor.
+    pub floor_patches: Vec<FloorPatch>,
 }
 
 impl Model {

@@ -706,10 +706,11 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
                 .rotations
                 .of(b, state.body_angle[b])
                 .rotate(ch.rest_local[i]);
+            let mu = bm.rope_friction.unwrap_or(r.body_friction);
             let (t, bound) = if model.params.rope_segment_contact {
-                capstan_bound(ch, s0 + k, r.body_friction, load, t, inv_h)
+                capstan_bound(ch, s0 + k, mu, load, t, inv_h)
             } else {
-                (t, r.body_friction * load)
+                (t, mu * load)
             };
             let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
             // The pair's effective mass along the tangent.

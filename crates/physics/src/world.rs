@@ -59,6 +59,9 @@ pub(crate) struct Scratch {
     /// and the impulse it started the substep with, N·s.
     pub floor_arm: Vec<DVec2>,
     pub floor_warm: Vec<DVec2>,
+    /// Per support point of that body on floor patches: its load times the patch's
+    /// friction multiplier, N (the friction it can give, over μ).
+    pub floor_load: Vec<f64>,
     /// Contacts dropped because the buffers were full (a diagnostic, never expected).
     pub dropped_contacts: u64,
     /// Each body's rotation at its current angle.
@@ -210,6 +213,7 @@ impl World {
             contact_limits,
             floor_arm: vec![DVec2::ZERO; max_support],
             floor_warm: vec![DVec2::ZERO; max_support],
+            floor_load: vec![0.0; max_support],
             dropped_contacts: 0,
             rotations: Rotations::new(nb),
             rope_bodies,

@@ -5,4 +5,5 @@ mod laws;
 mod resolution;
 mod segment_contact;
 mod stability;
+mod varied_friction;
 mod world_drive;
