@@ -12,7 +12,8 @@
 //!   of the tool within 1 cm, on that side.
 //! - **Sonar**: each transducer reports the nearest box or other robot within its cone
 //!   (`RobotSpec::sonar_beam_rad`, a fan of rays from the centre 2.5° apart at most), up to
-//!   the range, less the B14's radius.
+//!   the range, less the B14's radius; noiseless unless a fault gives it Gaussian noise per
+//!   reading ([`NoiseScale::sonar_m`]; an echo stays an echo, noise does not make one).
 //!
 //! - **Range scanner** (`RobotSpec::scanner`, not a sensor of the paper's robots): a fan of
 //!   rays from the centre across its field of view, each reading the nearest box or other
@@ -26,7 +27,7 @@
 //!
 //! Noise is drawn from ChaCha8 streams seeded from the scenario seed and the robot's index
 //! (one for the encoders, one for the scanner and rope detector, so that looking does not
-//! shift the encoders' draws), so a run is deterministic for a seed.
+//! shift the encoders' draws, one for the sonar), so a run is deterministic for a seed.
 
 use crate::model::{RobotKind, RobotSpec};
 use control::{Observation, OdoPose};
@@ -47,6 +48,9 @@ pub struct NoiseScale {
     pub odometry_drift: f64,
     /// Of the white noise per reading (σ 5 mm/s forward, 0.005 rad/s turning).
     pub velocity_noise: f64,
+    /// σ of the sonar's Gaussian noise per reading, m (absolute: the sonar's default is
+    /// noiseless, so there is nothing to scale). Default 0.
+    pub sonar_m: f64,
 }
 
 impl NoiseScale {
@@ -54,6 +58,7 @@ impl NoiseScale {
     pub const DEFAULT: NoiseScale = NoiseScale {
         odometry_drift: 1.0,
         velocity_noise: 1.0,
+        sonar_m: 0.0,
     };
 }
 
@@ -75,6 +80,8 @@ pub struct Sensors {
     ray_targets: Vec<RayTarget>,
     /// The scanner's and rope detector's noise stream.
     look_rng: ChaCha8Rng,
+    /// The sonar's noise stream (drawn from only when `noise.sonar_m` > 0).
+    sonar_rng: ChaCha8Rng,
 }
 
 fn normal(rng: &mut ChaCha8Rng) -> f64 {
@@ -113,7 +120,15 @@ impl Sensors {
             look_rng: ChaCha8Rng::seed_from_u64(
                 seed ^ (0x5851_f42d_4c95_7f2du64.wrapping_mul(index as u64 + 1)),
             ),
+            sonar_rng: ChaCha8Rng::seed_from_u64(
+                seed ^ (0x2545_f491_4f6c_dd1du64.wrapping_mul(index as u64 + 1)),
+            ),
         }
+    }
+
+    /// The noise scales these sensors were built with.
+    pub fn noise(&self) -> NoiseScale {
+        self.noise
     }
 
     /// The odometry pose now.
@@ -241,7 +256,11 @@ impl Sensors {
             };
             let r = best - start;
             obs.sonar_m.push(if r <= spec.sonar_range_m {
-                r.max(0.0)
+                if self.noise.sonar_m > 0.0 {
+                    (r + self.noise.sonar_m * normal(&mut self.sonar_rng)).max(0.0)
+                } else {
+                    r.max(0.0)
+                }
             } else {
                 f64::INFINITY
             });
@@ -530,12 +549,25 @@ pub fn report(robots: &[(String, RobotSpec)]) -> Vec<SensorReport> {
     out
 }
 
-/// The `sensors` report of the robots of `rig`.
+/// The `sensors` report of the robots of `rig`, with the sonar's noise when a fault gives
+/// it some (the largest σ among the robots).
 pub fn rig_report(rig: &crate::Rig) -> Vec<SensorReport> {
     let robots: Vec<(String, RobotSpec)> = rig
         .robots
         .iter()
         .map(|r| (r.name.clone(), r.spec))
         .collect();
-    report(&robots)
+    let mut out = report(&robots);
+    let sonar = rig
+        .robots
+        .iter()
+        .map(|r| r.sensors.noise().sonar_m)
+        .fold(0.0, f64::max);
+    if sonar > 0.0 {
+        for s in out.iter_mut().filter(|s| s.sensor == "sonar") {
+            s.noise = Some(sonar);
+            s.noise_unit = "m".into();
+        }
+    }
+    out
 }

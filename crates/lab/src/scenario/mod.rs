@@ -192,7 +192,34 @@ impl Scenario {
         let names: Vec<String> = f.robots.iter().map(|r| r.name.clone()).collect();
         f.faults
             .as_ref()
-            .map(|fa| fa.draw(f.seed, &names, f.boxes.len()))
+            .map(|fa| fa.draw(f.seed, &names, f.boxes.len(), self.patch_region()))
+    }
+
+    /// The default region of floor patches' centres, [x0, y0, x1, y1] m: the rectangle
+    /// holding the boxes' and robots' start positions, grown by
+    /// [`faults::PATCH_REGION_MARGIN_M`] (a unit square about the origin grown so when there
+    /// are neither).
+    pub fn patch_region(&self) -> [f64; 4] {
+        let f = &self.file;
+        let points = f
+            .boxes
+            .iter()
+            .map(|b| [b.pose[0], b.pose[1]])
+            .chain(f.robots.iter().map(|r| [r.pose[0], r.pose[1]]));
+        let mut r = [
+            f64::INFINITY,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        for [x, y] in points {
+            r = [r[0].min(x), r[1].min(y), r[2].max(x), r[3].max(y)];
+        }
+        if r[0] > r[2] {
+            r = [0.0; 4];
+        }
+        let m = faults::PATCH_REGION_MARGIN_M;
+        [r[0] - m, r[1] - m, r[2] + m, r[3] + m]
     }
 
     /// The file with its drawn faults applied: robot batteries, box floor friction (μk kept
@@ -229,6 +256,11 @@ impl Scenario {
         if let (Some(mu), Some(rope)) = (d.rope_friction, f.rope.as_mut()) {
             rope.friction = mu;
         }
+        if let Some(mus) = &d.rope_friction_by_box {
+            for (b, &mu) in f.boxes.iter_mut().zip(mus) {
+                b.rope_friction = Some(mu);
+            }
+        }
         std::borrow::Cow::Owned(f)
     }
 
@@ -246,20 +278,22 @@ impl Scenario {
         let f: &ScenarioFile = &faulted;
         let battery = f.faults.as_ref().and_then(|fa| fa.battery);
         let noise = f.faults.as_ref().and_then(|fa| fa.sensors);
+        let drawn = self.fault_draw().unwrap_or_default();
         let rigs = f
             .robots
             .iter()
             .zip(&bodies)
             .enumerate()
             .map(|(k, (r, &body))| {
-                let mut robot = robots::Robot::new(
-                    r.name.clone(),
-                    self.robot_spec(r.kind),
-                    body,
-                    r.battery,
-                    f.seed,
-                    k,
-                );
+                let mut spec = self.robot_spec(r.kind);
+                if let (Some(k), Some(sc)) = (drawn.scanner_noise, spec.scanner.as_mut()) {
+                    sc.noise_m *= k;
+                }
+                if let (Some(k), Some(det)) = (drawn.rope_noise, spec.rope_detector.as_mut()) {
+                    det.noise_m *= k;
+                }
+                let mut robot =
+                    robots::Robot::new(r.name.clone(), spec, body, r.battery, f.seed, k);
                 if let Some(b) = battery.filter(|b| b.drain > 0.0) {
                     robot.drain = Some(robots::battery::Drain {
                         capacity_j: b.capacity_j,
@@ -273,6 +307,7 @@ impl Scenario {
                         robots::sense::NoiseScale {
                             odometry_drift: n.odometry_drift,
                             velocity_noise: n.velocity_noise,
+                            sonar_m: drawn.sonar_noise_m.unwrap_or(0.0),
                         },
                     );
                 }
@@ -350,6 +385,7 @@ impl Scenario {
             );
             def.contact_friction = bx.contact_friction;
             def.corner_radius = bx.corner_radius;
+            def.rope_friction = bx.rope_friction;
             if bx.fixed {
                 def.mass = MassSpec::Fixed;
             }
@@ -358,9 +394,20 @@ impl Scenario {
         let mut robot_bodies = Vec::new();
         for r in &f.robots {
             let spec = robots::RobotSpec::of(r.kind);
-            robot_bodies.push(
-                b.add_body(spec.body_def(DVec2::new(r.pose[0], r.pose[1]), r.pose[2].to_radians())),
-            );
+            let mut def = spec.body_def(DVec2::new(r.pose[0], r.pose[1]), r.pose[2].to_radians());
+            // A robot's floor friction is its drive's rolling resistance, not a property of
+            // the floor (the wheels' grip is inside the drive's force limit).
+            def.on_floor_patches = false;
+            robot_bodies.push(b.add_body(def));
+        }
+        if let Some(patches) = self.fault_draw().and_then(|d| d.floor_patches) {
+            for p in patches {
+                b.add_floor_patch(physics::FloorPatch {
+                    centre: DVec2::new(p.x_m, p.y_m),
+                    radius: p.radius_m,
+                    scale: p.friction_scale,
+                });
+            }
         }
         // Puller bodies' drives are set once the world exists; (body, drive) for each.
         let mut body_drives = Vec::new();
@@ -388,6 +435,8 @@ impl Scenario {
                     let mut def =
                         BodyDef::disk(radius, p.mass, position).with_floor_friction(mu_s, mu_k);
                     def.rope_contact = RopeContact::WhenTaut;
+                    // A puller is a stand-in for a hand, not an object on the floor.
+                    def.on_floor_patches = false;
                     // Facing along its drive, as a point puller's marker is drawn: the
                     // heading changes nothing else (a disk, tied at its centre, driven in
                     // the world frame).

@@ -243,6 +243,10 @@ pub struct BoxSection {
     /// `world.rope_corner_radius` (`physics::BodyDef::corner_radius`).
     #[serde(default)]
     pub corner_radius: f64,
+    /// The rope's Coulomb friction on this box, in [0, 10], in place of `rope.friction`
+    /// (`physics::BodyDef::rope_friction`). Default: the rope's.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rope_friction: Option<f64>,
 }
 
 fn default_contact_friction() -> f64 {
@@ -469,6 +473,9 @@ impl ScenarioFile {
             finite_in(&f("kinetic_friction"), mu_k, 0.0, mu_s)
                 .map_err(|e| err(e.field, format!("{} (μk may not exceed μs)", e.reason)))?;
             finite_in(&f("contact_friction"), b.contact_friction, 0.0, 10.0)?;
+            if let Some(mu) = b.rope_friction {
+                finite_in(&f("rope_friction"), mu, 0.0, 10.0)?;
+            }
             let quarter = 0.25 * b.size[0].min(b.size[1]);
             finite_in(&f("corner_radius"), b.corner_radius, 0.0, quarter).map_err(|e| {
                 err(

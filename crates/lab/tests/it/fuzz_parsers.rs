@@ -95,6 +95,15 @@ const FIELDS: &[&str] = &[
     "robot.3.name",
     "ratchet.pull_power",
     "floss.stroke_m",
+    "box.1.rope_friction",
+    "faults.sensors.sonar_noise_m",
+    "faults.sensors.scanner_noise",
+    "faults.sensors.rope_noise",
+    "faults.friction.rope_each_box",
+    "faults.floor.patches",
+    "faults.floor.radius_m",
+    "faults.floor.friction_scale",
+    "faults.floor.region_m",
     "x.y.z",
     "box",
     "rope",
@@ -178,6 +187,36 @@ proptest! {
         sep in prop::sample::select(&["=", " = ", "==", "=\n", ""][..]),
     ) {
         load_and_build(text, &[format!("{field}{sep}{value}")]);
+    }
+
+    #[test]
+    fn near_valid_faults(
+        text in built_in(),
+        field in prop::sample::select(&[
+            "faults.floor.patches",
+            "faults.floor.radius_m",
+            "faults.floor.friction_scale",
+            "faults.floor.region_m",
+            "faults.sensors.sonar_noise_m",
+            "faults.sensors.scanner_noise",
+            "faults.friction.rope_each_box",
+        ][..]),
+        value in prop::sample::select(HOSTILE),
+    ) {
+        // Every new fault switched on validly, then one of them replaced.
+        let mut sets: Vec<String> = [
+            "faults.floor.patches={ min = 1, max = 4 }",
+            "faults.floor.radius_m={ min = 0.2, max = 0.6 }",
+            "faults.floor.friction_scale={ min = 0.3, max = 2.0 }",
+            "faults.sensors.sonar_noise_m=0.1",
+            "faults.sensors.scanner_noise=10",
+            "faults.friction.rope_each_box={ min = 0.1, max = 0.5 }",
+        ]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+        sets.push(format!("{field}={value}"));
+        load_and_build(text, &sets);
     }
 
     #[test]
