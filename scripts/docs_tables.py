@@ -461,6 +461,39 @@ def t_reliability_faults():
     return table(["fault (battery 100 %, no drain)", "ratchet", "floss", "failures"], rows)
 
 
+FAULT_MODELS = ("sonar", "patches", "rope-per-box")
+
+
+def t_reliability_fault_models():
+    """The fault models of docs/results/reliability-<name>/<level>/, against the paper."""
+    rows = []
+    found = False
+    s = None
+    for name in FAULT_MODELS:
+        base = RES / f"reliability-{name}"
+        if not base.exists():
+            continue
+        for d in sorted(base.iterdir()):
+            f = d / "summary.json"
+            if not f.exists():
+                continue
+            found = True
+            s = json.loads(f.read_text())
+            paper = {r["skill"]: r for r in s["paper"]}
+            l = s["levels"][0]
+            sk = {r["skill"]: r for r in l["skills"]}
+            covers = all(k in sk and sk[k]["wilson95"][0] <= paper[k]["rate"] <= sk[k]["wilson95"][1]
+                         for k in ("ratchet", "floss"))
+            prem = sum(x["count"] for x in l["failures"] if x["kind"] == "premature_stop")
+            fails = "; ".join(f"{x['skill']} {x['kind']}: {x['count']}" for x in l["failures"]) or "none"
+            rows.append([name, d.name, l["trials"], pct(sk.get("ratchet")), pct(sk.get("floss")),
+                         "yes" if covers else "no", prem, fails])
+    if not found:
+        raise FileNotFoundError("reliability-sonar, -patches, -rope-per-box")
+    return table(["fault", "level", "trials", "ratchet", "floss", "both cover the paper's rates",
+                  "premature stops", "failures"], rows)
+
+
 TABLES = {
     "battery": t_battery, "settle": t_settle, "lasso": t_lasso,
     "validate": t_validate, "demo": t_demo, "trials-paper": t_trials_paper,
@@ -470,6 +503,7 @@ TABLES = {
     "binding-summary": t_binding_summary, "binding-thresholds": t_binding_thresholds,
     "binding-claim": t_binding_claim, "binding-tightening": t_binding_tightening,
     "reliability-match": t_reliability_match, "reliability-faults": t_reliability_faults,
+    "reliability-fault-models": t_reliability_fault_models,
 }
 
 

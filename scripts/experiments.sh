@@ -6,7 +6,9 @@
 #   scripts/experiments.sh [--render-only]
 #
 # The runs are sized to finish within about 40 min on a shared 2-core machine at
-# `nice -n 10 --jobs 1`. CORDON=path/to/cordon uses that binary instead of building one.
+# `nice -n 10 --jobs 1`, and the fault models' 100 trials in about 30 min more
+# (JOBS=2 runs those two at a time). CORDON=path/to/cordon uses that binary instead of
+# building one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" != "--render-only" ]]; then
@@ -42,6 +44,25 @@ if [[ "${1:-}" != "--render-only" ]]; then
             --plan ratchet:3,floss:2 --jobs 1 --progress lines --out-dir "$R/reliability-faults/$1"
         # One level each: the figures say nothing the summary does not.
         rm -f "$R/reliability-faults/$1"/reliability*.svg "$R/reliability-faults/$1"/reliability*.png
+    done
+    # The fault models of issue 17 at a full battery, 20 trials each: sonar noise (and the
+    # scanner's and rope detector's 10x, unused on prebound, whose plan does not bind),
+    # floor patches, the rope's friction drawn per box.
+    NOISE10="faults.sensors.scanner_noise=10 faults.sensors.rope_noise=10"
+    for f in "sonar 0.1m faults.sensors.sonar_noise_m=0.1 $NOISE10" \
+             "sonar 0.3m faults.sensors.sonar_noise_m=0.3 $NOISE10" \
+             "patches mild faults.floor.patches={min=2,max=6} faults.floor.radius_m={min=0.2,max=0.6} faults.floor.friction_scale={min=0.5,max=2.0}" \
+             "patches strong faults.floor.patches={min=4,max=8} faults.floor.radius_m={min=0.3,max=0.8} faults.floor.friction_scale={min=0.2,max=4.0} faults.floor.region_m=[-2.0,-1.0,2.0,1.0]" \
+             "rope-per-box 0.1-0.5 faults.friction.rope_each_box={min=0.1,max=0.5}"; do
+        set -- $f
+        name=$1 level=$2
+        shift 2
+        sets=()
+        for s in "$@"; do sets+=(--set "$s"); done
+        $C experiment reliability prebound --runs 20 --battery-levels 1.0 "${sets[@]}" \
+            --plan ratchet:3,floss:2 --jobs "${JOBS:-1}" --progress lines \
+            --out-dir "$R/reliability-$name/$level"
+        rm -f "$R/reliability-$name/$level"/reliability*.svg "$R/reliability-$name/$level"/reliability*.png
     done
 fi
 python3 scripts/docs_tables.py

@@ -27,6 +27,16 @@ fn a_tiny_reliability_run_writes_lines_summary_and_figures() {
         "1",
         "--plan",
         "floss:1",
+        "--set",
+        "faults.floor.patches=2",
+        "--set",
+        "faults.floor.radius_m=0.3",
+        "--set",
+        "faults.floor.friction_scale=1.5",
+        "--set",
+        "faults.sensors.sonar_noise_m=0.05",
+        "--set",
+        "faults.friction.rope_each_box={ min = 0.2, max = 0.4 }",
         "--jobs",
         "1",
         "--progress",
@@ -70,6 +80,22 @@ fn a_tiny_reliability_run_writes_lines_summary_and_figures() {
     let l: serde_json::Value = serde_json::from_str(line.lines().next().unwrap()).unwrap();
     assert_eq!(l["faults"]["battery_start"]["Bonnie"], 0.6);
     assert_eq!(l["faults"]["battery_drain"], 1.0);
+    // The later fault models are recorded too.
+    let patches = l["faults"]["floor_patches"]
+        .as_array()
+        .expect("patches recorded");
+    assert_eq!(patches.len(), 2, "{l}");
+    assert_eq!(patches[0]["radius_m"], 0.3);
+    assert_eq!(patches[1]["friction_scale"], 1.5);
+    assert_eq!(l["faults"]["sonar_noise_m"], 0.05);
+    assert_eq!(
+        l["faults"]["rope_friction_by_box"]
+            .as_array()
+            .unwrap()
+            .len(),
+        3
+    );
+    assert!(l["faults"]["scanner_noise"].is_null(), "{l}");
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -85,6 +111,17 @@ fn bad_flags_are_refused_naming_the_flag_and_nothing_is_written() {
         (
             vec!["--set", "faults.sensors.velocity_noise=-5"],
             "faults.sensors.velocity_noise",
+        ),
+        (
+            vec![
+                "--set",
+                "faults.floor.patches=3",
+                "--set",
+                "faults.floor.radius_m=0.3",
+                "--set",
+                "faults.floor.friction_scale=-1",
+            ],
+            "faults.floor.friction_scale",
         ),
     ] {
         let mut a = vec!["experiment", "reliability", "--runs", "1", "--out-dir", d];
