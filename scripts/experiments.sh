@@ -6,7 +6,7 @@
 #   scripts/experiments.sh [--render-only]
 #
 # The runs are sized to finish within about 40 min on a shared 2-core machine at
-# `nice -n 10 --jobs 1`, and the fault models' 100 trials in about 30 min more
+# `nice -n 10 --jobs 1`, and the fault models' 140 trials in about 40 min more
 # (JOBS=2 runs those two at a time). CORDON=path/to/cordon uses that binary instead of
 # building one.
 set -euo pipefail
@@ -49,11 +49,14 @@ if [[ "${1:-}" != "--render-only" ]]; then
     # scanner's and rope detector's 10x, unused on prebound, whose plan does not bind),
     # floor patches, the rope's friction drawn per box.
     NOISE10="faults.sensors.scanner_noise=10 faults.sensors.rope_noise=10"
+    set -f  # the values below hold [ ] and { }: split them into words, never glob them
     for f in "sonar 0.1m faults.sensors.sonar_noise_m=0.1 $NOISE10" \
              "sonar 0.3m faults.sensors.sonar_noise_m=0.3 $NOISE10" \
              "patches mild faults.floor.patches={min=2,max=6} faults.floor.radius_m={min=0.2,max=0.6} faults.floor.friction_scale={min=0.5,max=2.0}" \
              "patches strong faults.floor.patches={min=4,max=8} faults.floor.radius_m={min=0.3,max=0.8} faults.floor.friction_scale={min=0.2,max=4.0} faults.floor.region_m=[-2.0,-1.0,2.0,1.0]" \
-             "rope-per-box 0.1-0.5 faults.friction.rope_each_box={min=0.1,max=0.5}"; do
+             "patches dense faults.floor.patches={min=8,max=12} faults.floor.radius_m={min=0.3,max=0.8} faults.floor.friction_scale={min=0.2,max=6.0} faults.floor.region_m=[-2.0,-1.0,2.0,1.0]" \
+             "rope-per-box 0.1-0.5 faults.friction.rope_each_box={min=0.1,max=0.5}" \
+             "rope-per-box 0.02-0.8 faults.friction.rope_each_box={min=0.02,max=0.8}"; do
         set -- $f
         name=$1 level=$2
         shift 2
@@ -62,8 +65,11 @@ if [[ "${1:-}" != "--render-only" ]]; then
         $C experiment reliability prebound --runs 20 --battery-levels 1.0 "${sets[@]}" \
             --plan ratchet:3,floss:2 --jobs "${JOBS:-1}" --progress lines \
             --out-dir "$R/reliability-$name/$level"
+        set +f
         rm -f "$R/reliability-$name/$level"/reliability*.svg "$R/reliability-$name/$level"/reliability*.png
+        set -f
     done
+    set +f
 fi
 python3 scripts/docs_tables.py
 docs/results/reliability/render.sh
