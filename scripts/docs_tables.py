@@ -494,6 +494,24 @@ def t_reliability_fault_models():
                   "premature stops", "failures"], rows)
 
 
+def t_reliability_scanner():
+    """Binding on `paper` with the scanner's and rope detector's noise scaled
+    (docs/results/reliability-scanner/<level>/)."""
+    base = RES / "reliability-scanner"
+    if not base.exists():
+        raise FileNotFoundError("reliability-scanner")
+    rows = []
+    for d in sorted(base.iterdir()):
+        f = d / "summary.json"
+        if not f.exists():
+            continue
+        l = json.loads(f.read_text())["levels"][0]
+        sk = {r["skill"]: r for r in l["skills"]}
+        fails = "; ".join(f"{x['kind']}: {x['count']}" for x in l["failures"]) or "none"
+        rows.append([d.name, l["trials"], pct(sk.get("bind")), fails])
+    return table(["level (noise scales)", "trials", "bind", "failures"], rows)
+
+
 TABLES = {
     "battery": t_battery, "settle": t_settle, "lasso": t_lasso,
     "validate": t_validate, "demo": t_demo, "trials-paper": t_trials_paper,
@@ -504,6 +522,7 @@ TABLES = {
     "binding-claim": t_binding_claim, "binding-tightening": t_binding_tightening,
     "reliability-match": t_reliability_match, "reliability-faults": t_reliability_faults,
     "reliability-fault-models": t_reliability_fault_models,
+    "reliability-scanner": t_reliability_scanner,
 }
 
 

@@ -6,7 +6,7 @@
 #   scripts/experiments.sh [--render-only]
 #
 # The runs are sized to finish within about 40 min on a shared 2-core machine at
-# `nice -n 10 --jobs 1`, and the fault models' 140 trials in about 40 min more
+# `nice -n 10 --jobs 1`, and the fault models' 240 trials in about 50 min more
 # (JOBS=2 runs those two at a time). CORDON=path/to/cordon uses that binary instead of
 # building one.
 set -euo pipefail
@@ -70,6 +70,21 @@ if [[ "${1:-}" != "--render-only" ]]; then
         set -f
     done
     set +f
+    # The scanner's and rope detector's noise where they are used: binding on `paper`.
+    for f in "bind-1x faults.sensors.scanner_noise=1 faults.sensors.rope_noise=1" \
+             "bind-3x faults.sensors.scanner_noise=3 faults.sensors.rope_noise=3" \
+             "bind-10x faults.sensors.scanner_noise=10 faults.sensors.rope_noise=10" \
+             "bind-scanner-10x faults.sensors.scanner_noise=10" \
+             "bind-rope-10x faults.sensors.rope_noise=10"; do
+        set -- $f
+        level=$1
+        shift
+        sets=()
+        for s in "$@"; do sets+=(--set "$s"); done
+        $C experiment reliability paper --runs 20 --battery-levels 1.0 "${sets[@]}" \
+            --plan bind --jobs "${JOBS:-1}" --progress lines --out-dir "$R/reliability-scanner/$level"
+        rm -f "$R/reliability-scanner/$level"/reliability*.svg "$R/reliability-scanner/$level"/reliability*.png
+    done
 fi
 python3 scripts/docs_tables.py
 docs/results/reliability/render.sh
