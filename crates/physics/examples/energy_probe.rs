@@ -59,16 +59,16 @@ fn main() {
         ),
         ("64 substeps", SolverParams { substeps: 64, ..d }),
         (
-            "drift rate 0.2",
+            "damping time 4.17 ms",
             SolverParams {
-                rope_drift_rate: 0.2,
+                rope_damping_time: 1.0 / 240.0,
                 ..d
             },
         ),
         (
-            "drift rate 1",
+            "no damping",
             SolverParams {
-                rope_drift_rate: 1.0,
+                rope_damping_time: 0.0,
                 ..d
             },
         ),

@@ -101,9 +101,7 @@ impl WorldBuilder {
         positive("params.max_speed", p.max_speed)?;
         positive("params.max_angular_speed", p.max_angular_speed)?;
         non_negative("params.rope_corner_radius", p.rope_corner_radius)?;
-        if !(p.rope_drift_rate > 0.0 && p.rope_drift_rate <= 1.0) {
-            return Err(invalid("params.rope_drift_rate", "must be in (0, 1]"));
-        }
+        non_negative("params.rope_damping_time", p.rope_damping_time)?;
 
         let mut bodies = Vec::with_capacity(self.bodies.len());
         for (i, d) in self.bodies.iter().enumerate() {

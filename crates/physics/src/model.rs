@@ -391,15 +391,19 @@ pub struct SolverParams {
     /// it on.
     #[serde(default)]
     pub rope_drift_projection: bool,
-    /// Fraction β, in (0, 1], of a rope segment's remaining stretch that the chain's velocity
-    /// solve closes each substep (a Baumgarte bias; with the softness β·α/h² it also sets
-    /// the rope's damping, c = (1/β − 1)·h·EA/L). Default 0.4. Without the drift sweep
-    /// only this bias removes the stretch that rope–body contacts make when they push
-    /// particles out: at 0.2 the rope breathes (a robot takes a taut rope 5.0 cm inside;
-    /// [`RopeModelOptions::CORRECTED`]), at 0.4 it does not; 1 over-reacts, and the chain and
-    /// the contacts excite each other.
-    #[serde(default = "default_rope_drift_rate")]
-    pub rope_drift_rate: f64,
+    /// The rope's damping as a time τ, s, finite and ≥ 0: its retardation time as a
+    /// Kelvin–Voigt material, axial force T = EA·(ε + τ·dε/dt), so each segment is the
+    /// spring EA/L with the damper τ·EA/L. Default 1.5625 ms. The chain's velocity solve is
+    /// the soft constraint of that spring and damper (Catto's soft step): it closes the
+    /// fraction β = h/(h + τ) of a segment's remaining stretch each substep h (a Baumgarte
+    /// bias; β = 0.4 at the default 16 substeps of 1/60 s), so changing `substeps` changes
+    /// β and not the material. Without the drift sweep only this bias removes the stretch
+    /// that rope–body contacts make when they push particles out: at 4.17 ms (β = 0.2 at 16
+    /// substeps) the rope breathes (a robot takes a taut rope 5.0 cm inside;
+    /// [`RopeModelOptions::CORRECTED`]), at 1.5625 ms it does not; at 0 (β = 1, no damping)
+    /// the chain and the contacts excite each other.
+    #[serde(default = "default_rope_damping_time")]
+    pub rope_damping_time: f64,
     /// Whether the rope's *segments* meet bodies, not only its particles (the *segments*
     /// rope contact, [`RopeModelOptions::SEGMENTS`]; experimental). Default false. On: a
     /// segment whose capsule (the rope's radius round it) holds a body's corner (a
@@ -418,8 +422,8 @@ pub struct SolverParams {
     pub rope_segment_contact: bool,
 }
 
-fn default_rope_drift_rate() -> f64 {
-    RopeModelOptions::DEFAULT.drift_rate
+fn default_rope_damping_time() -> f64 {
+    RopeModelOptions::DEFAULT.damping_time
 }
 
 fn default_rope_corner_radius() -> f64 {
@@ -437,14 +441,14 @@ impl Default for SolverParams {
             max_angular_speed: 200.0,
             rope_corner_radius: RopeModelOptions::DEFAULT.corner_radius,
             rope_drift_projection: RopeModelOptions::DEFAULT.drift_projection,
-            rope_drift_rate: RopeModelOptions::DEFAULT.drift_rate,
+            rope_damping_time: RopeModelOptions::DEFAULT.damping_time,
             rope_segment_contact: RopeModelOptions::DEFAULT.segment_contact,
         }
     }
 }
 
 /// The rope-model options of [`SolverParams`] (`rope_corner_radius`, `rope_drift_projection`,
-/// `rope_drift_rate`) as one value: the default rope, under which every law of
+/// `rope_damping_time`, `rope_segment_contact`) as one value: the default rope, under which every law of
 /// `cordon validate` and `tests/it/laws.rs` holds, and two others kept to compare against.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RopeModelOptions {
@@ -452,59 +456,71 @@ pub struct RopeModelOptions {
     pub corner_radius: f64,
     /// `SolverParams::rope_drift_projection`.
     pub drift_projection: bool,
-    /// `SolverParams::rope_drift_rate`, fraction.
-    pub drift_rate: f64,
+    /// `SolverParams::rope_damping_time`, s.
+    pub damping_time: f64,
     /// `SolverParams::rope_segment_contact`.
     pub segment_contact: bool,
 }
 
 impl RopeModelOptions {
     /// The solver's defaults: corners rounded to 0.078 m (two of the robot scenes'
-    /// segments), no drift sweep, the chain closing 0.4 of the stretch per substep. Every
+    /// segments), no drift sweep, the rope's damping time 1.5625 ms (the chain closing 0.4
+    /// of the stretch per substep at 16 substeps of 1/60 s). Every
     /// wrap law holds (the sliding capstan round a disk and round a box, a frictionless
     /// rope sliding freely), and so do the settling ones: a heavy bound group stands still,
     /// a taut rope stays out of a robot, the bound rope stretches under 1 %.
     pub const DEFAULT: Self = Self {
         corner_radius: 0.078,
         drift_projection: false,
-        drift_rate: 0.4,
+        damping_time: 1.5625e-3,
         segment_contact: false,
     };
-    /// [`Self::DEFAULT`] with the chain closing 0.2 of the stretch per substep: the wrap
-    /// laws hold, but the rope breathes (a robot takes a taut rope 5.0 cm inside).
+    /// [`Self::DEFAULT`] with the damping time 1/240 s ≈ 4.17 ms (the chain closing 0.2 of
+    /// the stretch per substep at 16 substeps of 1/60 s): the wrap laws hold, but the rope
+    /// breathes (a robot takes a taut rope 5.0 cm inside).
     pub const CORRECTED: Self = Self {
-        drift_rate: 0.2,
+        damping_time: 1.0 / 240.0,
         ..Self::DEFAULT
     };
-    /// Sharp corners, the drift sweep on, β = 0.2: the settling laws hold, but the rope grips
+    /// Sharp corners, the drift sweep on, damping time 1/240 s (β = 0.2 at 16 substeps):
+    /// the settling laws hold, but the rope grips
     /// too little while it slides round a disk (2.30 against e^(0.3π) = 2.57) and too much
     /// round a box's corners (2.96 with no friction at all), so at μ = 0 the ratchet still
     /// advances the group (docs/physics.md, *The rope model*).
     pub const SWEPT: Self = Self {
         corner_radius: 0.0,
         drift_projection: true,
-        drift_rate: 0.2,
+        damping_time: 1.0 / 240.0,
         segment_contact: false,
     };
     /// The *segments* rope contact (`SolverParams::rope_segment_contact`): the rope's
     /// segments wrap the bodies' corners as pulley rows of the chain solve and every
     /// resting particle carries the capstan friction of its own turn; corners sharp unless a body rounds its own
-    /// ([`BodyDef::corner_radius`]), the chain closing 0.4 of the stretch per substep.
+    /// ([`BodyDef::corner_radius`]), the default damping time.
     pub const SEGMENTS: Self = Self {
         corner_radius: 0.0,
         drift_projection: false,
-        drift_rate: 0.4,
+        damping_time: 1.5625e-3,
         segment_contact: true,
     };
 }
 
 impl SolverParams {
+    /// The fraction β = h/(h + τ) of a rope segment's remaining stretch the chain's
+    /// velocity solve closes per substep h, from the damping time τ
+    /// (`rope_damping_time`). Written 1/(1 + τ/h) so that the default 1.5625 ms at 16
+    /// substeps of 1/60 s gives 0.4 to the bit.
+    pub fn rope_drift_rate(&self) -> f64 {
+        let h = self.timestep / self.substeps as f64;
+        1.0 / (1.0 + self.rope_damping_time / h)
+    }
+
     /// These parameters with the rope model `rope`.
     pub fn with_rope_model(self, rope: RopeModelOptions) -> Self {
         Self {
             rope_corner_radius: rope.corner_radius,
             rope_drift_projection: rope.drift_projection,
-            rope_drift_rate: rope.drift_rate,
+            rope_damping_time: rope.damping_time,
             rope_segment_contact: rope.segment_contact,
             ..self
         }

@@ -4,7 +4,7 @@
 //! impulses λ (N·s) of all its taut segments at once:
 //!
 //! ```text
-//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = `SolverParams::rope_drift_rate`, α = L/EA)
+//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = h/(h + τ), α = L/EA)
 //! ```
 //!
 //! Along a chain J M̃⁻¹ Jᵀ is tridiagonal: row k couples to rows k ± 1 through the shared
@@ -15,8 +15,9 @@
 //! stable, smoothed along the rope (see `set_chain_masses`).
 //! Slack segments (shorter than their rest length) are left out: a rope does not push.
 //! The softness β·α/h² with the bias β·C/h is Catto's soft constraint for the spring EA/L
-//! with damping 4h·EA/L: at rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T.
-//! (With α/h² it was α·T/β, 5× the elastic stretch.) Impulses from outside the chain on a
+//! with the damper τ·EA/L, τ the rope's damping time (`SolverParams::rope_damping_time`):
+//! a Kelvin–Voigt rope, T = EA·(ε + τ·dε/dt), the same material at every substep h. At
+//! rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T. Impulses from outside the chain on a
 //! particle (its friction on bodies and on the floor) move it with the same stabilised mass.
 //! After positions are predicted one nonlinear Gauss–Seidel sweep removes the remaining
 //! stretch beyond the elastic T/EA. Tension of segment k is −λₖ/h.
@@ -232,9 +233,10 @@ pub(crate) fn solve_chain_velocities(
         let s0 = scratch.segment_first[ri];
         let first = r.first;
         let node = rope_nodes(state, &scratch.rotations, r);
-        // Soft-constraint softness for stiffness EA/L with the bias β (Catto 2011):
-        // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
-        let beta = model.params.rope_drift_rate;
+        // Soft-constraint softness for stiffness EA/L and damping τ·EA/L (Catto 2011):
+        // β = h/(h + τ); at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch
+        // C = α·T.
+        let beta = model.params.rope_drift_rate();
         let alpha = beta * r.segment_compliance * inv_h * inv_h;
         if model.params.rope_segment_contact {
             crate::contact::find_segment_contacts(model, state, scratch, ri);

@@ -35,7 +35,7 @@
 //!
 //! A row that fails is one of the engine's open problems, not a tolerance to widen. No law
 //! row fails under the default rope model. The sliding wraps ([`sliding_wrap`]) are also run
-//! under [`RopeModelOptions::CORRECTED`] (β = 0.2), where they hold too; under
+//! under [`RopeModelOptions::CORRECTED`] (damping time 4.17 ms), where they hold too; under
 //! [`RopeModelOptions::SWEPT`] (sharp corners and the drift sweep) three of them fail (round
 //! a disk at μ = 0.3, 10 % low; round a box's corners at μ = 0 and 0.3; docs/physics.md,
 //! *The rope model*).
@@ -621,8 +621,8 @@ fn describe_rope(rope: RopeModelOptions) -> String {
             "no drift sweep".to_string()
         });
     }
-    if rope.drift_rate != d.drift_rate {
-        parts.push(format!("drift rate {}", rope.drift_rate));
+    if rope.damping_time != d.damping_time {
+        parts.push(format!("damping time {:.3} ms", rope.damping_time * 1e3));
     }
     if parts.is_empty() {
         String::new()

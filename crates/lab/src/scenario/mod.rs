@@ -79,6 +79,7 @@ pub fn parse(text: &str, overrides: &[String]) -> Result<ScenarioFile, ScenarioE
     let mut table: toml::Table =
         toml::from_str(text).map_err(|e| err("file", format!("not valid TOML: {e}")))?;
     apply_overrides(&mut table, overrides)?;
+    refuse_replaced_fields(&table)?;
     serde_path_to_error::deserialize(toml::Value::Table(table)).map_err(|e| {
         let field = dotted_path(e.path());
         let reason = e.into_inner().message().to_string();
@@ -88,6 +89,22 @@ pub fn parse(text: &str, overrides: &[String]) -> Result<ScenarioFile, ScenarioE
             err(&field, reason)
         }
     })
+}
+
+/// Refuses a field that a physical one replaced, naming its replacement (serde alone would
+/// only say the field is unknown).
+fn refuse_replaced_fields(table: &toml::Table) -> Result<(), ScenarioError> {
+    let world = table.get("world").and_then(|w| w.as_table());
+    if world.is_some_and(|w| w.contains_key("rope_drift_rate")) {
+        return Err(err(
+            "world.rope_drift_rate",
+            "replaced by world.rope_damping_time, the rope's damping as a time, s: a drift \
+             rate β at h = dt/substeps is the damping time h·(1/β − 1) (β = 0.4 at 16 \
+             substeps of 1/60 s is 1.5625e-3 s)"
+                .to_string(),
+        ));
+    }
+    Ok(())
 }
 
 /// A deserializer's path in the scenario's own spelling: dotted, arrays of tables counted
@@ -331,7 +348,7 @@ impl Scenario {
             gravity: f.world.gravity,
             rope_corner_radius: f.world.rope_corner_radius,
             rope_drift_projection: f.world.rope_drift_projection,
-            rope_drift_rate: f.world.rope_drift_rate,
+            rope_damping_time: f.world.rope_damping_time,
             rope_segment_contact: f.world.rope_segment_contact,
             ..SolverParams::default()
         });

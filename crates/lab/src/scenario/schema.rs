@@ -189,9 +189,11 @@ pub struct WorldSection {
     pub rope_corner_radius: f64,
     /// Whether the rope's drift projection sweep runs each substep. Default false.
     pub rope_drift_projection: bool,
-    /// Fraction of a rope segment's remaining stretch the chain solve closes each substep,
-    /// in (0, 1]. Default 0.4 (`physics::SolverParams::rope_drift_rate`).
-    pub rope_drift_rate: f64,
+    /// The rope's damping time τ, s, in [0, 1]: a Kelvin–Voigt rope, axial force
+    /// EA·(ε + τ·dε/dt). Default 1.5625e-3 (`physics::SolverParams::rope_damping_time`; the
+    /// chain solve then closes β = h/(h + τ) = 0.4 of a segment's stretch per substep at
+    /// the default 16 substeps).
+    pub rope_damping_time: f64,
     /// Whether the rope's segments meet the bodies' corners, with the capstan friction at
     /// every resting particle (`physics::SolverParams::rope_segment_contact`; experimental,
     /// see docs/physics-rope-contact.md). Default false.
@@ -209,7 +211,7 @@ impl Default for WorldSection {
             floor_kinetic_friction: 0.4,
             rope_corner_radius: physics::RopeModelOptions::DEFAULT.corner_radius,
             rope_drift_projection: physics::RopeModelOptions::DEFAULT.drift_projection,
-            rope_drift_rate: physics::RopeModelOptions::DEFAULT.drift_rate,
+            rope_damping_time: physics::RopeModelOptions::DEFAULT.damping_time,
             rope_segment_contact: physics::RopeModelOptions::DEFAULT.segment_contact,
         }
     }
@@ -438,7 +440,7 @@ impl ScenarioFile {
         }
         positive_le("world.duration", w.duration, 1e5)?;
         finite_in("world.rope_corner_radius", w.rope_corner_radius, 0.0, 1.0)?;
-        positive_le("world.rope_drift_rate", w.rope_drift_rate, 1.0)?;
+        finite_in("world.rope_damping_time", w.rope_damping_time, 0.0, 1.0)?;
         finite_in(
             "world.floor_static_friction",
             w.floor_static_friction,

@@ -62,7 +62,7 @@ const FIELDS: &[&str] = &[
     "world.floor_static_friction",
     "world.floor_kinetic_friction",
     "world.rope_corner_radius",
-    "world.rope_drift_rate",
+    "world.rope_damping_time",
     "world.rope_drift_projection",
     "box.1.size",
     "box.1.pose",

@@ -41,14 +41,15 @@ fn a_rope_model_reaches_the_solver() {
     let set = [
         format!("world.rope_drift_projection={}", swept.drift_projection),
         format!("world.rope_corner_radius={}", swept.corner_radius),
-        format!("world.rope_drift_rate={}", swept.drift_rate),
+        format!("world.rope_damping_time={}", swept.damping_time),
     ];
     let a = load(prebound(), &set).unwrap().build_rig().unwrap();
     let want = physics::SolverParams::default().with_rope_model(swept);
     let p = a.world.model().params;
     assert_eq!(p.rope_corner_radius, want.rope_corner_radius);
     assert_eq!(p.rope_drift_projection, want.rope_drift_projection);
-    assert_eq!(p.rope_drift_rate, want.rope_drift_rate);
+    assert_eq!(p.rope_damping_time, want.rope_damping_time);
+    assert_eq!(p.rope_drift_rate(), 0.2, "β at 16 substeps");
 }
 
 #[test]

@@ -47,7 +47,7 @@ fn overrides_change_the_scenario() {
         !s.file.world.rope_drift_projection,
         "the default has no drift sweep"
     );
-    assert_eq!(s.file.world.rope_drift_rate, 0.4);
+    assert_eq!(s.file.world.rope_damping_time, 1.5625e-3);
     assert_eq!(s.file.world.rope_corner_radius, 0.078);
     let s = load(tightening(), &["world.rope_drift_projection=true".into()]).unwrap();
     assert!(s.file.world.rope_drift_projection);
@@ -127,9 +127,16 @@ fn bad_input_names_the_field() {
         &["world.rope_segment_contact=1"],
         "world.rope_segment_contact",
     );
-    refused(&["world.rope_drift_rate=0"], "world.rope_drift_rate");
-    refused(&["world.rope_drift_rate=1.5"], "world.rope_drift_rate");
-    refused(&["world.rope_drift_rate=inf"], "world.rope_drift_rate");
+    refused(
+        &["world.rope_damping_time=-1e-3"],
+        "world.rope_damping_time",
+    );
+    refused(&["world.rope_damping_time=1.5"], "world.rope_damping_time");
+    refused(&["world.rope_damping_time=inf"], "world.rope_damping_time");
+    // The old per-substep rate is refused with the field that replaced it.
+    let e = load(tightening(), &["world.rope_drift_rate=0.4".into()]).unwrap_err();
+    assert_eq!(e.field, "world.rope_drift_rate");
+    assert!(e.reason.contains("world.rope_damping_time"), "{e}");
     refused(&["puller.1.max_force=[-1.0, 1.0]"], "puller.1.max_force");
     refused(&["mass"], "--set");
     assert!(load("name = ", &[]).is_err());

@@ -9,7 +9,7 @@
 /// descent's (mean 2.7 %); of the seven that disagree, three end with the descent's contacts
 /// *below* its minimum, by 2.7-4.6 % (the local descent stops in a higher valley than the
 /// loop finds), three with one pair fewer touching (held by friction at a box), one 5.3 %
-/// above. `CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_drift_rate=0.2"`
+/// above. `CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_damping_time=0.004166666666666667"`
 /// runs the same starts on the swept rope.
 /// `cargo test --release -p lab --test it -- --ignored --nocapture
 /// tightening::lasso_ends_where_the_potential_settles` prints each trial. Why each start disagrees (still moving, jammed by friction,

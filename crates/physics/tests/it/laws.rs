@@ -479,14 +479,14 @@ fn invalid_input_names_the_field() {
     b.add_body(BodyDef::rectangle(0.5, 0.4, 1.0, DVec2::ZERO, 0.0));
     let e = b.build().unwrap_err().to_string();
     assert!(e.contains("params.rope_corner_radius"), "{e}");
-    for rate in [0.0, -0.1, 1.5, f64::NAN] {
+    for tau in [-1e-3, f64::INFINITY, f64::NAN] {
         let mut b = WorldBuilder::new().params(SolverParams {
-            rope_drift_rate: rate,
+            rope_damping_time: tau,
             ..SolverParams::default()
         });
         b.add_body(BodyDef::rectangle(0.5, 0.4, 1.0, DVec2::ZERO, 0.0));
         let e = b.build().unwrap_err().to_string();
-        assert!(e.contains("params.rope_drift_rate"), "{rate}: {e}");
+        assert!(e.contains("params.rope_damping_time"), "{tau}: {e}");
     }
     let mut b = WorldBuilder::new();
     b.add_body(BodyDef::rectangle(0.5, 0.4, 10.0, DVec2::ZERO, 0.0).with_floor_friction(0.3, 0.4));
