@@ -420,6 +420,19 @@ pub struct SolverParams {
     /// μ·N on the chain's push N into the body. What it holds: docs/physics-rope-contact.md.
     #[serde(default)]
     pub rope_segment_contact: bool,
+    /// Whether the chain's velocity solve holds each particle resting on a body along the
+    /// body's outward normal (experimental). Default false. Off, the solve moves resting
+    /// particles as if free and the contact projection after it pushes them back out: where
+    /// a segment's chord cuts a rounded corner the two undo each other every substep, and
+    /// that segment's stiffness is the bias's β·m̃/h² instead of EA/L (about 1.6·10³
+    /// against 3·10⁵ N/m in `tightening` at 16 substeps), so it stretches by O(h): 20 % at
+    /// 16 substeps, 10 % at 32, 4.5 % at 64. On, the solve gives the body the normal part
+    /// of such a particle's impulse (a particle it would pull off is released and the
+    /// rope solved again), and that stretch goes (2.5 % at 16 substeps, none at 64), but
+    /// the rope's friction on the body, an integral controller outside the solve, then
+    /// grips too little round a box's corners (docs/physics-convergence.md).
+    #[serde(default)]
+    pub rope_hold_resting: bool,
 }
 
 fn default_rope_damping_time() -> f64 {
@@ -443,6 +456,7 @@ impl Default for SolverParams {
             rope_drift_projection: RopeModelOptions::DEFAULT.drift_projection,
             rope_damping_time: RopeModelOptions::DEFAULT.damping_time,
             rope_segment_contact: RopeModelOptions::DEFAULT.segment_contact,
+            rope_hold_resting: false,
         }
     }
 }

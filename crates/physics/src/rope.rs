@@ -52,6 +52,9 @@ pub(crate) struct ChainScratch {
     node_w: Vec<f64>,
     /// Per particle: the chain's positional impulse on it in this pass, kg·m.
     impulse: Vec<DVec2>,
+    /// Per particle: the outward normal of the body it rests on, along which the chain
+    /// solve holds it (zero if it moves freely); see [`solve_chain_velocities`].
+    held: Vec<DVec2>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
     /// rope's radius of it) after the last contact projection, zero if none; see
     /// [`update_rope_friction`].
@@ -92,6 +95,7 @@ impl ChainScratch {
             tension_prev: vec![0.0; segments],
             node_w: vec![0.0; particles],
             impulse: vec![DVec2::ZERO; particles],
+            held: vec![DVec2::ZERO; particles],
             rest_normal: vec![DVec2::ZERO; particles],
             rest_body: vec![0; particles],
             under_body: vec![usize::MAX; particles],
@@ -281,9 +285,25 @@ pub(crate) fn solve_chain_velocities(
         let corners = model.params.rope_segment_contact;
         let rot = &scratch.rotations;
         let corners = corners.then_some(rot);
+        // With `rope_hold_resting`, the particles resting on a body move only along its
+        // surface in the solve, and the body takes the normal part of their impulses.
+        let hold = model.params.rope_hold_resting;
+        for k in 0..=n {
+            let i = first + k;
+            ch.held[i] = if hold && k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
+                ch.rest_normal[i]
+            } else {
+                DVec2::ZERO
+            };
+        }
         solve_chain_system(
             model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
         );
+        if hold && release_pulled_off(ch, r, s0) {
+            solve_chain_system(
+                model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+            );
+        }
         let rows = s0..s0 + n;
         let dp = &ch.dp[rows.clone()];
         let dir = &ch.dir[rows.clone()];
@@ -318,6 +338,26 @@ pub(crate) fn solve_chain_velocities(
         scratch.end_force_sum[ri] += ch.dir_b[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
         apply_particle_impulses(model, state, scratch, first, n);
     }
+}
+
+/// Releases the held particles of rope `r` (rows from `s0`) whose chain impulse of the
+/// solve just made pulls them off their body (a contact pushes, it does not pull); true if
+/// any was released.
+fn release_pulled_off(ch: &mut ChainScratch, r: &RopeModel, s0: usize) -> bool {
+    let mut any = false;
+    for k in 1..r.segments {
+        let i = r.first + k;
+        let n = ch.held[i];
+        if n == DVec2::ZERO {
+            continue;
+        }
+        let p = ch.dir_b[s0 + k - 1] * ch.dp[s0 + k - 1] - ch.dir[s0 + k] * ch.dp[s0 + k];
+        if p.dot(n) > 0.0 {
+            ch.held[i] = DVec2::ZERO;
+            any = true;
+        }
+    }
+    any
 }
 
 /// Most difference of the stabilised mass factors 1 + γ of two neighbouring particles
@@ -424,7 +464,13 @@ fn solve_chain_system(
         &state.particle_position[nodes.clone()],
         &state.particle_velocity[nodes.clone()],
     );
-    let w = &ch.node_w[nodes];
+    let w = &ch.node_w[nodes.clone()];
+    let held = &ch.held[nodes];
+    // A particle's inverse mass along unit u, held along its body's normal if it is.
+    let wu = |k: usize, u: DVec2| {
+        let nrm = held[k];
+        w[k] * (1.0 - nrm.dot(u).powi(2))
+    };
     let rows = s0..s0 + n;
     let dir = &mut ch.dir[rows.clone()];
     let dir_b = &mut ch.dir_b[rows.clone()];
@@ -484,12 +530,12 @@ fn solve_chain_system(
             let wa = if k == 0 {
                 node_mobility(model, w, first, start, ua)
             } else {
-                w[k]
+                wu(k, ua)
             };
             let wb = if k + 1 == n {
                 node_mobility(model, w, first, end, ub)
             } else {
-                w[k + 1]
+                wu(k + 1, ub)
             };
             diag[k] = wa + wb + alpha;
             // Velocity error plus the position error it must close within the substep;
@@ -521,7 +567,8 @@ fn solve_chain_system(
     for k in 0..n {
         let m = diag[k] - prev_off * prev_c;
         let off = if k + 1 < n && active[k] && active[k + 1] {
-            -w[k + 1] * dir_b[k].dot(dir[k + 1])
+            let nrm = held[k + 1];
+            -w[k + 1] * (dir_b[k].dot(dir[k + 1]) - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
         } else {
             0.0
         };
@@ -606,7 +653,25 @@ fn apply_particle_impulses(
     let ch = &scratch.chain;
     for i in first..=first + n {
         if model.particle_inv_mass[i] > 0.0 {
-            state.particle_velocity[i] += ch.impulse[i] * ch.node_w[i];
+            let (p, nrm) = (ch.impulse[i], ch.held[i]);
+            if nrm == DVec2::ZERO {
+                state.particle_velocity[i] += p * ch.node_w[i];
+                continue;
+            }
+            // Held along its body's normal: the particle takes the tangential part, the
+            // body the normal part, at the contact point.
+            let pn = nrm * p.dot(nrm);
+            state.particle_velocity[i] += (p - pn) * ch.node_w[i];
+            let b = ch.rest_body[i];
+            let bm = &model.bodies[b];
+            if !bm.is_fixed() {
+                let off = scratch
+                    .rotations
+                    .of(b, state.body_angle[b])
+                    .rotate(ch.rest_local[i]);
+                state.body_velocity[b] += pn * bm.inv_mass;
+                state.body_angular_velocity[b] += bm.inv_inertia * geom::cross(off, pn);
+            }
         }
     }
 }

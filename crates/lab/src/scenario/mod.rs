@@ -350,6 +350,7 @@ impl Scenario {
             rope_drift_projection: f.world.rope_drift_projection,
             rope_damping_time: f.world.rope_damping_time,
             rope_segment_contact: f.world.rope_segment_contact,
+            rope_hold_resting: f.world.rope_hold_resting,
             ..SolverParams::default()
         });
         for bx in &f.boxes {

@@ -198,6 +198,10 @@ pub struct WorldSection {
     /// every resting particle (`physics::SolverParams::rope_segment_contact`; experimental,
     /// see docs/physics-rope-contact.md). Default false.
     pub rope_segment_contact: bool,
+    /// Whether the chain solve holds rope particles resting on a body along its normal
+    /// (`physics::SolverParams::rope_hold_resting`; experimental, see
+    /// docs/physics-convergence.md). Default false.
+    pub rope_hold_resting: bool,
 }
 
 impl Default for WorldSection {
@@ -213,6 +217,7 @@ impl Default for WorldSection {
             rope_drift_projection: physics::RopeModelOptions::DEFAULT.drift_projection,
             rope_damping_time: physics::RopeModelOptions::DEFAULT.damping_time,
             rope_segment_contact: physics::RopeModelOptions::DEFAULT.segment_contact,
+            rope_hold_resting: false,
         }
     }
 }
