@@ -4,10 +4,10 @@
 //! perimeter within 1 % and every box heading within 3°.
 //!
 //! Each comparison is its own test, so that those that fail today carry their measured gap
-//! in their `#[ignore]` reason (measured at the merge base of issue 15's branch; the
-//! outputs are in docs/results/convergence/, docs/physics-convergence.md). Passing today:
+//! in their `#[ignore]` reason (docs/physics-convergence.md). The rope's damping is a time
+//! (`world.rope_damping_time`), so 4× the substeps is the same material. Passing:
 //! `tightening` at half the segment length (0.29 %, 2.1°), `lasso` at 4× the substeps
-//! (0.15 %, 2.1°), the tow at half the segment length (0.00 %, 0.9°).
+//! (0.09 %, 0.9°), the tow at half the segment length (0.00 %, 0.9°).
 //! `cargo test --profile ci -p lab --test it convergence:: -- --include-ignored --nocapture`
 //! prints every measurement.
 
@@ -27,8 +27,15 @@ struct End {
     headings_deg: Vec<f64>,
 }
 
+/// The built-in scenario `name` with the overrides in `CORDON_CONVERGENCE_SET` (`;`
+/// between them; both sides of a comparison get them, to measure a rope model's
+/// convergence: `CORDON_CONVERGENCE_SET="world.rope_hold_resting=true"`), then `set`.
 fn scenario(name: &str, set: &[String]) -> Scenario {
-    load(built_in(name).unwrap(), set).unwrap()
+    let mut all: Vec<String> = std::env::var("CORDON_CONVERGENCE_SET")
+        .map(|v| v.split(';').map(str::to_string).collect())
+        .unwrap_or_default();
+    all.extend_from_slice(set);
+    load(built_in(name).unwrap(), &all).unwrap()
 }
 
 /// `cordon sim NAME --set …` to its end.
@@ -133,7 +140,7 @@ fn half_segments(name: &str) -> Vec<String> {
 }
 
 #[test]
-#[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.096 m at 64 (8.1 %), a box heading 34.4° apart (issue 15)"]
+#[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.091 m at 64 (8.0 %), a box heading 33.4° apart: a segment straddling a corner stretches 20 % at 16 substeps (issue 15, docs/physics-convergence.md)"]
 fn tightening_is_converged_in_the_substeps() {
     let fine = sim_end("tightening", &substeps_x4("tightening"));
     assert_converged(
@@ -167,7 +174,7 @@ fn lasso_is_converged_in_the_segment_length() {
 }
 
 #[test]
-#[ignore = "fails: the group's heading 16.8° at 16 substeps vs 8.0° at 64 (8.8° apart; perimeter within 0.01 %) (issue 15)"]
+#[ignore = "fails: the group's heading 16.8° at 16 substeps vs 8.7° at 64 (8.0° apart; perimeter within 0.01 %) (issue 15)"]
 fn the_prebound_tow_is_converged_in_the_substeps() {
     let fine = tow_end(&substeps_x4("prebound"));
     assert_converged("prebound tow, 16 vs 64 substeps", &tow_end(&[]), &fine);

@@ -23,7 +23,7 @@ fn tightening_converges_in_the_segment_length() {
 }
 
 #[test]
-#[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.096 m at 64 (8.1 %), a box heading 34.4° apart (issue 15)"]
+#[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.091 m at 64 (8.0 %), a box heading 33.4° apart (issue 15)"]
 fn tightening_converges_in_the_substeps() {
     tightening(Refinement::Substeps).into_iter().for_each(check);
 }
