@@ -287,20 +287,27 @@ pub(crate) fn solve_chain_velocities(
         let corners = corners.then_some(rot);
         // With `rope_hold_resting`, the particles resting on a body move only along its
         // surface in the solve, and the body takes the normal part of their impulses.
+        // (Off, `held` stays zero and the solve's scalar path runs: no cost.)
         let hold = model.params.rope_hold_resting;
-        for k in 0..=n {
-            let i = first + k;
-            ch.held[i] = if hold && k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
-                ch.rest_normal[i]
-            } else {
-                DVec2::ZERO
-            };
-        }
-        solve_chain_system(
-            model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
-        );
-        if hold && release_pulled_off(ch, r, s0) {
-            solve_chain_system(
+        if hold {
+            for k in 0..=n {
+                let i = first + k;
+                ch.held[i] = if k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
+                    ch.rest_normal[i]
+                } else {
+                    DVec2::ZERO
+                };
+            }
+            solve_chain_system::<true>(
+                model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+            );
+            if release_pulled_off(ch, r, s0) {
+                solve_chain_system::<true>(
+                    model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+                );
+            }
+        } else {
+            solve_chain_system::<false>(
                 model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
             );
         }
@@ -443,7 +450,7 @@ fn set_chain_masses(
 /// −w·(u_b,k · u_a,k+1)).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn solve_chain_system(
+fn solve_chain_system<const HOLD: bool>(
     model: &Model,
     state: &State,
     ch: &mut ChainScratch,
@@ -468,8 +475,12 @@ fn solve_chain_system(
     let held = &ch.held[nodes];
     // A particle's inverse mass along unit u, held along its body's normal if it is.
     let wu = |k: usize, u: DVec2| {
-        let nrm = held[k];
-        w[k] * (1.0 - nrm.dot(u).powi(2))
+        if HOLD {
+            let nrm = held[k];
+            w[k] * (1.0 - nrm.dot(u).powi(2))
+        } else {
+            w[k]
+        }
     };
     let rows = s0..s0 + n;
     let dir = &mut ch.dir[rows.clone()];
@@ -567,8 +578,13 @@ fn solve_chain_system(
     for k in 0..n {
         let m = diag[k] - prev_off * prev_c;
         let off = if k + 1 < n && active[k] && active[k + 1] {
-            let nrm = held[k + 1];
-            -w[k + 1] * (dir_b[k].dot(dir[k + 1]) - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
+            let c = dir_b[k].dot(dir[k + 1]);
+            if HOLD {
+                let nrm = held[k + 1];
+                -w[k + 1] * (c - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
+            } else {
+                -w[k + 1] * c
+            }
         } else {
             0.0
         };
@@ -651,10 +667,11 @@ fn apply_particle_impulses(
     n: usize,
 ) {
     let ch = &scratch.chain;
+    let hold = model.params.rope_hold_resting;
     for i in first..=first + n {
         if model.particle_inv_mass[i] > 0.0 {
             let (p, nrm) = (ch.impulse[i], ch.held[i]);
-            if nrm == DVec2::ZERO {
+            if !hold || nrm == DVec2::ZERO {
                 state.particle_velocity[i] += p * ch.node_w[i];
                 continue;
             }
