@@ -64,6 +64,7 @@ const FIELDS: &[&str] = &[
     "world.rope_corner_radius",
     "world.rope_damping_time",
     "world.rope_drift_projection",
+    "world.rope_hold_resting",
     "box.1.size",
     "box.1.pose",
     "box.1.mass",
