@@ -114,9 +114,7 @@ impl WorldBuilder {
             positive(&format!("floor_patches[{k}].radius"), patch.radius)?;
             non_negative(&format!("floor_patches[{k}].scale"), patch.scale)?;
         }
-        if !(p.rope_drift_rate > 0.0 && p.rope_drift_rate <= 1.0) {
-            return Err(invalid("params.rope_drift_rate", "must be in (0, 1]"));
-        }
+        non_negative("params.rope_damping_time", p.rope_damping_time)?;
 
         let mut bodies = Vec::with_capacity(self.bodies.len());
         for (i, d) in self.bodies.iter().enumerate() {

@@ -4,7 +4,7 @@
 //! impulses λ (N·s) of all its taut segments at once:
 //!
 //! ```text
-//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = `SolverParams::rope_drift_rate`, α = L/EA)
+//! (J M̃⁻¹ Jᵀ + β·α/h²) λ = −J v − β·C/h        (β = h/(h + τ), α = L/EA)
 //! ```
 //!
 //! Along a chain J M̃⁻¹ Jᵀ is tridiagonal: row k couples to rows k ± 1 through the shared
@@ -15,8 +15,9 @@
 //! stable, smoothed along the rope (see `set_chain_masses`).
 //! Slack segments (shorter than their rest length) are left out: a rope does not push.
 //! The softness β·α/h² with the bias β·C/h is Catto's soft constraint for the spring EA/L
-//! with damping 4h·EA/L: at rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T.
-//! (With α/h² it was α·T/β, 5× the elastic stretch.) Impulses from outside the chain on a
+//! with the damper τ·EA/L, τ the rope's damping time (`SolverParams::rope_damping_time`):
+//! a Kelvin–Voigt rope, T = EA·(ε + τ·dε/dt), the same material at every substep h. At
+//! rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T. Impulses from outside the chain on a
 //! particle (its friction on bodies and on the floor) move it with the same stabilised mass.
 //! After positions are predicted one nonlinear Gauss–Seidel sweep removes the remaining
 //! stretch beyond the elastic T/EA. Tension of segment k is −λₖ/h.
@@ -51,6 +52,9 @@ pub(crate) struct ChainScratch {
     node_w: Vec<f64>,
     /// Per particle: the chain's positional impulse on it in this pass, kg·m.
     impulse: Vec<DVec2>,
+    /// Per particle: the outward normal of the body it rests on, along which the chain
+    /// solve holds it (zero if it moves freely); see [`solve_chain_velocities`].
+    held: Vec<DVec2>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
     /// rope's radius of it) after the last contact projection, zero if none; see
     /// [`update_rope_friction`].
@@ -91,6 +95,7 @@ impl ChainScratch {
             tension_prev: vec![0.0; segments],
             node_w: vec![0.0; particles],
             impulse: vec![DVec2::ZERO; particles],
+            held: vec![DVec2::ZERO; particles],
             rest_normal: vec![DVec2::ZERO; particles],
             rest_body: vec![0; particles],
             under_body: vec![usize::MAX; particles],
@@ -232,9 +237,10 @@ pub(crate) fn solve_chain_velocities(
         let s0 = scratch.segment_first[ri];
         let first = r.first;
         let node = rope_nodes(state, &scratch.rotations, r);
-        // Soft-constraint softness for stiffness EA/L with the bias β (Catto 2011):
-        // at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch C = α·T.
-        let beta = model.params.rope_drift_rate;
+        // Soft-constraint softness for stiffness EA/L and damping τ·EA/L (Catto 2011):
+        // β = h/(h + τ); at rest α̃·λ = −β·C/h, so α̃ = β·α/h² gives the elastic stretch
+        // C = α·T.
+        let beta = model.params.rope_drift_rate();
         let alpha = beta * r.segment_compliance * inv_h * inv_h;
         if model.params.rope_segment_contact {
             crate::contact::find_segment_contacts(model, state, scratch, ri);
@@ -279,9 +285,32 @@ pub(crate) fn solve_chain_velocities(
         let corners = model.params.rope_segment_contact;
         let rot = &scratch.rotations;
         let corners = corners.then_some(rot);
-        solve_chain_system(
-            model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
-        );
+        // With `rope_hold_resting`, the particles resting on a body move only along its
+        // surface in the solve, and the body takes the normal part of their impulses.
+        // (Off, `held` stays zero and the solve's scalar path runs: no cost.)
+        let hold = model.params.rope_hold_resting;
+        if hold {
+            for k in 0..=n {
+                let i = first + k;
+                ch.held[i] = if k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
+                    ch.rest_normal[i]
+                } else {
+                    DVec2::ZERO
+                };
+            }
+            solve_chain_system::<true>(
+                model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+            );
+            if release_pulled_off(ch, r, s0) {
+                solve_chain_system::<true>(
+                    model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+                );
+            }
+        } else {
+            solve_chain_system::<false>(
+                model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+            );
+        }
         let rows = s0..s0 + n;
         let dp = &ch.dp[rows.clone()];
         let dir = &ch.dir[rows.clone()];
@@ -316,6 +345,26 @@ pub(crate) fn solve_chain_velocities(
         scratch.end_force_sum[ri] += ch.dir_b[s0 + n - 1] * (ch.dp[s0 + n - 1] * inv_h);
         apply_particle_impulses(model, state, scratch, first, n);
     }
+}
+
+/// Releases the held particles of rope `r` (rows from `s0`) whose chain impulse of the
+/// solve just made pulls them off their body (a contact pushes, it does not pull); true if
+/// any was released.
+fn release_pulled_off(ch: &mut ChainScratch, r: &RopeModel, s0: usize) -> bool {
+    let mut any = false;
+    for k in 1..r.segments {
+        let i = r.first + k;
+        let n = ch.held[i];
+        if n == DVec2::ZERO {
+            continue;
+        }
+        let p = ch.dir_b[s0 + k - 1] * ch.dp[s0 + k - 1] - ch.dir[s0 + k] * ch.dp[s0 + k];
+        if p.dot(n) > 0.0 {
+            ch.held[i] = DVec2::ZERO;
+            any = true;
+        }
+    }
+    any
 }
 
 /// Most difference of the stabilised mass factors 1 + γ of two neighbouring particles
@@ -401,7 +450,7 @@ fn set_chain_masses(
 /// −w·(u_b,k · u_a,k+1)).
 #[allow(clippy::too_many_arguments)]
 #[inline(always)]
-fn solve_chain_system(
+fn solve_chain_system<const HOLD: bool>(
     model: &Model,
     state: &State,
     ch: &mut ChainScratch,
@@ -422,7 +471,17 @@ fn solve_chain_system(
         &state.particle_position[nodes.clone()],
         &state.particle_velocity[nodes.clone()],
     );
-    let w = &ch.node_w[nodes];
+    let w = &ch.node_w[nodes.clone()];
+    let held = &ch.held[nodes];
+    // A particle's inverse mass along unit u, held along its body's normal if it is.
+    let wu = |k: usize, u: DVec2| {
+        if HOLD {
+            let nrm = held[k];
+            w[k] * (1.0 - nrm.dot(u).powi(2))
+        } else {
+            w[k]
+        }
+    };
     let rows = s0..s0 + n;
     let dir = &mut ch.dir[rows.clone()];
     let dir_b = &mut ch.dir_b[rows.clone()];
@@ -482,12 +541,12 @@ fn solve_chain_system(
             let wa = if k == 0 {
                 node_mobility(model, w, first, start, ua)
             } else {
-                w[k]
+                wu(k, ua)
             };
             let wb = if k + 1 == n {
                 node_mobility(model, w, first, end, ub)
             } else {
-                w[k + 1]
+                wu(k + 1, ub)
             };
             diag[k] = wa + wb + alpha;
             // Velocity error plus the position error it must close within the substep;
@@ -519,7 +578,13 @@ fn solve_chain_system(
     for k in 0..n {
         let m = diag[k] - prev_off * prev_c;
         let off = if k + 1 < n && active[k] && active[k + 1] {
-            -w[k + 1] * dir_b[k].dot(dir[k + 1])
+            let c = dir_b[k].dot(dir[k + 1]);
+            if HOLD {
+                let nrm = held[k + 1];
+                -w[k + 1] * (c - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
+            } else {
+                -w[k + 1] * c
+            }
         } else {
             0.0
         };
@@ -602,9 +667,28 @@ fn apply_particle_impulses(
     n: usize,
 ) {
     let ch = &scratch.chain;
+    let hold = model.params.rope_hold_resting;
     for i in first..=first + n {
         if model.particle_inv_mass[i] > 0.0 {
-            state.particle_velocity[i] += ch.impulse[i] * ch.node_w[i];
+            let (p, nrm) = (ch.impulse[i], ch.held[i]);
+            if !hold || nrm == DVec2::ZERO {
+                state.particle_velocity[i] += p * ch.node_w[i];
+                continue;
+            }
+            // Held along its body's normal: the particle takes the tangential part, the
+            // body the normal part, at the contact point.
+            let pn = nrm * p.dot(nrm);
+            state.particle_velocity[i] += (p - pn) * ch.node_w[i];
+            let b = ch.rest_body[i];
+            let bm = &model.bodies[b];
+            if !bm.is_fixed() {
+                let off = scratch
+                    .rotations
+                    .of(b, state.body_angle[b])
+                    .rotate(ch.rest_local[i]);
+                state.body_velocity[b] += pn * bm.inv_mass;
+                state.body_angular_velocity[b] += bm.inv_inertia * geom::cross(off, pn);
+            }
         }
     }
 }
