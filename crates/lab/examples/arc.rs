@@ -75,9 +75,9 @@ fn main() {
                 println!(
                     "t={:5.1} C=({:.2},{:.2}) h={:6.1}° T={:5.1} g=({:.3},{:.3}) loop={:?}",
                     r.world.time(),
-                    s.body_position[clyde].x,
-                    s.body_position[clyde].y,
-                    s.body_angle[clyde].to_degrees(),
+                    s.body_position[clyde.index()].x,
+                    s.body_position[clyde.index()].y,
+                    s.body_angle[clyde.index()].to_degrees(),
                     r.max_tension(),
                     g.x,
                     g.y,

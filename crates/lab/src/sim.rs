@@ -124,6 +124,7 @@ pub fn run_with_replay(
     let nb = scenario.non_puller_bodies();
     let dt = scenario.file.world.dt;
     let steps = (scenario.duration() / dt).round().max(1.0) as u64;
+    let first_rope = world.rope_ids().next();
     let rest = world.model().ropes.first().map(|r| r.length);
     let trace_error = |e: crate::atomic::AtomicWriteError| SimError::Trace {
         path: e.path,
@@ -141,8 +142,8 @@ pub fn run_with_replay(
             if let Some(r) = recorder.as_mut() {
                 r.record(&world)?;
             }
-            if let Some(rest) = rest {
-                max_stretch = max_stretch.max(world.rope_length(0) / rest - 1.0);
+            if let (Some(rest), Some(rope)) = (rest, first_rope) {
+                max_stretch = max_stretch.max(world.rope_length(rope) / rest - 1.0);
             }
             if let Some(w) = writer.as_mut() {
                 if step % trace_every.max(1) == 0 {

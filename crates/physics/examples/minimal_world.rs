@@ -48,8 +48,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
             println!(
                 "{:8.2} {:12.4} {:13.4} {:17.2}",
                 world.time(),
-                s.body_position[bx].x,
-                s.body_velocity[bx].length(),
+                s.body_position[bx.index()].x,
+                s.body_velocity[bx.index()].length(),
                 tension
             );
             next_print += 0.5;

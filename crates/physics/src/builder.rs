@@ -9,7 +9,7 @@ use crate::model::{
 };
 use crate::state::State;
 use crate::world::World;
-use crate::DVec2;
+use crate::{BodyId, DVec2, PullerId, RopeId};
 
 /// Collects bodies, ropes and pullers, then [`build`](WorldBuilder::build)s a world.
 #[derive(Debug, Clone, Default)]
@@ -69,22 +69,22 @@ impl WorldBuilder {
         &mut self.params
     }
 
-    /// Adds a body; returns its index.
-    pub fn add_body(&mut self, def: BodyDef) -> usize {
+    /// Adds a body; returns its handle.
+    pub fn add_body(&mut self, def: BodyDef) -> BodyId {
         self.bodies.push(def);
-        self.bodies.len() - 1
+        BodyId::from_index(self.bodies.len() - 1)
     }
 
-    /// Adds a puller; returns its index.
-    pub fn add_puller(&mut self, def: PullerDef) -> usize {
+    /// Adds a puller; returns its handle.
+    pub fn add_puller(&mut self, def: PullerDef) -> PullerId {
         self.pullers.push(def);
-        self.pullers.len() - 1
+        PullerId::from_index(self.pullers.len() - 1)
     }
 
-    /// Adds a rope; returns its index.
-    pub fn add_rope(&mut self, def: RopeDef) -> usize {
+    /// Adds a rope; returns its handle.
+    pub fn add_rope(&mut self, def: RopeDef) -> RopeId {
         self.ropes.push(def);
-        self.ropes.len() - 1
+        RopeId::from_index(self.ropes.len() - 1)
     }
 
     /// Validates everything and builds the world.
@@ -164,7 +164,7 @@ impl WorldBuilder {
                 match end {
                     RopeEnd::Free => {}
                     RopeEnd::Body { body, local } => {
-                        if body >= bodies.len() {
+                        if body.index() >= bodies.len() {
                             return Err(invalid(
                                 f(name),
                                 format!("body {body} does not exist ({} bodies)", bodies.len()),
@@ -173,7 +173,7 @@ impl WorldBuilder {
                         finite_vec(&f(&format!("{name}.local")), local)?;
                     }
                     RopeEnd::Puller(k) => {
-                        if k >= pullers.len() {
+                        if k.index() >= pullers.len() {
                             return Err(invalid(
                                 f(name),
                                 format!("puller {k} does not exist ({} pullers)", pullers.len()),
@@ -315,10 +315,10 @@ impl WorldBuilder {
         match end {
             RopeEnd::Free => None,
             RopeEnd::Body { body, local } => {
-                let b = &self.bodies[body];
+                let b = &self.bodies[body.index()];
                 Some(b.position + DVec2::from_angle(b.heading).rotate(local))
             }
-            RopeEnd::Puller(k) => Some(self.pullers[k].position),
+            RopeEnd::Puller(k) => Some(self.pullers[k.index()].position),
         }
     }
 
@@ -417,7 +417,7 @@ fn tie_clearance(
         return 1;
     };
     let mut np = crate::collide::Narrowphase::new();
-    let collider = crate::collide::Collider::new(&bodies[body].shape);
+    let collider = crate::collide::Collider::new(&bodies[body.index()].shape);
     // A zero-radius probe: its signed distance is the tie point's (negative inside).
     let depth = np
         .particle_contact(&collider, local, 0.0)

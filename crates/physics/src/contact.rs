@@ -208,7 +208,7 @@ pub(crate) fn solve_particle_contacts(model: &Model, state: &mut State, scratch:
             margin: REST_MARGIN * r.radius,
             s0: scratch.segment_first[ri],
             tied: [r.start, r.end].map(|end| match end {
-                RopeEnd::Body { body, .. } => Some(body),
+                RopeEnd::Body { body, .. } => Some(body.index()),
                 _ => None,
             }),
         };
@@ -294,7 +294,7 @@ pub(crate) fn find_segment_contacts(
         margin: r.radius,
         s0: scratch.segment_first[ri],
         tied: [r.start, r.end].map(|end| match end {
-            RopeEnd::Body { body, .. } => Some(body),
+            RopeEnd::Body { body, .. } => Some(body.index()),
             _ => None,
         }),
     };

@@ -68,6 +68,7 @@ mod collide;
 mod contact;
 mod error;
 mod floor;
+mod ids;
 mod mass;
 pub mod model;
 pub mod rope;
@@ -81,6 +82,7 @@ mod world;
 pub use builder::WorldBuilder;
 pub use error::{BuildError, Entity, StepError};
 pub use glam::DVec2;
+pub use ids::{BodyId, PullerId, RopeId};
 pub use model::{
     BodyDef, BodyDrive, BodyModel, Drive, DriveFrame, FloorFriction, MassSpec, Model, PullerDef,
     PullerModel, RopeContact, RopeDef, RopeEnd, RopeModel, RopeModelOptions, Shape, SolverParams,

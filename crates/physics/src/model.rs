@@ -4,7 +4,7 @@
 //! A [`Model`] is produced only by [`crate::WorldBuilder::build`], which validates every
 //! number, so a model that exists is a model that is valid.
 
-use crate::DVec2;
+use crate::{BodyId, DVec2, PullerId};
 use serde::{Deserialize, Serialize};
 
 /// Standard gravity, m/s². Only the floor's normal load uses it: the world is planar.
@@ -290,13 +290,13 @@ pub enum RopeEnd {
     Free,
     /// Tied at `local` (m, in the body frame, relative to its centre of mass) on body `body`.
     Body {
-        /// Index of the body, in the order bodies were added.
-        body: usize,
+        /// The body.
+        body: BodyId,
         /// Attachment point in the body frame, m.
         local: DVec2,
     },
-    /// Tied to a puller (index in the order pullers were added).
-    Puller(usize),
+    /// Tied to a puller.
+    Puller(PullerId),
 }
 
 /// Everything needed to add a rope.

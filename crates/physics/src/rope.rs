@@ -150,10 +150,12 @@ fn end_node(state: &State, rot: &Rotations, end: RopeEnd, particle: usize) -> No
     match end {
         RopeEnd::Free => Node::Particle(particle),
         RopeEnd::Body { body, local } => Node::Body {
-            body,
-            offset: rot.of(body, state.body_angle[body]).rotate(local),
+            body: body.index(),
+            offset: rot
+                .of(body.index(), state.body_angle[body.index()])
+                .rotate(local),
         },
-        RopeEnd::Puller(p) => Node::Puller(p),
+        RopeEnd::Puller(p) => Node::Puller(p.index()),
     }
 }
 

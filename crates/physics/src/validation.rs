@@ -41,11 +41,16 @@
 //! *The rope model*).
 
 use crate::{
-    scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, RopeModelOptions, Shape,
-    SolverParams, World, WorldBuilder, STANDARD_GRAVITY,
+    scenes, BodyDef, BodyId, DVec2, Drive, MassSpec, PullerDef, PullerId, RopeDef, RopeEnd, RopeId,
+    RopeModelOptions, Shape, SolverParams, World, WorldBuilder, STANDARD_GRAVITY,
 };
 use serde::Serialize;
 use std::f64::consts::PI;
+
+/// The rigs' one rope.
+const ROPE: RopeId = RopeId::from_index(0);
+/// The rigs' first body (the box of the one-box rigs).
+const BOX: BodyId = BodyId::from_index(0);
 
 mod resolution;
 pub use resolution::{
@@ -200,7 +205,7 @@ pub fn static_hold() -> LawRow {
     let f = 0.99 * MU_S * BOX_MASS * G;
     let outcome = (|| {
         let mut w = one_box(BOX_MASS, MU_S, MU_K)?;
-        w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
+        w.set_body_wrench(BOX, DVec2::new(f, 0.0), 0.0);
         let n = (10.0 / w.model().params.timestep).round() as usize;
         steps(&mut w, n)?;
         let drift = w.state().body_position[0].length();
@@ -231,7 +236,7 @@ pub fn kinetic_acceleration(pull_factor: f64) -> LawRow {
     let expected = (f - MU_K * BOX_MASS * G) / BOX_MASS;
     let outcome = (|| {
         let mut w = one_box(BOX_MASS, MU_S, MU_K)?;
-        w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
+        w.set_body_wrench(BOX, DVec2::new(f, 0.0), 0.0);
         let n = (1.0 / w.model().params.timestep).round() as usize;
         steps(&mut w, n)?;
         let v1 = w.state().body_velocity[0].x;
@@ -304,7 +309,7 @@ pub fn kinetic_hold() -> LawRow {
                 .with_velocity(DVec2::new(0.005, 0.0), 0.02),
         );
         let mut w = build(b)?;
-        w.set_body_wrench(0, DVec2::new(f, 0.0), 0.0);
+        w.set_body_wrench(BOX, DVec2::new(f, 0.0), 0.0);
         let n = (1.0 / w.model().params.timestep).round() as usize;
         // The net 0.2·μk·m·g stops 5 mm/s in 6.4 ms: at rest after three 1/60 s steps.
         steps(&mut w, 3)?;
@@ -388,7 +393,7 @@ pub const CAPSTAN_ANGLES_DEG: [f64; 3] = [90.0, 180.0, 360.0];
 fn rope_between_pullers(
     path: Vec<DVec2>,
     segments: usize,
-    (start, end): (usize, usize),
+    (start, end): (PullerId, PullerId),
     mu: f64,
     radius: f64,
 ) -> RopeDef {
@@ -452,16 +457,16 @@ fn capstan_onset(mu: f64, phi: f64) -> Result<(f64, f64), String> {
     // threshold (1 mm/s) was crossed by tension noise of ±0.1 N on the 1 kg rig before any
     // slip. The measurement is the (T_low, T_high) of two steps before.
     const SLID: f64 = 0.005;
-    let start = w.state().puller_position[high];
+    let start = w.state().puller_position[high.index()];
     let mut recent = [(f64::NAN, f64::NAN); 3];
     for k in 0..6000 {
         f_low *= 1.0 - rate;
         w.set_puller_drive(low, Drive::Force(DVec2::new(-f_low, 0.0)));
         steps(&mut w, 1)?;
-        let t = w.segment_tension(0);
+        let t = w.segment_tension(ROPE);
         recent.rotate_left(1);
         recent[2] = (t[0], t[n - 1]);
-        let slid = (w.state().puller_position[high] - start).dot(tangent);
+        let slid = (w.state().puller_position[high.index()] - start).dot(tangent);
         if slid > SLID {
             // Two steps back (or the first step, if the rope slipped at once).
             return Ok(if k >= 2 { recent[0] } else { recent[2 - k] });
@@ -583,11 +588,11 @@ fn sliding_wrap_tensions(
     let (mut lead_sum, mut trail_sum, n) = (0.0, 0.0, 480);
     for _ in 0..n {
         steps(&mut w, 1)?;
-        let t = w.segment_tension(0);
+        let t = w.segment_tension(ROPE);
         lead_sum += t[0];
         trail_sum += t[t.len() - 1];
     }
-    let slid = w.state().puller_position[lead].x - (-1.5);
+    let slid = w.state().puller_position[lead.index()].x - (-1.5);
     if slid > -0.7 {
         return Err(format!(
             "the rope did not slide (the lead moved {slid:.3} m)"
@@ -691,7 +696,7 @@ const ROPE_PULL: f64 = 70.0;
 /// length is 2 m within 1 %.
 pub fn rope_stretch() -> LawRow {
     let outcome = held_rope(ROPE_PULL).map(|(w, ea)| {
-        let len = w.rope_length(0);
+        let len = w.rope_length(ROPE);
         Measured::new(
             len,
             format!(
@@ -714,7 +719,7 @@ pub fn rope_stretch() -> LawRow {
 /// on the anchor read 70 N within 1 %. `measured` is the reading farthest from 70 N.
 pub fn rope_tension() -> LawRow {
     let outcome = held_rope(ROPE_PULL).map(|(w, _)| {
-        let tension = w.segment_tension(0);
+        let tension = w.segment_tension(ROPE);
         let (tmin, tmax) = tension
             .iter()
             .fold((f64::MAX, f64::MIN), |(a, b), &x| (a.min(x), b.max(x)));
@@ -752,7 +757,7 @@ pub fn rope_elastic_strain() -> LawRow {
     // depend on the experiment running.
     let ea = RopeDef::new(vec![DVec2::ZERO, DVec2::X], 1).axial_stiffness;
     let outcome = held_rope(ROPE_PULL).map(|(w, ea)| {
-        let strain = w.rope_length(0) / 2.0 - 1.0;
+        let strain = w.rope_length(ROPE) / 2.0 - 1.0;
         Measured::new(
             strain,
             format!(
@@ -796,7 +801,7 @@ pub fn rope_drags_heavy_box() -> LawRow {
         steps(&mut w, 120)?;
         let moved = w.state().body_position[0].x;
         Ok(Measured::new(
-            w.rope_length(0),
+            w.rope_length(ROPE),
             format!("30 kg box, μk = 0.15, after 2 s: box moved {moved:.3} m"),
         )
         .require(moved > 0.1, || format!("box moved only {moved:.4} m")))

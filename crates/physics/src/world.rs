@@ -6,7 +6,7 @@ use crate::contact::{BodyContact, ParticleContact};
 use crate::error::{Entity, StepError};
 use crate::model::{BodyDrive, BodyModel, Drive, DriveFrame, Model, RopeEnd};
 use crate::state::State;
-use crate::{contact, floor, rope, DVec2};
+use crate::{contact, floor, rope, BodyId, DVec2, PullerId, RopeId};
 use std::cell::Cell;
 
 /// A planar world: model, state and solver scratch. Built by [`crate::WorldBuilder`].
@@ -241,25 +241,40 @@ impl World {
         self.state.time
     }
 
+    /// Every body's handle, in the order the bodies were added.
+    pub fn body_ids(&self) -> impl ExactSizeIterator<Item = BodyId> {
+        (0..self.model.bodies.len()).map(BodyId::from_index)
+    }
+
+    /// Every puller's handle, in the order the pullers were added.
+    pub fn puller_ids(&self) -> impl ExactSizeIterator<Item = PullerId> {
+        (0..self.model.pullers.len()).map(PullerId::from_index)
+    }
+
+    /// Every rope's handle, in the order the ropes were added.
+    pub fn rope_ids(&self) -> impl ExactSizeIterator<Item = RopeId> {
+        (0..self.model.ropes.len()).map(RopeId::from_index)
+    }
+
     /// Range of rope `rope`'s segments in [`State::segment_tension`].
-    pub fn segment_range(&self, rope: usize) -> std::ops::Range<usize> {
-        let f = self.scratch.segment_first[rope];
-        f..f + self.model.ropes[rope].segments
+    pub fn segment_range(&self, rope: RopeId) -> std::ops::Range<usize> {
+        let f = self.scratch.segment_first[rope.index()];
+        f..f + self.model.ropes[rope.index()].segments
     }
 
     /// Tension of each segment of rope `rope` over the last step, N (logging only).
-    pub fn segment_tension(&self, rope: usize) -> &[f64] {
+    pub fn segment_tension(&self, rope: RopeId) -> &[f64] {
         &self.state.segment_tension[self.segment_range(rope)]
     }
 
     /// Positions of rope `rope`'s nodes, m.
-    pub fn rope_nodes(&self, rope: usize) -> &[DVec2] {
-        let r = &self.model.ropes[rope];
+    pub fn rope_nodes(&self, rope: RopeId) -> &[DVec2] {
+        let r = &self.model.ropes[rope.index()];
         &self.state.particle_position[r.first..r.first + r.nodes()]
     }
 
     /// Current length of rope `rope` along its nodes, m.
-    pub fn rope_length(&self, rope: usize) -> f64 {
+    pub fn rope_length(&self, rope: RopeId) -> f64 {
         self.rope_nodes(rope)
             .windows(2)
             .map(|w| w[0].distance(w[1]))
@@ -268,36 +283,36 @@ impl World {
 
     /// Sets the external force (N, world frame, on the centre of mass) and torque (N·m) on
     /// body `body`. They persist until changed.
-    pub fn set_body_wrench(&mut self, body: usize, force: DVec2, torque: f64) {
-        self.state.body_force[body] = force;
-        self.state.body_torque[body] = torque;
+    pub fn set_body_wrench(&mut self, body: BodyId, force: DVec2, torque: f64) {
+        self.state.body_force[body.index()] = force;
+        self.state.body_torque[body.index()] = torque;
     }
 
     /// Sets a persistent external force (N, world frame) applied at `local` (m, body frame).
-    pub fn set_body_force_at(&mut self, body: usize, force: DVec2, local: DVec2) {
-        let r = DVec2::from_angle(self.state.body_angle[body]).rotate(local);
+    pub fn set_body_force_at(&mut self, body: BodyId, force: DVec2, local: DVec2) {
+        let r = DVec2::from_angle(self.state.body_angle[body.index()]).rotate(local);
         self.set_body_wrench(body, force, geom::cross(r, force));
     }
 
     /// Changes puller `puller`'s drive. Changing a fixed puller to a moving drive (or back)
     /// is not allowed, since its mass is part of the model; such a change is ignored and
     /// returns false.
-    pub fn set_puller_drive(&mut self, puller: usize, drive: Drive) -> bool {
-        let fixed = self.model.pullers[puller].inv_mass == 0.0;
+    pub fn set_puller_drive(&mut self, puller: PullerId, drive: Drive) -> bool {
+        let fixed = self.model.pullers[puller.index()].inv_mass == 0.0;
         if fixed != matches!(drive, Drive::Fixed) {
             return false;
         }
-        self.state.puller_drive[puller] = drive;
+        self.state.puller_drive[puller.index()] = drive;
         true
     }
 
     /// Sets (or, with `None`, removes) body `body`'s wheels. Ignored, returning false, for a
     /// fixed body or a drive with a non-finite number or a negative limit.
-    pub fn set_body_drive(&mut self, body: usize, drive: Option<BodyDrive>) -> bool {
-        if self.model.bodies[body].is_fixed() || drive.is_some_and(|d| !d.is_valid()) {
+    pub fn set_body_drive(&mut self, body: BodyId, drive: Option<BodyDrive>) -> bool {
+        if self.model.bodies[body.index()].is_fixed() || drive.is_some_and(|d| !d.is_valid()) {
             return false;
         }
-        self.state.body_drive[body] = drive;
+        self.state.body_drive[body.index()] = drive;
         true
     }
 
@@ -559,13 +574,14 @@ impl World {
                 match end {
                     RopeEnd::Free => {}
                     RopeEnd::Body { body, local } => {
+                        let body = body.index();
                         let off = rot.of(body, s.body_angle[body]).rotate(local);
                         s.particle_position[k] = s.body_position[body] + off;
                         s.particle_velocity[k] = body_point_velocity(s, body, off);
                     }
                     RopeEnd::Puller(p) => {
-                        s.particle_position[k] = s.puller_position[p];
-                        s.particle_velocity[k] = s.puller_velocity[p];
+                        s.particle_position[k] = s.puller_position[p.index()];
+                        s.particle_velocity[k] = s.puller_velocity[p.index()];
                     }
                 }
             }

@@ -1,6 +1,6 @@
 //! Measurements of the world for a skill's success (never given to controllers).
 
-use physics::{DVec2, Shape, World};
+use physics::{BodyId, DVec2, Shape, World};
 
 /// The first loop of a polyline: for the first pair of non-adjacent segments i < j that
 /// cross (in order of j, then i), the crossing point followed by nodes i+1..=j. `None`
@@ -53,10 +53,13 @@ pub fn inside(poly: &[DVec2], p: DVec2) -> bool {
 }
 
 /// The world corners of a rectangle body (its centre for another shape).
-pub fn body_corners(world: &World, body: usize) -> Vec<DVec2> {
+pub fn body_corners(world: &World, body: BodyId) -> Vec<DVec2> {
     let s = world.state();
-    let (c, rot) = (s.body_position[body], DVec2::from_angle(s.body_angle[body]));
-    match world.model().bodies[body].shape {
+    let (c, rot) = (
+        s.body_position[body.index()],
+        DVec2::from_angle(s.body_angle[body.index()]),
+    );
+    match world.model().bodies[body.index()].shape {
         Shape::Rectangle { length, width } => {
             let (hx, hy) = (0.5 * length, 0.5 * width);
             [(hx, hy), (-hx, hy), (-hx, -hy), (hx, -hy)]
@@ -102,7 +105,7 @@ pub fn distance_to_boundary(poly: &[DVec2], p: DVec2) -> f64 {
 /// `tolerance_m` of it. The rope's nodes lie a rope radius off a box, and a straight segment
 /// of length s laid round a corner cuts it by up to s/2: so a corner within
 /// s/2 + radius of the loop touches the rope ([`crate::Rig::loop_encloses_boxes`] uses that).
-pub fn encloses(world: &World, lp: &[DVec2], body: usize, tolerance_m: f64) -> bool {
+pub fn encloses(world: &World, lp: &[DVec2], body: BodyId, tolerance_m: f64) -> bool {
     body_corners(world, body)
         .iter()
         .all(|&p| inside(lp, p) || distance_to_boundary(lp, p) <= tolerance_m)

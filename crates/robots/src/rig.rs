@@ -9,7 +9,7 @@ use crate::battery::{motor_work_j, Drain};
 use crate::model::RobotSpec;
 use crate::sense::Sensors;
 use control::{Axis, Command, Controller, EventLog, Observation};
-use physics::{BodyDrive, DVec2, StepError, World};
+use physics::{BodyDrive, BodyId, DVec2, RopeId, StepError, World};
 
 /// A robot in a rig.
 #[derive(Debug, Clone)]
@@ -19,7 +19,7 @@ pub struct Robot {
     /// What it is.
     pub spec: RobotSpec,
     /// Its body in the world.
-    pub body: usize,
+    pub body: BodyId,
     /// Battery level, 0–1: scales the drive's force and torque limits.
     pub battery: f64,
     /// How the battery drains with the motors' work (`None`: it does not).
@@ -44,7 +44,7 @@ impl Robot {
     pub fn new(
         name: impl Into<String>,
         spec: RobotSpec,
-        body: usize,
+        body: BodyId,
         battery: f64,
         seed: u64,
         index: usize,
@@ -69,14 +69,14 @@ impl Robot {
     /// Adds the motor work of the step just taken (of `dt` s) and drains the battery by it.
     fn spend(&mut self, world: &World, dt: f64) {
         let s = world.state();
-        let a = s.body_angle[self.body];
-        let v = s.body_velocity[self.body];
+        let a = s.body_angle[self.body.index()];
+        let v = s.body_velocity[self.body.index()];
         let w = motor_work_j(
-            s.body_drive_force[self.body].x,
+            s.body_drive_force[self.body.index()].x,
             v.x * a.cos() + v.y * a.sin(),
-            s.body_drive_torque[self.body],
+            s.body_drive_torque[self.body.index()],
             self.bias_nm,
-            s.body_angular_velocity[self.body],
+            s.body_angular_velocity[self.body.index()],
             dt,
         );
         self.motor_work_j += w;
@@ -148,9 +148,9 @@ pub struct Rig {
     /// The robots.
     pub robots: Vec<Robot>,
     /// Bodies that are boxes (the manipulandum).
-    pub boxes: Vec<usize>,
+    pub boxes: Vec<BodyId>,
     /// The rope, if any.
-    pub rope: Option<usize>,
+    pub rope: Option<RopeId>,
     /// Control rate, Hz (controllers run at most this often, on physics step boundaries).
     pub control_rate_hz: f64,
     /// What the robots signalled and noticed.
@@ -172,8 +172,8 @@ impl Rig {
     pub fn new(
         world: World,
         robots: Vec<Robot>,
-        boxes: Vec<usize>,
-        rope: Option<usize>,
+        boxes: Vec<BodyId>,
+        rope: Option<RopeId>,
         control_rate_hz: f64,
     ) -> Self {
         let mut rig = Self {
@@ -209,7 +209,7 @@ impl Rig {
     /// Builds robot `i`'s observation; `look`: with its scanner's and rope detector's
     /// readings.
     fn observe(&mut self, i: usize, look: bool) {
-        let (others, markers): (Vec<usize>, Vec<u8>) = self
+        let (others, markers): (Vec<BodyId>, Vec<u8>) = self
             .robots
             .iter()
             .enumerate()
@@ -296,10 +296,15 @@ impl Rig {
         let c = self
             .boxes
             .iter()
-            .map(|&b| s.body_position[b])
+            .map(|&b| s.body_position[b.index()])
             .fold(DVec2::ZERO, |a, b| a + b)
             / n;
-        let a = self.boxes.iter().map(|&b| s.body_angle[b]).sum::<f64>() / n;
+        let a = self
+            .boxes
+            .iter()
+            .map(|&b| s.body_angle[b.index()])
+            .sum::<f64>()
+            / n;
         (c, a)
     }
 
@@ -315,7 +320,7 @@ impl Rig {
         let rope = self.rope?;
         let nodes = self.world.rope_nodes(rope);
         let lp = crate::metrics::first_loop(nodes)?;
-        let rm = &self.world.model().ropes[rope];
+        let rm = &self.world.model().ropes[rope.index()];
         let model = self.world.model();
         Some(
             self.boxes
@@ -323,7 +328,8 @@ impl Rig {
                 .enumerate()
                 .filter(|&(_, &b)| {
                     // A corner the rope sees rounded to ρ lies (√2 − 1)·ρ outside the arc it wraps.
-                    let rho = model.bodies[b].rope_corner_radius(model.params.rope_corner_radius);
+                    let rho =
+                        model.bodies[b.index()].rope_corner_radius(model.params.rope_corner_radius);
                     let tol = 0.5 * rm.segment_length
                         + rm.radius
                         + (std::f64::consts::SQRT_2 - 1.0) * rho;

@@ -30,7 +30,7 @@
 
 use crate::model::{RobotKind, RobotSpec};
 use control::{Observation, OdoPose};
-use physics::{DVec2, Shape, World};
+use physics::{BodyId, DVec2, RopeId, Shape, World};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -122,14 +122,14 @@ impl Sensors {
     }
 
     /// Reads the encoders of body `body` after a physics step of `dt` s and integrates.
-    pub fn integrate(&mut self, world: &World, body: usize, dt: f64) {
+    pub fn integrate(&mut self, world: &World, body: BodyId, dt: f64) {
         let s = world.state();
-        let a = s.body_angle[body];
-        let v = s.body_velocity[body];
+        let a = s.body_angle[body.index()];
+        let v = s.body_velocity[body.index()];
         let forward = v.x * a.cos() + v.y * a.sin();
         let vn = self.noise.velocity_noise;
         let f = forward * self.forward_scale + FORWARD_NOISE_MPS * vn * normal(&mut self.rng);
-        let w = s.body_angular_velocity[body] * self.turn_scale
+        let w = s.body_angular_velocity[body.index()] * self.turn_scale
             + TURN_NOISE_RADPS * vn * normal(&mut self.rng);
         let mid = self.pose.heading + 0.5 * w * dt;
         self.pose.x += f * dt * mid.cos();
@@ -161,20 +161,20 @@ impl Sensors {
     pub fn observe(
         &mut self,
         world: &World,
-        body: usize,
+        body: BodyId,
         spec: &RobotSpec,
         battery: f64,
-        boxes: &[usize],
-        others: &[usize],
+        boxes: &[BodyId],
+        others: &[BodyId],
         other_markers: &[u8],
-        rope: Option<usize>,
+        rope: Option<RopeId>,
         look: bool,
         obs: &mut Observation,
     ) {
         let (f, w) = self.take_speeds();
         let s = world.state();
-        let c = s.body_position[body];
-        let a = s.body_angle[body];
+        let c = s.body_position[body.index()];
+        let a = s.body_angle[body.index()];
         obs.time_s = world.time();
         obs.odometry = self.pose;
         obs.forward_velocity_mps = f;
@@ -318,12 +318,15 @@ impl Sensors {
 const ROPE_SIGHT_CLEARANCE_M: f64 = 0.02;
 
 /// World corners of a rectangle body, counter-clockwise.
-fn corners(world: &World, body: usize) -> Option<[DVec2; 4]> {
+fn corners(world: &World, body: BodyId) -> Option<[DVec2; 4]> {
     let s = world.state();
-    let Shape::Rectangle { length, width } = world.model().bodies[body].shape else {
+    let Shape::Rectangle { length, width } = world.model().bodies[body.index()].shape else {
         return None;
     };
-    let (c, rot) = (s.body_position[body], DVec2::from_angle(s.body_angle[body]));
+    let (c, rot) = (
+        s.body_position[body.index()],
+        DVec2::from_angle(s.body_angle[body.index()]),
+    );
     let (hx, hy) = (0.5 * length, 0.5 * width);
     Some([
         c + rot.rotate(DVec2::new(hx, hy)),
@@ -335,11 +338,11 @@ fn corners(world: &World, body: usize) -> Option<[DVec2; 4]> {
 
 /// Distance (m) from point `p` to body `body`'s outline and the unit direction from `p`
 /// towards its nearest point.
-fn distance_to_body(world: &World, body: usize, p: DVec2) -> (f64, DVec2) {
+fn distance_to_body(world: &World, body: BodyId, p: DVec2) -> (f64, DVec2) {
     let s = world.state();
-    match world.model().bodies[body].shape {
+    match world.model().bodies[body.index()].shape {
         Shape::Disk { radius } => {
-            let d = s.body_position[body] - p;
+            let d = s.body_position[body.index()] - p;
             let l = d.length();
             (l - radius, if l > 0.0 { d / l } else { DVec2::X })
         }
@@ -373,10 +376,10 @@ enum RayTarget {
     Unseen,
 }
 
-fn ray_target(world: &World, body: usize) -> RayTarget {
-    match world.model().bodies[body].shape {
+fn ray_target(world: &World, body: BodyId) -> RayTarget {
+    match world.model().bodies[body.index()].shape {
         Shape::Disk { radius } => RayTarget::Disk {
-            centre: world.state().body_position[body],
+            centre: world.state().body_position[body.index()],
             radius,
         },
         Shape::Rectangle { .. } => RayTarget::Rectangle(corners(world, body).expect("rectangle")),

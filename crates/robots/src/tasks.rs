@@ -394,9 +394,9 @@ pub fn ratchet(
     frame: &mut dyn FnMut(&Rig),
 ) -> Result<Vec<TaskResult>, StepError> {
     let s = rig.world.state();
-    let dir = (s.body_position[rig.robots[active].body]
-        - s.body_position[rig.robots[passive].body])
-        .normalize_or_zero();
+    let dir = (s.body_position[rig.robots[active].body.index()]
+        - s.body_position[rig.robots[passive].body.index()])
+    .normalize_or_zero();
     let mut a = RatchetActive::new(p);
     let mut b = RatchetPassive::new(p);
     let mut out = Vec::new();
@@ -641,7 +641,7 @@ pub fn ben_corner(rig: &Rig) -> Option<(DVec2, DVec2)> {
         .boxes
         .iter()
         .flat_map(|&b| {
-            let centre = s.body_position[b];
+            let centre = s.body_position[b.index()];
             crate::metrics::body_corners(&rig.world, b)
                 .into_iter()
                 .map(move |c| (c, (c - centre).normalize_or_zero()))
@@ -697,8 +697,8 @@ pub fn bind(
         let s = rig.world.state();
         (
             r.sensors.odometry(),
-            s.body_position[r.body],
-            s.body_angle[r.body],
+            s.body_position[r.body.index()],
+            s.body_angle[r.body.index()],
         )
     };
     // Bonnie finds the box nearest her with her scanner, Ben his corner with his scanner
@@ -801,8 +801,8 @@ pub fn bind_timeout(events: &[Event], robots: &[&str]) -> Option<String> {
 pub fn ben_clearance(rig: &Rig, bonnie: usize, clyde: usize, ben: usize) -> f64 {
     let s = rig.world.state();
     let (pb, pc) = (
-        s.body_position[rig.robots[bonnie].body],
-        s.body_position[rig.robots[clyde].body],
+        s.body_position[rig.robots[bonnie].body.index()],
+        s.body_position[rig.robots[clyde].body.index()],
     );
     let dir = (pc - pb).normalize_or_zero();
     let (centre, _) = rig.group_pose();

@@ -51,7 +51,7 @@ fn replay_scene(rig: &Rig, title: &str) -> replay::Scene {
             .boxes
             .iter()
             .enumerate()
-            .map(|(k, &b)| match m.bodies[b].shape {
+            .map(|(k, &b)| match m.bodies[b.index()].shape {
                 physics::Shape::Rectangle { length, width } => {
                     replay::BoxShape::new(format!("box {}", k + 1), length, width)
                 }
@@ -76,7 +76,7 @@ fn replay_scene(rig: &Rig, title: &str) -> replay::Scene {
             .collect(),
         rope_segments: rig
             .rope
-            .map(|r| vec![m.ropes[r].segments])
+            .map(|r| vec![m.ropes[r.index()].segments])
             .unwrap_or_default(),
     }
 }
@@ -84,9 +84,9 @@ fn replay_scene(rig: &Rig, title: &str) -> replay::Scene {
 /// Pushes the rig's current state as a replay frame if one is due.
 fn record(rec: &mut replay::Recorder, rig: &Rig, force: bool) -> Result<(), replay::ReplayError> {
     let s = rig.world.state();
-    let pose = |b: usize| geom::Pose {
-        position: s.body_position[b],
-        heading: s.body_angle[b],
+    let pose = |b: physics::BodyId| geom::Pose {
+        position: s.body_position[b.index()],
+        heading: s.body_angle[b.index()],
     };
     let boxes: Vec<geom::Pose> = rig.boxes.iter().map(|&b| pose(b)).collect();
     let robots: Vec<geom::Pose> = rig.robots.iter().map(|r| pose(r.body)).collect();
@@ -567,8 +567,8 @@ fn snapshot(path: &Path, rig: &Rig, what: &str, scale_n: f64) -> CliResult<()> {
         .iter()
         .enumerate()
         .map(|(k, r)| {
-            let c = s.body_position[r.body];
-            let a = s.body_angle[r.body];
+            let c = s.body_position[r.body.index()];
+            let a = s.body_angle[r.body.index()];
             let outline: Vec<(f64, f64)> = match r.spec.kind {
                 robots::RobotKind::Pioneer => robots::metrics::body_corners(&rig.world, r.body)
                     .iter()

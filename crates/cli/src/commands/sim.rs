@@ -173,11 +173,11 @@ fn draw(path: &Path, sc: &Scenario, world: &physics::World) -> CliResult<()> {
         .collect();
     let mut ropes = Vec::new();
     let mut max_t = 0.0f64;
-    for k in 0..world.model().ropes.len() {
-        let t = world.segment_tension(k);
+    for rope in world.rope_ids() {
+        let t = world.segment_tension(rope);
         max_t = t.iter().fold(max_t, |m, &x| m.max(x));
         ropes.push(figures::FloorRope {
-            nodes: world.rope_nodes(k).iter().map(|v| (v.x, v.y)).collect(),
+            nodes: world.rope_nodes(rope).iter().map(|v| (v.x, v.y)).collect(),
             tensions_n: t.to_vec(),
         });
     }

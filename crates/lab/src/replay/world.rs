@@ -9,7 +9,7 @@
 use super::{robot_colour, BoxShape, Recorder, Replay, ReplayError, RobotShape, Role, Scene};
 use crate::scenario::PullerSlot;
 use geom::{DVec2, Pose};
-use physics::{Drive, Shape, World};
+use physics::{BodyId, Drive, Shape, World};
 
 /// Radius a puller is drawn with, m (a puller is a point; this is a hand-sized marker).
 pub const PULLER_RADIUS_M: f64 = 0.05;
@@ -344,15 +344,16 @@ impl WorldRecorder {
                 }
                 RobotSource::PullerBody(i) => {
                     self.robot_poses.push(pose(i));
-                    self.states.push(body_drive_label(world, i));
+                    self.states
+                        .push(body_drive_label(world, BodyId::from_index(i)));
                 }
             }
         }
         self.nodes.clear();
         self.tensions.clear();
-        for k in 0..world.model().ropes.len() {
-            self.nodes.extend_from_slice(world.rope_nodes(k));
-            self.tensions.extend_from_slice(world.segment_tension(k));
+        for rope in world.rope_ids() {
+            self.nodes.extend_from_slice(world.rope_nodes(rope));
+            self.tensions.extend_from_slice(world.segment_tension(rope));
         }
         Ok(())
     }
@@ -368,14 +369,14 @@ fn drive_label(d: &Drive) -> String {
 }
 
 /// A puller body's state label, from what drives it, in the words of [`drive_label`].
-fn body_drive_label(world: &World, body: usize) -> String {
+fn body_drive_label(world: &World, body: BodyId) -> String {
     let s = world.state();
-    if world.model().bodies[body].is_fixed() {
+    if world.model().bodies[body.index()].is_fixed() {
         "fixed".into()
-    } else if let Some(d) = s.body_drive[body] {
+    } else if let Some(d) = s.body_drive[body.index()] {
         format!("drive {:.2} m/s", d.velocity.length())
     } else {
-        format!("force {:.0} N", s.body_force[body].length())
+        format!("force {:.0} N", s.body_force[body.index()].length())
     }
 }
 

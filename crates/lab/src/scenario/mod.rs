@@ -22,8 +22,8 @@ pub use schema::{
 use analysis::boxes::{hull_perimeter, BoxDims};
 use geom::{DVec2, Pose};
 use physics::{
-    BodyDef, BodyDrive, Drive, DriveFrame, MassSpec, PullerDef, RopeContact, RopeDef, RopeEnd,
-    SolverParams, World, WorldBuilder,
+    BodyDef, BodyDrive, BodyId, Drive, DriveFrame, MassSpec, PullerDef, PullerId, RopeContact,
+    RopeDef, RopeEnd, RopeId, SolverParams, World, WorldBuilder,
 };
 
 /// A scenario error: the field (dotted path) and why it was refused.
@@ -282,7 +282,8 @@ impl Scenario {
         Ok(robots::Rig::new(
             world,
             rigs,
-            (0..f.boxes.len()).collect(),
+            // The boxes are the world's first bodies, in file order (`build_parts`).
+            (0..f.boxes.len()).map(BodyId::from_index).collect(),
             rope,
             f.control_rate_hz,
         ))
@@ -322,7 +323,7 @@ impl Scenario {
     }
 
     /// The world, the robots' body indices and the rope's index.
-    fn build_parts(&self) -> Result<(World, Vec<usize>, Option<usize>), ScenarioError> {
+    fn build_parts(&self) -> Result<(World, Vec<BodyId>, Option<RopeId>), ScenarioError> {
         let faulted = self.faulted_file();
         let f: &ScenarioFile = &faulted;
         let mut b = WorldBuilder::new().params(SolverParams {
@@ -422,14 +423,14 @@ impl Scenario {
             let end = |e: &EndSpec| match e {
                 EndSpec::Free => RopeEnd::Free,
                 EndSpec::Puller(i) => match slots[i - 1] {
-                    PullerSlot::Point(k) => RopeEnd::Puller(k),
+                    PullerSlot::Point(k) => RopeEnd::Puller(PullerId::from_index(k)),
                     PullerSlot::Body(body) => RopeEnd::Body {
-                        body,
+                        body: BodyId::from_index(body),
                         local: DVec2::ZERO,
                     },
                 },
                 EndSpec::Box { index, at } => RopeEnd::Body {
-                    body: index - 1,
+                    body: BodyId::from_index(index - 1),
                     local: DVec2::from(*at),
                 },
             };

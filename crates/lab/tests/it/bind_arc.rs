@@ -21,7 +21,7 @@ fn scene(slack_m: f64) -> (Rig, usize) {
         substeps: 32,
         ..Default::default()
     });
-    let boxes: Vec<usize> = boxes_def
+    let boxes: Vec<physics::BodyId> = boxes_def
         .iter()
         .map(|bx| {
             b.add_body(
@@ -60,7 +60,7 @@ fn scene(slack_m: f64) -> (Rig, usize) {
         .collect();
     (
         Rig::new(b.build().unwrap(), robots, boxes, Some(rope), 20.0),
-        clyde,
+        clyde.index(),
     )
 }
 

@@ -58,8 +58,8 @@ fn tow_end(set: &[String]) -> End {
                 r.boxes
                     .iter()
                     .map(|&b| Pose {
-                        position: s.body_position[b],
-                        heading: s.body_angle[b],
+                        position: s.body_position[b.index()],
+                        heading: s.body_angle[b.index()],
                     })
                     .collect(),
             );

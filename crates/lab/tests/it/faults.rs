@@ -87,9 +87,12 @@ fn draws_are_per_seed_deterministic_and_applied() {
     }
     let m = rig.world.model();
     for (k, &mu) in mus.iter().enumerate() {
-        assert_eq!(m.bodies[rig.boxes[k]].floor_friction.static_coeff, mu);
+        assert_eq!(
+            m.bodies[rig.boxes[k].index()].floor_friction.static_coeff,
+            mu
+        );
     }
-    assert_eq!(m.ropes[rig.rope.unwrap()].body_friction, 0.25);
+    assert_eq!(m.ropes[rig.rope.unwrap().index()].body_friction, 0.25);
     // The draw travels as JSON (the trial line's `faults` object).
     let j = serde_json::to_value(&d).unwrap();
     assert!(j["battery_start"]["Bonnie"].is_number(), "{j}");

@@ -228,7 +228,12 @@ fn a_fixed_puller_body_stays_put_under_tension() {
     // it lies and stretches exactly as a rope tied to a fixed point there.
     let (point_report, point_world) = lab::sim::run(&post(false), None, 1).unwrap();
     assert_eq!(report.max_stretch, point_report.max_stretch);
-    for (p, q) in world.rope_nodes(0).iter().zip(point_world.rope_nodes(0)) {
+    let rope = physics::RopeId::from_index(0);
+    for (p, q) in world
+        .rope_nodes(rope)
+        .iter()
+        .zip(point_world.rope_nodes(rope))
+    {
         assert!(p.distance(*q) < 1e-12, "{p} vs {q}");
     }
 }

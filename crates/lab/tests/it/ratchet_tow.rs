@@ -16,7 +16,10 @@ fn first_tow(extra: &[&str]) -> (f64, f64) {
     let mut end: Option<(DVec2, DVec2)> = None;
     let mut frame = |r: &robots::Rig| {
         let s = r.world.state();
-        let here = (r.group_pose().0, s.body_position[r.robots[clyde].body]);
+        let here = (
+            r.group_pose().0,
+            s.body_position[r.robots[clyde].body.index()],
+        );
         if start.is_none() && r.robots[clyde].state == "active: tow" {
             start = Some(here);
         }

@@ -625,7 +625,7 @@ fn sample_replays() {
         rec.record(&world).unwrap();
         if world.time() >= next_note {
             let max = world
-                .segment_tension(0)
+                .segment_tension(physics::RopeId::from_index(0))
                 .iter()
                 .fold(0.0f64, |m, &t| m.max(t));
             rec.recorder_mut()

@@ -2,6 +2,7 @@
 //! and `paper` load into their rigs, and bad robot fields are refused by name.
 
 use lab::scenario::{built_in, load};
+use physics::BodyId;
 
 fn prebound() -> &'static str {
     built_in("prebound").expect("built-in")
@@ -24,11 +25,11 @@ fn prebound_file_builds_its_rig() {
     assert_eq!(sc.rope_robots(), Some((0, 1)));
     let mut a = sc.build_rig().unwrap();
     assert_eq!(a.robots.len(), 2);
-    assert_eq!(a.boxes, [0, 1, 2]);
+    assert_eq!(a.boxes, [0, 1, 2].map(BodyId::from_index));
     assert_eq!(a.control_rate_hz, 20.0);
     assert_eq!(a.robots[0].name, "Bonnie");
     assert_eq!(a.robots[1].name, "Clyde");
-    assert_eq!(a.robots[0].body, 3);
+    assert_eq!(a.robots[0].body, BodyId::from_index(3));
     assert_eq!(a.world.model().params.substeps, 16);
     a.world.step_n(30).unwrap();
 }
@@ -59,7 +60,7 @@ fn paper_file_builds_its_rig() {
     assert_eq!(sc.bind_params().ben.park, [-0.5, -2.0]);
     let mut a = sc.build_rig().unwrap();
     assert_eq!(a.robots.len(), 3);
-    assert_eq!(a.boxes, [0, 1, 2]);
+    assert_eq!(a.boxes, [0, 1, 2].map(BodyId::from_index));
     assert_eq!(a.world.model().ropes[0].length, 5.5);
     assert_eq!(a.robots[2].name, "Ben");
     assert!(a.robots[2].spec.gripper);

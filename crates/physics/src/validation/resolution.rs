@@ -17,7 +17,7 @@
 //!   wrap scenes' ([`WRAP_SEGMENT`], 6.35 cm): the ratio at the onset of slip and while
 //!   sliding, within 5 % of e^(μφ).
 
-use super::{build, row, steps, Group, LawRow, Measured, Scale};
+use super::{build, row, steps, Group, LawRow, Measured, Scale, ROPE};
 use crate::{
     mass, scenes, BodyDef, DVec2, Drive, MassSpec, PullerDef, RopeDef, RopeEnd, Shape,
     SolverParams, World, WorldBuilder,
@@ -65,8 +65,8 @@ pub fn tightening_end(substeps: usize, segments: usize) -> Result<TighteningEnd,
         steps(&mut w, 1)?;
         let r = &w.model().ropes[0];
         let (l0, ea) = (r.segment_length, r.axial_stiffness);
-        let nodes = w.rope_nodes(0);
-        for (k, t) in w.segment_tension(0).iter().enumerate() {
+        let nodes = w.rope_nodes(ROPE);
+        for (k, t) in w.segment_tension(ROPE).iter().enumerate() {
             let strain = nodes[k].distance(nodes[k + 1]) / l0 - 1.0;
             let bound = (3.0 * t / ea).max(0.01);
             if strain / bound > worst.0 / worst.1 {
@@ -343,17 +343,17 @@ fn box_capstan_ratio(
             // 0.4 % a step until the high end has slid 5 mm along its pull; the tensions
             // two steps before.
             steps(&mut w, 60)?;
-            let start = w.state().puller_position[high];
+            let start = w.state().puller_position[high.index()];
             let mut f_low = 50.0;
             let mut recent = [(f64::NAN, f64::NAN); 3];
             for k in 0..6000 {
                 f_low *= 1.0 - 0.004;
                 w.set_puller_drive(low, Drive::Force(DVec2::new(-f_low, 0.0)));
                 steps(&mut w, 1)?;
-                let t = w.segment_tension(0);
+                let t = w.segment_tension(ROPE);
                 recent.rotate_left(1);
                 recent[2] = (t[0], t[n - 1]);
-                let slid = (w.state().puller_position[high] - start).dot(exit);
+                let slid = (w.state().puller_position[high.index()] - start).dot(exit);
                 if slid > 0.005 {
                     let (t_low, t_high) = if k >= 2 { recent[0] } else { recent[2 - k] };
                     return Ok((t_high, t_low));
@@ -378,7 +378,7 @@ fn box_capstan_ratio(
             let (mut lead, mut trail, m) = (0.0, 0.0, 480);
             for _ in 0..m {
                 steps(&mut w, 1)?;
-                let t = w.segment_tension(0);
+                let t = w.segment_tension(ROPE);
                 lead += t[0];
                 trail += t[n - 1];
             }

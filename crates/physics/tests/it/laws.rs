@@ -65,7 +65,7 @@ fn a_spin_down_of_a_disk() {
 fn a_corner_pull_slides_and_turns() {
     let mut w = one_box(10.0, 0.5, 0.4);
     let f = DVec2::new(0.0, 0.8 * 0.5 * 10.0 * G); // below μs·m·g for a central pull
-    w.set_body_force_at(0, f, DVec2::new(0.25, 0.2));
+    w.set_body_force_at(BodyId::from_index(0), f, DVec2::new(0.25, 0.2));
     w.step_n(30).unwrap();
     let s = w.state();
     eprintln!(
@@ -295,12 +295,12 @@ fn pullers_drag_the_bound_group() {
     w.step_n(600).unwrap();
     let s = w.state();
     let ys: Vec<f64> = s.body_position.iter().map(|p| p.y).collect();
-    let t = w.segment_tension(0);
+    let t = w.segment_tension(RopeId::from_index(0));
     let tmax = t.iter().cloned().fold(0.0, f64::max);
     eprintln!(
         "after 10 s: box y = {ys:?}, pullers {:?}, max tension {tmax:.2} N, rope strain {:.4} %, dropped contacts {}",
         s.puller_position,
-        100.0 * (w.rope_length(0) / w.model().ropes[0].length - 1.0),
+        100.0 * (w.rope_length(RopeId::from_index(0)) / w.model().ropes[0].length - 1.0),
         w.dropped_contacts()
     );
     assert!(ys[0] > 0.1 && ys[2] > 0.1, "the outer boxes did not move");
@@ -373,7 +373,7 @@ fn heavy_bound_group_motion(params: SolverParams) -> (f64, f64) {
 #[test]
 fn bound_rope_stretches_under_one_percent() {
     let w = bound_rope_after_10_s(SolverParams::default());
-    let strain = w.rope_length(0) / w.model().ropes[0].length - 1.0;
+    let strain = w.rope_length(RopeId::from_index(0)) / w.model().ropes[0].length - 1.0;
     eprintln!("strain after 10 s: {:.3} %", 100.0 * strain);
     assert!(strain < 0.01, "strain {strain}");
 }
@@ -411,13 +411,13 @@ fn box_against_wall_does_not_sink_in() {
     w.set_body_wrench(bx, DVec2::new(100.0, 0.0), 0.0);
     let (mut impact, mut resting, mut fastest): (f64, f64, f64) = (0.0, 0.0, 0.0);
     for step in 0..240 {
-        fastest = fastest.max(w.state().body_velocity[bx].length());
+        fastest = fastest.max(w.state().body_velocity[bx.index()].length());
         w.step().unwrap();
         // Overlap: how far the box's corners reach past the wall's face at x = 0.9.
         let s = w.state();
-        let rot = DVec2::from_angle(s.body_angle[bx]);
+        let rot = DVec2::from_angle(s.body_angle[bx.index()]);
         for c in [(-0.25, -0.2), (0.25, -0.2), (0.25, 0.2), (-0.25, 0.2)] {
-            let p = s.body_position[bx] + rot.rotate(DVec2::new(c.0, c.1));
+            let p = s.body_position[bx.index()] + rot.rotate(DVec2::new(c.0, c.1));
             let past = p.x - 0.9;
             if step < 60 {
                 impact = impact.max(past);
@@ -430,7 +430,8 @@ fn box_against_wall_does_not_sink_in() {
     eprintln!(
         "box on wall: impact at {fastest:.2} m/s reaches {impact:e} m, resting {resting:e} m, \
          final v {:?} ω {:e}",
-        s.body_velocity[bx], s.body_angular_velocity[bx]
+        s.body_velocity[bx.index()],
+        s.body_angular_velocity[bx.index()]
     );
     assert!(
         impact < fastest * h,
@@ -438,11 +439,11 @@ fn box_against_wall_does_not_sink_in() {
     );
     assert!(resting < 1e-4, "resting overlap {resting} m");
     assert!(
-        s.body_velocity[bx].length() < 1e-6,
+        s.body_velocity[bx.index()].length() < 1e-6,
         "still moving: {:?}",
-        s.body_velocity[bx]
+        s.body_velocity[bx.index()]
     );
-    assert!(s.body_angular_velocity[bx].abs() < 1e-6, "rocking");
+    assert!(s.body_angular_velocity[bx.index()].abs() < 1e-6, "rocking");
 }
 
 /// Numerical trouble is reported with what and when.
@@ -450,7 +451,7 @@ fn box_against_wall_does_not_sink_in() {
 fn non_finite_input_is_reported() {
     let mut w = one_box(10.0, 0.5, 0.4);
     w.step_n(3).unwrap();
-    w.set_body_wrench(0, DVec2::new(f64::NAN, 0.0), 0.0);
+    w.set_body_wrench(BodyId::from_index(0), DVec2::new(f64::NAN, 0.0), 0.0);
     match w.step() {
         Err(StepError::NonFinite { entity, time }) => {
             assert_eq!(entity, Entity::Body(0));
@@ -459,7 +460,7 @@ fn non_finite_input_is_reported() {
         other => panic!("expected NonFinite, got {other:?}"),
     }
     let mut w = one_box(10.0, 0.5, 0.4);
-    w.set_body_wrench(0, DVec2::new(1e9, 0.0), 0.0);
+    w.set_body_wrench(BodyId::from_index(0), DVec2::new(1e9, 0.0), 0.0);
     assert!(matches!(
         w.step(),
         Err(StepError::Exploded {
@@ -505,7 +506,8 @@ fn invalid_input_names_the_field() {
     }
     let mut b = WorldBuilder::new();
     b.add_rope(
-        RopeDef::new(vec![DVec2::ZERO, DVec2::X], 10).with_ends(RopeEnd::Puller(3), RopeEnd::Free),
+        RopeDef::new(vec![DVec2::ZERO, DVec2::X], 10)
+            .with_ends(RopeEnd::Puller(PullerId::from_index(3)), RopeEnd::Free),
     );
     let err = b.build().unwrap_err().to_string();
     assert!(err.contains("ropes[0].start"), "{err}");
@@ -533,23 +535,23 @@ fn f_body_drive_is_a_force_limited_motor() {
         })
     ));
     w.step_n(6).unwrap(); // 0.1 s, well before the 1 m/s target
-    let v = w.state().body_velocity[body];
+    let v = w.state().body_velocity[body.index()];
     let expected = (50.0 - 0.2 * 10.0 * G) / 10.0 * 0.1;
     assert!(v.x.abs() < 1e-9, "no sideways motion: {v}");
     assert!(
         (v.y - expected).abs() < 0.02 * expected,
         "v = {v}, expected {expected} m/s along +y"
     );
-    let f = w.state().body_drive_force[body];
+    let f = w.state().body_drive_force[body.index()];
     assert!(
         (f.x - 50.0).abs() < 1e-6 && f.y.abs() < 1e-9,
         "drive force {f}"
     );
     w.step_n(60).unwrap();
-    let v = w.state().body_velocity[body];
+    let v = w.state().body_velocity[body.index()];
     assert!((v.y - 1.0).abs() < 1e-6, "holds the target: {v}");
     // Holding 1 m/s against kinetic friction takes μk·m·g.
-    let f = w.state().body_drive_force[body];
+    let f = w.state().body_drive_force[body.index()];
     assert!(
         (f.x - 0.2 * 10.0 * G).abs() < 0.01 * 0.2 * 10.0 * G,
         "drive force {f}"
@@ -591,13 +593,17 @@ fn rope_meets_a_robot_only_when_taut_under(params: SolverParams) {
         let mut deepest = 0.0f64;
         for _ in 0..120 {
             w.step().unwrap();
-            let c = w.state().body_position[robot];
-            for p in w.rope_nodes(0) {
+            let c = w.state().body_position[robot.index()];
+            for p in w.rope_nodes(RopeId::from_index(0)) {
                 deepest = deepest.max(0.17 - p.distance(c));
             }
         }
-        let highest = w.rope_nodes(0).iter().map(|p| p.y).fold(f64::MIN, f64::max);
-        (deepest, highest, w.state().body_position[robot])
+        let highest = w
+            .rope_nodes(RopeId::from_index(0))
+            .iter()
+            .map(|p| p.y)
+            .fold(f64::MIN, f64::max);
+        (deepest, highest, w.state().body_position[robot.index()])
     };
     let (deepest, highest, at) = run(0.0);
     assert!(at.y > 0.55, "the robot crossed the slack rope: at {at}");

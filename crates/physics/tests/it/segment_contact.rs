@@ -79,7 +79,7 @@ fn wrap_path(phi_deg: f64) -> (Vec<DVec2>, DVec2) {
     (path, exit)
 }
 
-fn rig_world(rig: &Rig, low: Drive, high: Drive) -> (World, usize, usize, DVec2) {
+fn rig_world(rig: &Rig, low: Drive, high: Drive) -> (World, PullerId, PullerId, DVec2) {
     let params = SolverParams {
         substeps: rig.substeps,
         ..SolverParams::default()
@@ -120,7 +120,7 @@ impl Strain {
     fn record(&mut self, w: &World) {
         let r = &w.model().ropes[0];
         let p = &w.state().particle_position[r.first..r.first + r.nodes()];
-        let t = w.segment_tension(0);
+        let t = w.segment_tension(RopeId::from_index(0));
         let tmax = t.iter().cloned().fold(0.0, f64::max);
         for s in p.windows(2) {
             let e = s[0].distance(s[1]) / r.segment_length - 1.0;
@@ -185,7 +185,7 @@ fn onset(rig: &Rig) -> Result<(f64, Strain, f64), String> {
     }
     let n = w.model().ropes[0].segments;
     let dir = exit_force(rig.phi_deg, 1.0);
-    let start = w.state().puller_position[hi];
+    let start = w.state().puller_position[hi.index()];
     let mut f_low = f_high;
     let mut recent = [(f64::NAN, f64::NAN); 3];
     for k in 0..4000 {
@@ -194,10 +194,10 @@ fn onset(rig: &Rig) -> Result<(f64, Strain, f64), String> {
         w.step().map_err(|e| e.to_string())?;
         strain.record(&w);
         poke = poke.max(corner_poke(&w));
-        let t = w.segment_tension(0);
+        let t = w.segment_tension(RopeId::from_index(0));
         recent.rotate_left(1);
         recent[2] = (t[0], t[n - 1]);
-        if (w.state().puller_position[hi] - start).dot(dir) > 0.005 {
+        if (w.state().puller_position[hi.index()] - start).dot(dir) > 0.005 {
             let (t_low, t_high) = if k >= 2 { recent[0] } else { recent[2 - k] };
             return Ok((t_high / t_low, strain, poke));
         }
@@ -242,7 +242,7 @@ fn sliding(rig: &Rig) -> Result<(f64, Strain, f64), String> {
         w.step().map_err(|e| e.to_string())?;
         strain.record(&w);
         poke = poke.max(corner_poke(&w));
-        let t = w.segment_tension(0);
+        let t = w.segment_tension(RopeId::from_index(0));
         trail += t[0];
         lead += t[t.len() - 1];
     }

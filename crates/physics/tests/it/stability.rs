@@ -119,7 +119,7 @@ fn energy(w: &World) -> f64 {
     let r = &w.model().ropes[0];
     let k = r.axial_stiffness / r.segment_length;
     let elastic: f64 = w
-        .rope_nodes(0)
+        .rope_nodes(RopeId::from_index(0))
         .windows(2)
         .map(|p| {
             let c = (p[0].distance(p[1]) - r.segment_length).max(0.0);

@@ -15,7 +15,7 @@ fn driving_drains_the_battery_and_lowers_the_force_limit() {
     });
     let mut c = Constant::new(Command::drive(-0.3, 1.0));
     let mut idle = Constant::new(Command::DORMANT);
-    let limit0 = rig.world.state().body_drive[rig.robots[0].body]
+    let limit0 = rig.world.state().body_drive[rig.robots[0].body.index()]
         .unwrap()
         .max_force
         .x;
@@ -32,7 +32,10 @@ fn driving_drains_the_battery_and_lowers_the_force_limit() {
         r.battery
     );
     assert!(r.battery < 0.95, "level {}", r.battery);
-    let limit = rig.world.state().body_drive[r.body].unwrap().max_force.x;
+    let limit = rig.world.state().body_drive[r.body.index()]
+        .unwrap()
+        .max_force
+        .x;
     let full = robots::RobotSpec::b14().max_force_n;
     assert!(limit < limit0 && limit0 <= full, "{limit} vs {limit0}");
     // What the controller saw last is the drained level, not the starting one.

@@ -2,11 +2,11 @@
 //! Pioneer's gripper tool catching the rope.
 
 use control::{Command, Controller};
-use physics::{BodyDef, DVec2, RopeDef, RopeEnd, WorldBuilder};
+use physics::{BodyDef, BodyId, DVec2, RopeDef, RopeEnd, WorldBuilder};
 use robots::testing::Constant;
 use robots::{Rig, Robot, RobotSpec};
 
-fn robot(name: &str, spec: RobotSpec, body: usize, k: usize) -> Robot {
+fn robot(name: &str, spec: RobotSpec, body: BodyId, k: usize) -> Robot {
     Robot::new(name, spec, body, 1.0, 9, k)
 }
 
@@ -72,7 +72,7 @@ fn b14_bumps_and_sonar_see_a_box_ahead() {
         "{:?}",
         o.bump
     );
-    let gap = 1.0 - spec.radius_m - rig.world.state().body_position[r].x;
+    let gap = 1.0 - spec.radius_m - rig.world.state().body_position[r.index()].x;
     assert!(o.bumped_towards(0.0, 0.4));
     assert!(gap < 0.05, "bumped with {gap} m to go at the end");
 }
@@ -140,7 +140,7 @@ fn pioneer_claw_touch_feels_the_rope_its_tool_catches() {
         .iter()
         .all(|o| !o.claw_touch[0] && !o.claw_touch[1]));
     // Ben stays behind the rope's line (x = 0 give or take the rope's sag): the tool caught it.
-    let front = rig.world.state().body_position[ben].x + 0.5 * spec.size_m[0];
+    let front = rig.world.state().body_position[ben.index()].x + 0.5 * spec.size_m[0];
     let rope_x = rig
         .world
         .rope_nodes(rope)

@@ -70,8 +70,8 @@ fn the_paper_scene_binds_through_the_rope_signals_in_order() {
     let s = rig.world.state();
     let (g, _) = rig.group_pose();
     let (b, c) = (
-        s.body_position[rig.robots[0].body] - g,
-        s.body_position[rig.robots[1].body] - g,
+        s.body_position[rig.robots[0].body.index()] - g,
+        s.body_position[rig.robots[1].body.index()] - g,
     );
     let apart = b.angle_to(c).abs().to_degrees();
     assert!(
