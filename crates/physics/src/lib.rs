@@ -53,7 +53,10 @@
 //! and prints the box's motion and the rope's tension as it runs (crates/physics/examples).
 //! The core API is the crate root's re-exports; [`scenes`] (worlds for this crate's tests
 //! and benchmarks) and [`validation`] (the experiments behind `cordon validate`) stand
-//! aside from it.
+//! aside from it. [`WorldBuilder::add_body`], [`WorldBuilder::add_puller`] and
+//! [`WorldBuilder::add_rope`] return typed handles ([`BodyId`], [`PullerId`], [`RopeId`])
+//! that the [`World`]'s methods and [`RopeEnd`] take; the [`State`]'s flat arrays are indexed
+//! by a handle's [`BodyId::index`].
 //!
 //! # Determinism and allocation
 //!
