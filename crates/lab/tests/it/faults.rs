@@ -154,9 +154,12 @@ fn draws_are_per_seed_deterministic_and_applied() {
     }
     let m = rig.world.model();
     for (k, &mu) in mus.iter().enumerate() {
-        assert_eq!(m.bodies[rig.boxes[k]].floor_friction.static_coeff, mu);
+        assert_eq!(
+            m.bodies[rig.boxes[k].index()].floor_friction.static_coeff,
+            mu
+        );
     }
-    assert_eq!(m.ropes[rig.rope.unwrap()].body_friction, 0.25);
+    assert_eq!(m.ropes[rig.rope.unwrap().index()].body_friction, 0.25);
     // The draw travels as JSON (the trial line's `faults` object).
     let j = serde_json::to_value(&d).unwrap();
     assert!(j["battery_start"]["Bonnie"].is_number(), "{j}");
@@ -215,12 +218,12 @@ fn the_later_faults_are_drawn_recorded_and_applied() {
     assert_eq!(m.floor_patches.len(), patches.len());
     assert_eq!(m.floor_patches[0].radius, patches[0].radius_m);
     for (k, &mu) in by_box.iter().enumerate() {
-        assert_eq!(m.bodies[rig.boxes[k]].rope_friction, Some(mu));
-        assert!(m.bodies[rig.boxes[k]].on_floor_patches);
+        assert_eq!(m.bodies[rig.boxes[k].index()].rope_friction, Some(mu));
+        assert!(m.bodies[rig.boxes[k].index()].on_floor_patches);
     }
     for r in &rig.robots {
-        assert!(!m.bodies[r.body].on_floor_patches);
-        assert_eq!(m.bodies[r.body].rope_friction, None);
+        assert!(!m.bodies[r.body.index()].on_floor_patches);
+        assert_eq!(m.bodies[r.body.index()].rope_friction, None);
         assert_eq!(r.sensors.noise().sonar_m, sonar);
         let base_spec = a.robot_spec(r.spec.kind);
         if let (Some(sc), Some(b)) = (r.spec.scanner, base_spec.scanner) {

@@ -20,7 +20,7 @@ fn pushed_box(mu_scale: f64, push: f64, patches: &[FloorPatch]) -> World {
         b.add_floor_patch(p);
     }
     let mut w = b.build().unwrap();
-    w.set_body_wrench(0, DVec2::new(push, 0.0), 0.0);
+    w.set_body_wrench(BodyId::from_index(0), DVec2::new(push, 0.0), 0.0);
     w
 }
 
@@ -99,7 +99,11 @@ fn a_box_half_on_a_patch_turns_and_holds_without_creep() {
     assert!(bare.state().body_angle[0].abs() < 1e-6 * a);
     // Held: the same push at half the bare floor's threshold, with a torque.
     let mut held = pushed_box(1.0, 0.5 * MU_S * MASS_KG * G, &half);
-    held.set_body_wrench(0, DVec2::new(0.5 * MU_S * MASS_KG * G, 0.0), 1.0);
+    held.set_body_wrench(
+        BodyId::from_index(0),
+        DVec2::new(0.5 * MU_S * MASS_KG * G, 0.0),
+        1.0,
+    );
     held.step_n(200).unwrap();
     assert_eq!(held.state().body_position[0], DVec2::ZERO);
     assert_eq!(held.state().body_angle[0], 0.0);
@@ -120,7 +124,7 @@ fn patches_away_or_ignored_change_nothing() {
             b.add_floor_patch(p);
         }
         let mut w = b.build().unwrap();
-        w.set_body_wrench(0, DVec2::new(push, 0.0), 0.5);
+        w.set_body_wrench(BodyId::from_index(0), DVec2::new(push, 0.0), 0.5);
         w.step_n(150).unwrap();
         w.state().hash()
     };
@@ -184,7 +188,7 @@ fn drum(rope_mu: f64, drum_mu: Option<f64>) -> (u64, f64) {
     b.add_rope(rope);
     let mut w = b.build().unwrap();
     w.step_n(50).unwrap();
-    let fell = -0.5 - w.state().puller_position[heavy].y;
+    let fell = -0.5 - w.state().puller_position[heavy.index()].y;
     (w.state().hash(), fell)
 }
 
