@@ -5,8 +5,11 @@
 //! results are in the robot's own frame (m, rad; x ahead, y left).
 //!
 //! - **Clusters**: consecutive returns split where a ray has no return, where the marker
-//!   code changes, or where neighbouring points lie further apart than
-//!   `max(JUMP_M, 4·r·step)` (a range jump: an occlusion edge or a gap between boxes).
+//!   code changes, or where neighbouring points lie further apart than a face seen at
+//!   [`GRAZING_RAD`] would space them, `max(JUMP_M, r·sin Δφ / sin(λ − Δφ) + 3σ)` (the
+//!   adaptive breakpoint detector of Borges and Aldon, 2004: a range jump is an occlusion
+//!   edge or a gap between boxes; a face seen nearly edge-on is not). A fixed `4·r·Δφ`
+//!   split a face seen at 15° into single returns, and with it the corner at its end.
 //! - **Segments**: each unmarked cluster split recursively at the point farthest from its
 //!   chord while that distance exceeds `max(3σ, 1.5 cm)` (σ the scan's range noise), each
 //!   piece of at least [`MIN_POINTS`] points refitted by total least squares.
@@ -19,6 +22,9 @@ use crate::{Observation, Scan};
 
 /// Range jump between neighbouring returns that splits a cluster, at least, m.
 pub const JUMP_M: f64 = 0.08;
+/// The shallowest angle between a ray and a face at which the face's returns still form one
+/// cluster (λ of the adaptive breakpoint detector), rad: 10°.
+pub const GRAZING_RAD: f64 = 10.0 * std::f64::consts::PI / 180.0;
 /// Fewest points of a fitted segment.
 pub const MIN_POINTS: usize = 4;
 /// A rope sighting within this of a corner (plus twice the detector's noise, see
@@ -158,7 +164,8 @@ pub fn perceive(scan: &Scan) -> Percept {
         let a = scan.start_rad + k as f64 * scan.step_rad;
         let p = [r * a.cos(), r * a.sin()];
         let m = scan.marker.get(k).copied().unwrap_or(0);
-        let jump = JUMP_M.max(4.0 * r * scan.step_rad.abs());
+        let dphi = scan.step_rad.abs();
+        let jump = JUMP_M.max(r * dphi.sin() / (GRAZING_RAD - dphi).sin() + 3.0 * scan.noise_m);
         match prev {
             Some((q, pm)) if pm == m && norm(sub(p, q)) <= jump => {
                 clusters.last_mut().expect("a cluster is open").1.push(p)
@@ -242,6 +249,22 @@ pub fn ben_target(obs: &Observation, partner: u8) -> Option<(Corner, bool)> {
         .filter(|c| obs.rope_seen_m.iter().any(|&q| norm(sub(q, c.at)) < touch))
         .min_by(|a, b| norm(sub(a.at, from)).total_cmp(&norm(sub(b.at, from))))
         .map(|c| (*c, partner_at.is_some()))
+}
+
+/// Why [`ben_target`] found nothing, for his event log: the convex corners his scan shows,
+/// his rope sightings, and the least distance between a sighting and a corner, m (infinite
+/// when either is missing).
+pub fn corner_search(obs: &Observation) -> (usize, usize, f64) {
+    let Some(scan) = obs.scan.as_ref() else {
+        return (0, obs.rope_seen_m.len(), f64::INFINITY);
+    };
+    let p = perceive(scan);
+    let nearest = p
+        .corners
+        .iter()
+        .flat_map(|c| obs.rope_seen_m.iter().map(|&q| norm(sub(q, c.at))))
+        .fold(f64::INFINITY, f64::min);
+    (p.corners.len(), obs.rope_seen_m.len(), nearest)
 }
 
 /// The bearing (rad, robot frame, counter-clockwise from ahead) of the box nearest the robot

@@ -158,7 +158,11 @@ impl Controller for BenBind {
             let next = match self.state {
                 BenState::Look => match crate::perception::ben_target(obs, p.partner_marker) {
                     None => {
-                        ev.emit("no corner touched by the rope in sight");
+                        let (corners, sightings, gap) = crate::perception::corner_search(obs);
+                        ev.emit(format!(
+                            "no corner touched by the rope in sight ({corners} corners, \
+                             {sightings} rope sightings, the nearest {gap:.2} m from a corner)"
+                        ));
                         BenState::Failed
                     }
                     Some((corner, partner_seen)) => {

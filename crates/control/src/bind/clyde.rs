@@ -1,6 +1,9 @@
 //! Clyde's part of binding (paper section 2.2, Figure 1): calibrate, circle the group 180°
-//! in rotational compliance, wait, cross over Bonnie's slack strand with 45° more, wait for
-//! Bonnie and Ben to tidy up, turn 90° to face the group.
+//! in rotational compliance, wait, cross over Bonnie's slack strand with 45° more, and turn
+//! 90° to face the group as soon as the crossing has turned its 45° (the turn Bonnie's
+//! retension completes), before Bonnie moves round: the two robots' final turns then never
+//! overlap (overlapping, each wraps the rope round its rim against the other's, and both
+//! creep).
 
 use super::moves::TurnBy;
 use super::{Calibrate, CalibrateParams, CompliantArc};
@@ -27,8 +30,6 @@ pub struct ClydeParams {
     /// The crossing's bias as a fraction of the calibrated one: on the slack rope of the
     /// crossing the full bias lets the first tug spin him in place.
     pub cross_bias_scale: f64,
-    /// Wait after the crossing while Bonnie retensions and moves round, s.
-    pub tidy_wait_s: f64,
     /// Final turn to face the group, rad (counter-clockwise positive; the paper: 90°).
     pub face_rad: f64,
     /// Longest an arc may take, s.
@@ -46,7 +47,6 @@ impl Default for ClydeParams {
             cross_rad: std::f64::consts::FRAC_PI_4,
             cross_power: 0.05,
             cross_bias_scale: 0.8,
-            tidy_wait_s: 45.0,
             face_rad: std::f64::consts::FRAC_PI_2,
             arc_timeout_s: 120.0,
         }
@@ -64,8 +64,6 @@ pub enum ClydeState {
     Wait,
     /// Crossing arc.
     Cross,
-    /// Dormant while the others tidy up.
-    TidyWait,
     /// Turning to face the group.
     Face,
     /// Finished (dormant).
@@ -137,7 +135,7 @@ impl Controller for ClydeBind {
                     match (arc.turned(), self.state) {
                         (false, _) => ClydeState::Failed,
                         (true, ClydeState::Circle) => ClydeState::Wait,
-                        _ => ClydeState::TidyWait,
+                        _ => ClydeState::Face,
                     }
                 }
                 ClydeState::Wait => {
@@ -150,12 +148,6 @@ impl Controller for ClydeBind {
                         self.p.cross_power,
                     );
                     ClydeState::Cross
-                }
-                ClydeState::TidyWait => {
-                    if t - self.since < self.p.tidy_wait_s {
-                        return Command::DORMANT;
-                    }
-                    ClydeState::Face
                 }
                 ClydeState::Face => {
                     let turn = self.face.get_or_insert(TurnBy::new(self.p.face_rad, 0.3));
@@ -177,7 +169,6 @@ impl Controller for ClydeBind {
             ClydeState::Circle => "rotationally compliant: circling",
             ClydeState::Wait => "dormant: waiting",
             ClydeState::Cross => "rotationally compliant: crossing",
-            ClydeState::TidyWait => "dormant: waiting for tidy-up",
             ClydeState::Face => "turning to face the group",
             ClydeState::Done => "dormant",
             ClydeState::Failed => "dormant: arc timed out",

@@ -123,9 +123,12 @@ impl GoTo {
 }
 
 /// Turns on the spot by a signed angle (rad) from where it starts; ends when there, when
-/// the rope holds it (drive at full torque, encoders still for `STALL_S`), or when it has
-/// tried for `TURN_TIMEOUT_S` (the rope letting it creep, never quite still), which it then
-/// reports.
+/// the rope holds it, or when it has tried for [`TurnBy::timeout_s`], which it then reports.
+///
+/// Held is the paper's stop signal applied to the turn: the measured turn rate below
+/// [`crate::STOP_SIGNAL_RATIO`] of the commanded one for `STALL_S` (a rope that lets the robot creep holds it as surely as one that stops it dead). The timeout follows from the turn itself: [`TIMEOUT_FACTOR`] times the free
+/// turn's time plus [`TIMEOUT_MARGIN_S`], so it fires only on a turn that reads as moving
+/// yet does not get there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TurnBy {
     /// Signed angle, rad (counter-clockwise positive).
@@ -137,11 +140,17 @@ pub struct TurnBy {
     stalled_since: Option<f64>,
 }
 
-/// How long a commanded turn must be still to count as held, s.
+/// How long a commanded turn must stay held to end, s.
 const STALL_S: f64 = 1.0;
 
-/// The longest a turn tries, s (a free quarter turn at 0.3 rad/s takes 5 s).
-const TURN_TIMEOUT_S: f64 = 20.0;
+/// Listening for a held turn starts this long after the turn does, s (the drive's spin-up).
+const STALL_GRACE_S: f64 = 0.5;
+
+/// A turn's timeout over its free duration `|by| / rate`.
+pub const TIMEOUT_FACTOR: f64 = 3.0;
+
+/// Added to a turn's timeout, s (the slow final approach to the target).
+pub const TIMEOUT_MARGIN_S: f64 = 5.0;
 
 impl TurnBy {
     /// A turn by `by_rad` at up to `rate_radps`.
@@ -155,6 +164,13 @@ impl TurnBy {
         }
     }
 
+    /// The longest this turn tries, s: [`TIMEOUT_FACTOR`] × |by| / rate +
+    /// [`TIMEOUT_MARGIN_S`] (a free quarter turn at 0.3 rad/s takes 5.2 s; its timeout is
+    /// 20.7 s).
+    pub fn timeout_s(&self) -> f64 {
+        TIMEOUT_FACTOR * self.by_rad.abs() / self.rate_radps.abs().max(1e-6) + TIMEOUT_MARGIN_S
+    }
+
     /// The command for this period; `None` once turned or held.
     pub fn step(&mut self, obs: &Observation, ev: &mut crate::EventSink<'_>) -> Option<Command> {
         let target = *self
@@ -162,15 +178,22 @@ impl TurnBy {
             .get_or_insert(obs.odometry.heading + self.by_rad);
         let c = turn_to(obs, target, self.rate_radps)?;
         let started = *self.started_s.get_or_insert(obs.time_s);
-        if obs.time_s - started > TURN_TIMEOUT_S {
+        if obs.time_s - started > self.timeout_s() {
             ev.emit(format!(
                 "turn timed out {:.0}° short",
                 (target - obs.odometry.heading).abs().to_degrees()
             ));
             return None;
         }
-        // Held: commanded to turn briskly (not just creeping in on the target) but still.
-        if obs.turn_rate_radps.abs() >= 0.02 || c.turn.target().abs() < 0.05 {
+        // Held: turning at under the stop signal's fraction of the commanded rate, in the
+        // commanded direction. That holds on the slow final approach too (the command
+        // falls with the heading error, to 0.02 rad/s at the tolerance): a rope that stops
+        // a turn 2° short holds it there.
+        let commanded = c.turn.target();
+        let along = obs.turn_rate_radps * commanded.signum();
+        if obs.time_s - started < STALL_GRACE_S
+            || along >= crate::STOP_SIGNAL_RATIO * commanded.abs()
+        {
             self.stalled_since = None;
             return Some(c);
         }
