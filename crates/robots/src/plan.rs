@@ -87,7 +87,6 @@ pub fn state_hash(rig: &Rig) -> String {
 
 /// Time limits of one plan item, s of simulated time.
 const STAGE_MAX_S: f64 = 30.0;
-const BIND_MAX_S: f64 = 400.0;
 const RATCHET_MAX_S_PER_ITERATION: f64 = 120.0;
 const FLOSS_MAX_S_PER_STROKE: f64 = 40.0;
 
@@ -124,7 +123,7 @@ pub fn run_plan(
             PlanStep::Bind => match (0..rig.robots.len())
                 .find(|&k| k != bonnie && k != clyde && rig.robots[k].spec.gripper)
             {
-                Some(ben) => tasks::bind(rig, [bonnie, clyde, ben], params.bind, BIND_MAX_S, frame)
+                Some(ben) => tasks::bind(rig, [bonnie, clyde, ben], params.bind, params.bind.max_s, frame)
                     .map(|t| vec![t]),
                 None => {
                     error = Some(

@@ -615,16 +615,103 @@ pub struct BindParams {
     /// How far from the corner, along its outward bisector, Ben's front stops before
     /// creeping, m.
     pub approach_m: f64,
+    /// The plan's limit on the whole binding, s.
+    pub max_s: f64,
 }
 
 impl Default for BindParams {
     fn default() -> Self {
-        Self {
-            clyde: ClydeParams::default(),
-            bonnie: BonnieParams::default(),
-            ben: BenParams::default(),
-            wake_s: 120.0,
+        Self::for_scene(&BindScene::PAPER)
+    }
+}
+
+/// What binding's timing is derived from: the distances of the robots from the group at the
+/// start, from the scene (never handed to a controller as such: only the timeouts and
+/// delays derived from them are).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BindScene {
+    /// Clyde's centre to the group's centre, m: the radius of his first arc, at most.
+    pub clyde_radius_m: f64,
+    /// Bonnie's centre to the group's centre, m: the radius of her move round, at most.
+    pub bonnie_radius_m: f64,
+    /// Ben's centre to the group's centre, m.
+    pub ben_distance_m: f64,
+}
+
+impl BindScene {
+    /// The `paper` scene's (scenarios/paper.toml): Clyde 2.77 m, Bonnie 2.84 m, Ben 1.80 m
+    /// from the group's centre.
+    pub const PAPER: BindScene = BindScene {
+        clyde_radius_m: 2.772,
+        bonnie_radius_m: 2.836,
+        ben_distance_m: 1.803,
+    };
+}
+
+/// The longest Clyde's calibration takes at full battery, s: the quarter turn and back
+/// (2 × 3.1 s at 0.5 rad/s), the slackening and back (2 × 3 s), 24 power levels of 1 s up
+/// to the steering's breakaway at 23.75 %, settling; 40.4 s measured on `paper`.
+pub const CALIBRATION_S: f64 = 45.0;
+
+/// Each derived duration over its estimate (the arcs' radii shrink as the rope wraps the
+/// group, so an estimate from the starting radius is already long).
+pub const TIMING_MARGIN: f64 = 1.1;
+
+impl BindParams {
+    /// Binding's numbers for a scene: the defaults, with every delay and timeout derived
+    /// from the robots' distances and speeds instead of fixed for `paper`:
+    ///
+    /// - Bonnie and Ben wake (`wake_s`) when Clyde's calibration ([`CALIBRATION_S`]) and
+    ///   his 180° arc of radius at most `clyde_radius_m` at his arc speed are over, ×
+    ///   [`TIMING_MARGIN`];
+    /// - Clyde's arcs time out at twice the first arc's estimate;
+    /// - Clyde waits for Bonnie's slack until `wake_s` plus Ben's budget: two legs of his
+    ///   distance at his speed (there and to the approach point), four quarter turns at
+    ///   0.5 rad/s, his longest creep, pause and press (10 s), then Bonnie's two slack moves
+    ///   and her pause, × [`TIMING_MARGIN`];
+    /// - Bonnie's move round (135° of radius at most `bonnie_radius_m`) times out at twice
+    ///   its estimate;
+    /// - the whole binding (`max_s`) is the sum of the phases' limits.
+    pub fn for_scene(scene: &BindScene) -> BindParams {
+        let (clyde, bonnie, ben) = (
+            ClydeParams::default(),
+            BonnieParams::default(),
+            BenParams::default(),
+        );
+        let arc_s = std::f64::consts::PI * scene.clyde_radius_m / clyde.arc_speed_mps;
+        let wake_s = TIMING_MARGIN * (CALIBRATION_S + arc_s);
+        let ben_s = 2.0 * scene.ben_distance_m / ben.speed_mps
+            + 4.0 * std::f64::consts::FRAC_PI_2 / 0.5
+            + ben.creep_max_m / ben.creep_speed_mps
+            + ben.pause_s
+            + 10.0
+            + (bonnie.slack1_m + bonnie.slack2_m) / bonnie.slack_speed_mps
+            + bonnie.slack_pause_s;
+        let cross_by_s = wake_s + TIMING_MARGIN * ben_s;
+        let move_round_s = bonnie.circle_rad * scene.bonnie_radius_m / bonnie.circle_speed_mps;
+        let circle_timeout_s = 2.0 * move_round_s;
+        let arc_timeout_s = 2.0 * arc_s;
+        // The crossing ends under Bonnie's retension, after her wait; then her move round
+        // and her final turns (each at most its own timeout, about 20 s) and the ease.
+        let max_s = cross_by_s
+            + bonnie.cross_wait_s
+            + arc_timeout_s
+            + circle_timeout_s
+            + 60.0;
+        BindParams {
+            clyde: ClydeParams {
+                cross_by_s,
+                arc_timeout_s,
+                ..clyde
+            },
+            bonnie: BonnieParams {
+                circle_timeout_s,
+                ..bonnie
+            },
+            ben,
+            wake_s,
             approach_m: 0.3,
+            max_s,
         }
     }
 }
@@ -672,7 +759,10 @@ pub fn bind(
 ) -> Result<TaskResult, StepError> {
     let from = snap(rig);
     let t_end = rig.world.time() + max_s;
-    let mut c = ClydeBind::new(p.clyde);
+    let mut c = ClydeBind::new(ClydeParams {
+        partner_marker: crate::rig::marker_code(bonnie),
+        ..p.clyde
+    });
     // Bonnie calibrates her own rotational compliance (clockwise) while Clyde does: the
     // paper does not say where her power for the move round comes from. The rope is slack
     // at the start, so she needs neither to face Clyde nor to slacken it.

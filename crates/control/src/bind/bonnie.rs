@@ -49,6 +49,9 @@ pub struct BonnieParams {
     pub circle_power: f64,
     /// Torso turn of the move round, rad (the paper: about 135°).
     pub circle_rad: f64,
+    /// Longest the move round may take, s (derived from the scene by
+    /// `robots::tasks::BindParams::for_scene`).
+    pub circle_timeout_s: f64,
     /// Driving towards the group half-way through the last turn, m: the turn wraps the rope
     /// a quarter round her rim (0.27 m), which a taut rope would not give. (Backing along
     /// the move round instead takes her *away* from the group: it tightened the rope from
@@ -81,6 +84,7 @@ impl Default for BonnieParams {
             circle_speed_mps: 0.1,
             circle_power: 0.15,
             circle_rad: 0.75 * std::f64::consts::PI,
+            circle_timeout_s: 120.0,
             ease_m: 0.5,
             face_group_rad: -std::f64::consts::FRAC_PI_2,
             skip_slack: false,
@@ -263,7 +267,7 @@ impl Controller for BonnieBind {
                             p.circle_speed_mps,
                             p.circle_power,
                             p.circle_rad,
-                            120.0,
+                            p.circle_timeout_s,
                         ));
                         BonnieState::Circle
                     }

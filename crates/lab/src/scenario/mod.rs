@@ -288,11 +288,50 @@ impl Scenario {
         ))
     }
 
-    /// The numbers of binding: the defaults with this scenario's `[bind]` fields.
+    /// The numbers of binding: its delays and timeouts derived from this scene
+    /// ([`Scenario::bind_scene`], `robots::tasks::BindParams::for_scene`), with the
+    /// scenario's `[bind]` fields.
     pub fn bind_params(&self) -> robots::tasks::BindParams {
-        let mut p = robots::tasks::BindParams::default();
+        let mut p = match self.bind_scene() {
+            Some(scene) => robots::tasks::BindParams::for_scene(&scene),
+            None => robots::tasks::BindParams::default(),
+        };
         p.ben.park = self.file.bind.ben_park_m;
         p
+    }
+
+    /// The distances binding's timing is derived from: the rope's start robot (Bonnie), its
+    /// end robot (Clyde) and the first robot with a gripper (Ben), each from the centre of
+    /// the boxes' corners' bounding box, m, at the start. `None` without boxes or without
+    /// those three robots.
+    pub fn bind_scene(&self) -> Option<robots::tasks::BindScene> {
+        let f = &self.file;
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for b in &f.boxes {
+            let (c, s) = (b.pose[2].to_radians().cos(), b.pose[2].to_radians().sin());
+            for (u, v) in [(1.0, 1.0), (-1.0, 1.0), (-1.0, -1.0), (1.0, -1.0)] {
+                let (x, y) = (0.5 * b.size[0] * u, 0.5 * b.size[1] * v);
+                let p = [b.pose[0] + c * x - s * y, b.pose[1] + s * x + c * y];
+                for k in 0..2 {
+                    lo[k] = lo[k].min(p[k]);
+                    hi[k] = hi[k].max(p[k]);
+                }
+            }
+        }
+        if f.boxes.is_empty() {
+            return None;
+        }
+        let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
+        let from = |r: &RobotSection| (r.pose[0] - centre[0]).hypot(r.pose[1] - centre[1]);
+        let (bonnie, clyde) = self.rope_robots()?;
+        let ben = f.robots.iter().enumerate().find(|(k, r)| {
+            *k != bonnie && *k != clyde && self.robot_spec(r.kind).gripper
+        })?;
+        Some(robots::tasks::BindScene {
+            clyde_radius_m: from(&f.robots[clyde]),
+            bonnie_radius_m: from(&f.robots[bonnie]),
+            ben_distance_m: from(ben.1),
+        })
     }
 
     /// The protocols' numbers of this scenario's plan: `[ratchet]`, `[floss]`, `[bind]`.
