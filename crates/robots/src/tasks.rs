@@ -795,6 +795,7 @@ pub fn bind(
     // and rope detector (`control::perception`), each on waking.
     let mut bo = BonnieBind::new(BonnieParams {
         circle_bias: bonnie_cal.power().unwrap_or(p.bonnie.circle_bias),
+        helper_marker: crate::rig::marker_code(ben),
         ..p.bonnie
     });
     let mut be = BenBind::new(BenParams {

@@ -1,5 +1,8 @@
 //! Bonnie's part of binding (paper section 2.2, Figure 1): wake and turn towards the box
-//! nearest her, translational compliance until Ben's claw drags her, slack in two steps,
+//! nearest her, translational compliance until Ben's claw drags her — or until her range
+//! scan shows Ben has come to the group and stood still there
+//! ([`BonnieParams::helper_still_s`]; on some groups his touch does not reach her through
+//! the rope) — slack in two steps,
 //! wait for Clyde's crossing, retension (which tells Ben to leave), then turn back, move
 //! round the group in rotational compliance (135°) to the side opposite Clyde, and turn to
 //! face the group.
@@ -26,6 +29,19 @@ pub struct BonnieParams {
     pub settle_s: f64,
     /// Movement that counts as Ben's drag, m.
     pub dragged_m: f64,
+    /// The code of the band Ben wears (his robot number, from 1).
+    pub helper_marker: u8,
+    /// Ben in position, seen: his sighting has moved at least `helper_travel_m` from where
+    /// she first saw him, m ...
+    pub helper_travel_m: f64,
+    /// ... and then stayed within `helper_still_m` (m) for `helper_still_s` s: longer than
+    /// his longest turn on the spot (π at 0.5 rad/s, 6.3 s), so that only his pause, press
+    /// and hold at the corner count.
+    pub helper_still_m: f64,
+    /// See `helper_still_m`, s.
+    pub helper_still_s: f64,
+    /// Period of her scans while she waits for Ben, s.
+    pub scan_period_s: f64,
     /// First slack, m (the paper: enough for Fp ≈ 1 lb).
     pub slack1_m: f64,
     /// Pause after the first slack, s (the paper: "a couple of seconds").
@@ -73,6 +89,11 @@ impl Default for BonnieParams {
             compliance_power: 0.05,
             settle_s: 2.0,
             dragged_m: 0.02,
+            helper_marker: 3,
+            helper_travel_m: 0.3,
+            helper_still_m: 0.02,
+            helper_still_s: 8.0,
+            scan_period_s: 1.0,
             slack1_m: 0.08,
             slack_pause_s: 2.0,
             slack2_m: 0.5,
@@ -141,6 +162,13 @@ pub struct BonnieBind {
     arc: Option<CompliantArc>,
     /// The turn towards the nearest box, rad, once her scan has been read.
     box_bearing: Option<f64>,
+    /// Ben's first sighting, whether he has travelled since, and where and when he last
+    /// moved (robot frame, m; s).
+    helper_first: Option<[f64; 2]>,
+    helper_travelled: bool,
+    helper_still: Option<([f64; 2], f64)>,
+    scanned_s: f64,
+    scan_due: bool,
 }
 
 impl BonnieBind {
@@ -158,6 +186,40 @@ impl BonnieBind {
             face_heading: None,
             arc: None,
             box_bearing: None,
+            helper_first: None,
+            helper_travelled: false,
+            helper_still: None,
+            scanned_s: f64::NEG_INFINITY,
+            scan_due: false,
+        }
+    }
+
+    /// Reads Ben's band in this scan, if any; true once he has travelled and then stood
+    /// still long enough (she does not move meanwhile, so her frame is fixed).
+    fn helper_in_position(&mut self, obs: &Observation) -> bool {
+        let Some(scan) = obs.scan.as_ref() else {
+            return false;
+        };
+        self.scanned_s = obs.time_s;
+        let Some(at) = crate::perception::perceive(scan)
+            .robots
+            .iter()
+            .find(|r| r.marker == self.p.helper_marker)
+            .map(|r| r.at)
+        else {
+            return false;
+        };
+        let d = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).hypot(a[1] - b[1]);
+        let first = *self.helper_first.get_or_insert(at);
+        self.helper_travelled |= d(at, first) >= self.p.helper_travel_m;
+        match self.helper_still {
+            Some((q, since)) if d(at, q) <= self.p.helper_still_m => {
+                self.helper_travelled && obs.time_s - since >= self.p.helper_still_s
+            }
+            _ => {
+                self.helper_still = Some((at, obs.time_s));
+                false
+            }
         }
     }
 
@@ -210,13 +272,22 @@ impl Controller for BonnieBind {
                         self.moved.arm(obs);
                         ev.emit("translationally compliant: waiting to be dragged");
                     }
-                    if !self.moved.fired(obs) {
+                    let seen = self.helper_in_position(obs);
+                    if self.moved.fired(obs) {
+                        ev.emit(format!(
+                            "dragged {:.3} m: Ben is almost in position",
+                            self.moved.moved_m(obs)
+                        ));
+                    } else if seen && self.moved.armed() {
+                        ev.emit(format!(
+                            "Ben still at the group in her scan for {:.0} s: he is in position",
+                            p.helper_still_s
+                        ));
+                    } else {
+                        self.scan_due = t - self.scanned_s >= p.scan_period_s;
                         return Command::translationally_compliant(p.compliance_power);
                     }
-                    ev.emit(format!(
-                        "dragged {:.3} m: Ben is almost in position",
-                        self.moved.moved_m(obs)
-                    ));
+                    self.scan_due = false;
                     self.drive =
                         (!p.skip_slack).then(|| DriveBy::new(p.slack1_m, p.slack_speed_mps, 1.0));
                     BonnieState::Slack1
@@ -341,6 +412,7 @@ impl Controller for BonnieBind {
     }
 
     fn wants_scan(&self) -> bool {
-        self.state == BonnieState::FaceBox && self.box_bearing.is_none()
+        (self.state == BonnieState::FaceBox && self.box_bearing.is_none())
+            || (self.state == BonnieState::Compliant && self.scan_due)
     }
 }
