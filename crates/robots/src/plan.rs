@@ -123,8 +123,14 @@ pub fn run_plan(
             PlanStep::Bind => match (0..rig.robots.len())
                 .find(|&k| k != bonnie && k != clyde && rig.robots[k].spec.gripper)
             {
-                Some(ben) => tasks::bind(rig, [bonnie, clyde, ben], params.bind, params.bind.max_s, frame)
-                    .map(|t| vec![t]),
+                Some(ben) => tasks::bind(
+                    rig,
+                    [bonnie, clyde, ben],
+                    params.bind,
+                    params.bind.max_s,
+                    frame,
+                )
+                .map(|t| vec![t]),
                 None => {
                     error = Some(
                         "`bind` needs a third robot with a gripper (a Pioneer, Ben)".to_string(),

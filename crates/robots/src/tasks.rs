@@ -693,11 +693,7 @@ impl BindParams {
         let arc_timeout_s = 2.0 * arc_s;
         // The crossing ends under Bonnie's retension, after her wait; then her move round
         // and her final turns (each at most its own timeout, about 20 s) and the ease.
-        let max_s = cross_by_s
-            + bonnie.cross_wait_s
-            + arc_timeout_s
-            + circle_timeout_s
-            + 60.0;
+        let max_s = cross_by_s + bonnie.cross_wait_s + arc_timeout_s + circle_timeout_s + 60.0;
         BindParams {
             clyde: ClydeParams {
                 cross_by_s,

@@ -186,7 +186,13 @@ impl Controller for ClydeBind {
                                     self.p.cross_bias_scale,
                                     self.p.cross_power,
                                 );
-                                transition(&mut self.state, ClydeState::Cross, &mut self.since, t, ev);
+                                transition(
+                                    &mut self.state,
+                                    ClydeState::Cross,
+                                    &mut self.since,
+                                    t,
+                                    ev,
+                                );
                                 continue;
                             }
                         }

@@ -419,27 +419,86 @@ fn ratchet_active_steers_for_the_group_by_sonar_as_it_approaches() {
     }
 }
 
-/// A turn the rope lets creep (never still, never there) gives up after its timeout and
-/// says so, rather than turning for ever.
-#[test]
-fn a_creeping_turn_times_out() {
+/// Runs a quarter turn at 0.3 rad/s whose robot turns at `rate(t)` rad/s (its odometry
+/// heading integrates it, `heading_gain` of it: 0 for a turn that reads as turning and gets
+/// nowhere); returns when it ended and the log.
+fn scripted_turn(rate: impl Fn(f64) -> f64, heading_gain: f64) -> (f64, EventLog) {
     use control::bind::moves::TurnBy;
-    let mut turn = TurnBy::new(1.0, 0.3);
+    let mut turn = TurnBy::new(std::f64::consts::FRAC_PI_2, 0.3);
     let mut log = EventLog::new();
-    let mut t = 0.0;
-    let mut heading = 0.0;
-    let rate = 0.025; // rad/s: too fast to count as held, too slow to get there in time
-    while t < 60.0 {
+    let (mut t, mut heading) = (0.0, 0.0);
+    while t < 120.0 {
         let mut o = obs(t, 0.0, 0.0);
         o.odometry.heading = heading;
-        o.turn_rate_radps = rate;
+        o.turn_rate_radps = rate(t);
         if turn.step(&o, &mut log.sink("R", t)).is_none() {
             break;
         }
-        heading += rate * DT;
+        heading += heading_gain * rate(t) * DT;
         t += DT;
     }
-    assert!((19.9..21.0).contains(&t), "the turn ended at {t:.2} s");
+    (t, log)
+}
+
+/// A turn the rope lets creep (0.025 rad/s against 0.3 commanded, under the stop signal's
+/// 0.65) is held: it ends after 1 s of it, not at a timeout.
+#[test]
+fn a_creeping_turn_is_held_by_the_rope() {
+    let (t, log) = scripted_turn(|t| if t < 2.0 { 0.3 } else { 0.025 }, 1.0);
+    assert!((2.9..3.2).contains(&t), "the turn ended at {t:.2} s");
+    assert_eq!(log.matching("turn held by the rope").count(), 1);
+    assert_eq!(log.matching("turn timed out").count(), 0);
+}
+
+/// Near its target the command falls with the heading error; a rope that stops the turn
+/// there (2° short) holds it too, where a free turn goes on to the target.
+#[test]
+fn a_turn_stopped_just_short_is_held_and_a_free_one_arrives() {
+    // Free: the robot turns at the rate commanded (2 × error, at most 0.3 rad/s).
+    let (t_free, log) = {
+        use control::bind::moves::TurnBy;
+        let mut turn = TurnBy::new(std::f64::consts::FRAC_PI_2, 0.3);
+        let mut log = EventLog::new();
+        let (mut t, mut heading, mut rate) = (0.0, 0.0, 0.0);
+        while t < 60.0 {
+            let mut o = obs(t, 0.0, 0.0);
+            o.odometry.heading = heading;
+            o.turn_rate_radps = rate;
+            let Some(c) = turn.step(&o, &mut log.sink("R", t)) else {
+                break;
+            };
+            rate = c.turn.target();
+            heading += rate * DT;
+            t += DT;
+        }
+        (t, log)
+    };
+    assert_eq!(log.matching("turn held").count(), 0, "{:?}", log.events);
+    assert_eq!(log.matching("turn timed out").count(), 0);
+    assert!(t_free < 10.0, "a free quarter turn took {t_free:.1} s");
+    // Stopped 2° short: no turn rate at all from there on.
+    let stop = std::f64::consts::FRAC_PI_2 - 2f64.to_radians();
+    let stop_t = stop / 0.3;
+    let (t, log) = scripted_turn(move |t| if t < stop_t { 0.3 } else { 0.0 }, 1.0);
+    assert_eq!(
+        log.matching("turn held by the rope 2° short").count(),
+        1,
+        "{:?}",
+        log.events
+    );
+    assert!(t < stop_t + 1.5, "held at {t:.2} s");
+}
+
+/// A turn that reads as turning briskly yet gets nowhere (its odometry heading stuck)
+/// gives up at its timeout, derived from the turn: 3 × (π/2 / 0.3 rad/s) + 5 s = 20.7 s.
+#[test]
+fn a_turn_that_gets_nowhere_times_out_at_its_derived_timeout() {
+    let (t, log) = scripted_turn(|_| 0.3, 0.0);
+    let want = 3.0 * std::f64::consts::FRAC_PI_2 / 0.3 + 5.0;
+    assert!(
+        (t - want).abs() < 0.1,
+        "the turn ended at {t:.2} s, want {want:.2}"
+    );
     assert_eq!(log.matching("turn timed out").count(), 1);
 }
 

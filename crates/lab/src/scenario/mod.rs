@@ -324,9 +324,11 @@ impl Scenario {
         let centre = [0.5 * (lo[0] + hi[0]), 0.5 * (lo[1] + hi[1])];
         let from = |r: &RobotSection| (r.pose[0] - centre[0]).hypot(r.pose[1] - centre[1]);
         let (bonnie, clyde) = self.rope_robots()?;
-        let ben = f.robots.iter().enumerate().find(|(k, r)| {
-            *k != bonnie && *k != clyde && self.robot_spec(r.kind).gripper
-        })?;
+        let ben = f
+            .robots
+            .iter()
+            .enumerate()
+            .find(|(k, r)| *k != bonnie && *k != clyde && self.robot_spec(r.kind).gripper)?;
         Some(robots::tasks::BindScene {
             clyde_radius_m: from(&f.robots[clyde]),
             bonnie_radius_m: from(&f.robots[bonnie]),

@@ -4,6 +4,7 @@
 
 mod bind_arc;
 mod bind_gaps;
+mod bind_timing;
 mod binding;
 mod convergence;
 mod e2e;

@@ -23,7 +23,7 @@ pub(crate) fn params() -> BindParams {
 
 pub(crate) fn run(seed: u64, p: BindParams) -> (robots::tasks::TaskResult, robots::Rig) {
     let mut rig = paper(seed).build_rig().unwrap();
-    let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |_| {}).unwrap();
+    let r = bind(&mut rig, [0, 1, 2], p, p.max_s, &mut |_| {}).unwrap();
     (r, rig)
 }
 
@@ -116,7 +116,7 @@ fn crossing(seed: u64, skip_slack: bool) -> Crossing {
     let mut p = params();
     p.bonnie.skip_slack = skip_slack;
     let (mut max_tension_n, mut enclosed_s, mut last_check) = (0.0f64, None, 0.0);
-    let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |rig| {
+    let r = bind(&mut rig, [0, 1, 2], p, p.max_s, &mut |rig| {
         let t = rig.world.time();
         if enclosed_s.is_some() || rig.robots[1].state != "rotationally compliant: crossing" {
             return;
