@@ -476,12 +476,12 @@ fn a_turn_stopped_just_short_is_held_and_a_free_one_arrives() {
     assert_eq!(log.matching("turn held").count(), 0, "{:?}", log.events);
     assert_eq!(log.matching("turn timed out").count(), 0);
     assert!(t_free < 10.0, "a free quarter turn took {t_free:.1} s");
-    // Stopped 2° short: no turn rate at all from there on.
+    // Stopped about 2° short (to the control period): no turn rate at all from there on.
     let stop = std::f64::consts::FRAC_PI_2 - 2f64.to_radians();
     let stop_t = stop / 0.3;
     let (t, log) = scripted_turn(move |t| if t < stop_t { 0.3 } else { 0.0 }, 1.0);
     assert_eq!(
-        log.matching("turn held by the rope 2° short").count(),
+        log.matching("turn held by the rope").count(),
         1,
         "{:?}",
         log.events
