@@ -44,6 +44,11 @@ pub struct BenParams {
     pub hold_power: f64,
     /// Being pushed back this far tells him the job is done, m.
     pub pushed_back_m: f64,
+    /// So does Bonnie's band in his scan (once a second while he holds) having moved this
+    /// far from where it was when he began to hold, m: more than her slack and drag
+    /// (0.6 m), less than her move round after the retension (metres). On some groups the
+    /// retension does not push him back.
+    pub partner_moved_m: f64,
     /// How far he backs off afterwards before heading to his park, m.
     pub back_off_m: f64,
     /// Where he parks when done, in his odometry frame [forward, left] of where he started,
@@ -68,6 +73,7 @@ impl Default for BenParams {
             press_power: 0.1,
             hold_power: 0.14,
             pushed_back_m: 0.01,
+            partner_moved_m: 1.0,
             back_off_m: 0.3,
             park: [-0.5, -2.0],
         }
@@ -113,6 +119,10 @@ pub struct BenBind {
     driving_home: bool,
     /// The corner he found, odometry frame, m.
     corner: Option<[f64; 2]>,
+    /// Bonnie's first sighting while he holds, robot frame, m.
+    partner_ref: Option<[f64; 2]>,
+    scanned_s: f64,
+    scan_due: bool,
 }
 
 impl BenBind {
@@ -129,6 +139,9 @@ impl BenBind {
             started: false,
             driving_home: false,
             corner: None,
+            partner_ref: None,
+            scanned_s: f64::NEG_INFINITY,
+            scan_due: false,
         }
     }
 
@@ -234,10 +247,34 @@ impl Controller for BenBind {
                 }
                 BenState::Hold => {
                     let back = -obs.odometry.forward_of(&self.mark);
-                    if back < p.pushed_back_m {
-                        return Command::translationally_compliant(p.hold_power);
+                    // He holds still, so his robot frame is fixed while he watches her.
+                    let mut partner_moved = None;
+                    if let Some(scan) = obs.scan.as_ref() {
+                        self.scanned_s = t;
+                        if let Some(at) = crate::perception::perceive(scan)
+                            .robots
+                            .iter()
+                            .find(|r| r.marker == p.partner_marker)
+                            .map(|r| r.at)
+                        {
+                            let r = *self.partner_ref.get_or_insert(at);
+                            let d = (at[0] - r[0]).hypot(at[1] - r[1]);
+                            if d >= p.partner_moved_m {
+                                partner_moved = Some(d);
+                            }
+                        }
                     }
-                    ev.emit(format!("pushed back {back:.3} m: job done, leaving"));
+                    if let Some(d) = partner_moved {
+                        ev.emit(format!(
+                            "Bonnie moved {d:.2} m in his scan: job done, leaving"
+                        ));
+                    } else if back < p.pushed_back_m {
+                        self.scan_due = t - self.scanned_s >= 1.0;
+                        return Command::translationally_compliant(p.hold_power);
+                    } else {
+                        ev.emit(format!("pushed back {back:.3} m: job done, leaving"));
+                    }
+                    self.scan_due = false;
                     self.drive = Some(DriveBy::new(-p.back_off_m, p.speed_mps, p.power));
                     BenState::BackOff
                 }
@@ -294,6 +331,6 @@ impl Controller for BenBind {
     }
 
     fn wants_scan(&self) -> bool {
-        self.state == BenState::Look
+        self.state == BenState::Look || (self.state == BenState::Hold && self.scan_due)
     }
 }
