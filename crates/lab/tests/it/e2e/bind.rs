@@ -109,12 +109,20 @@ struct Crossing {
     enclosed_s: Option<f64>,
     ben_left_s: Option<f64>,
     bonnie_woke_s: f64,
+    /// When Clyde started his crossing, s.
+    crossing_s: f64,
 }
 
-fn crossing(seed: u64, skip_slack: bool) -> Crossing {
+/// `cross_at`: Clyde crosses then (s from binding's start) instead of when his scan shows
+/// her slack — without it he would wait for a slack that never comes, and the ablation
+/// would change his timing as well as her slack.
+fn crossing(seed: u64, skip_slack: bool, cross_at: Option<f64>) -> Crossing {
     let mut rig = paper(seed).build_rig().unwrap();
     let mut p = params();
     p.bonnie.skip_slack = skip_slack;
+    if let Some(t) = cross_at {
+        p.clyde.cross_by_s = t;
+    }
     let (mut max_tension_n, mut enclosed_s, mut last_check) = (0.0f64, None, 0.0);
     let r = bind(&mut rig, [0, 1, 2], p, p.max_s, &mut |rig| {
         let t = rig.world.time();
@@ -141,22 +149,21 @@ fn crossing(seed: u64, skip_slack: bool) -> Crossing {
         enclosed_s,
         ben_left_s,
         bonnie_woke_s: first(&r, "Bonnie", "WaitCross → Retension"),
+        crossing_s: first(&r, "Clyde", "Wait → Cross"),
     }
 }
 
 /// The paper's reason for Bonnie's slack, reproduced: her strand must lie on the floor
 /// (Fp = 0) for Clyde to cross it. With the slack the rope carries about 2 N at most while
-/// he crosses (1.9-2.0 N, seeds 1-8); without it her strand stays lifted and
-/// taut, and he runs into it at 19.9-22.0 N.
+/// he crosses (2.0-2.1 N, seeds 1-2); without it, Clyde crossing when he did with it, her
+/// strand stays lifted and taut, and he runs into it at 20.7-21.1 N.
 #[test]
 #[ignore = "tier 2: four whole bindings"]
 fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
     for seed in [1, 2] {
-        // The two bindings side by side, one per core.
-        let (with, without) = std::thread::scope(|s| {
-            let with = s.spawn(|| crossing(seed, false));
-            (with.join().unwrap(), crossing(seed, true))
-        });
+        // Without the slack Clyde crosses when he did with it.
+        let with = crossing(seed, false, None);
+        let without = crossing(seed, true, Some(with.crossing_s));
         eprintln!(
             "seed {seed}: crossing at most {:.1} N with the slack, {:.1} N without; Ben left \
              {:?} / {:?}, Bonnie woke {:.1} s / {:.1} s; enclosed {:?} / {:?}",
