@@ -23,7 +23,7 @@ pub(crate) fn params() -> BindParams {
 
 pub(crate) fn run(seed: u64, p: BindParams) -> (robots::tasks::TaskResult, robots::Rig) {
     let mut rig = paper(seed).build_rig().unwrap();
-    let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |_| {}).unwrap();
+    let r = bind(&mut rig, [0, 1, 2], p, p.max_s, &mut |_| {}).unwrap();
     (r, rig)
 }
 
@@ -91,7 +91,7 @@ fn the_paper_scene_binds_through_the_rope_signals_in_order() {
 
 /// The world's state when seed 2's binding ends. It changes when the physics, a robot or a
 /// controller changes; the failure prints the new one.
-const SEED_2_HASH: u64 = 0xeae21916d4959e05;
+const SEED_2_HASH: u64 = 0xc7a05d6b01794b2f;
 
 #[test]
 #[ignore = "tier 2: one whole binding"]
@@ -109,14 +109,22 @@ struct Crossing {
     enclosed_s: Option<f64>,
     ben_left_s: Option<f64>,
     bonnie_woke_s: f64,
+    /// When Clyde started his crossing, s.
+    crossing_s: f64,
 }
 
-fn crossing(seed: u64, skip_slack: bool) -> Crossing {
+/// `cross_at`: Clyde crosses then (s from binding's start) instead of when his scan shows
+/// her slack — without it he would wait for a slack that never comes, and the ablation
+/// would change his timing as well as her slack.
+fn crossing(seed: u64, skip_slack: bool, cross_at: Option<f64>) -> Crossing {
     let mut rig = paper(seed).build_rig().unwrap();
     let mut p = params();
     p.bonnie.skip_slack = skip_slack;
+    if let Some(t) = cross_at {
+        p.clyde.cross_by_s = t;
+    }
     let (mut max_tension_n, mut enclosed_s, mut last_check) = (0.0f64, None, 0.0);
-    let r = bind(&mut rig, [0, 1, 2], p, 400.0, &mut |rig| {
+    let r = bind(&mut rig, [0, 1, 2], p, p.max_s, &mut |rig| {
         let t = rig.world.time();
         if enclosed_s.is_some() || rig.robots[1].state != "rotationally compliant: crossing" {
             return;
@@ -141,22 +149,21 @@ fn crossing(seed: u64, skip_slack: bool) -> Crossing {
         enclosed_s,
         ben_left_s,
         bonnie_woke_s: first(&r, "Bonnie", "WaitCross → Retension"),
+        crossing_s: first(&r, "Clyde", "Wait → Cross"),
     }
 }
 
 /// The paper's reason for Bonnie's slack, reproduced: her strand must lie on the floor
 /// (Fp = 0) for Clyde to cross it. With the slack the rope carries about 2 N at most while
-/// he crosses (1.9-2.0 N, seeds 1-8); without it her strand stays lifted and
-/// taut, and he runs into it at 19.9-22.0 N.
+/// he crosses (2.0-2.1 N, seeds 1-2); without it, Clyde crossing when he did with it, her
+/// strand stays lifted and taut, and he runs into it at 20.7-21.1 N.
 #[test]
 #[ignore = "tier 2: four whole bindings"]
 fn without_bonnies_slack_clyde_runs_into_her_taut_strand() {
     for seed in [1, 2] {
-        // The two bindings side by side, one per core.
-        let (with, without) = std::thread::scope(|s| {
-            let with = s.spawn(|| crossing(seed, false));
-            (with.join().unwrap(), crossing(seed, true))
-        });
+        // Without the slack Clyde crosses when he did with it.
+        let with = crossing(seed, false, None);
+        let without = crossing(seed, true, Some(with.crossing_s));
         eprintln!(
             "seed {seed}: crossing at most {:.1} N with the slack, {:.1} N without; Ben left \
              {:?} / {:?}, Bonnie woke {:.1} s / {:.1} s; enclosed {:?} / {:?}",
