@@ -512,6 +512,35 @@ def t_reliability_scanner():
     return table(["level (noise scales)", "trials", "bind", "failures"], rows)
 
 
+
+def t_held_out():
+    """The held-out generated scenes beside `paper` (scripts/held-out.sh)."""
+    rows = []
+    notes = []
+    for label, name in (("generated, seeds 10001-", "held-out/generated-summary.json"),
+                        ("`paper`, seeds 1-", "held-out/paper-summary.json")):
+        s = load(name)
+        lines = load(name.replace("-summary.json", ".jsonl"))
+        walls = sorted(l["wall_seconds"] for l in lines)
+        median = walls[len(walls) // 2]
+        last = s["seed_start"] + s["runs"] - 1
+        where = f"{label}{last}"
+        lo, hi = s["trials_wilson95"]
+        rows.append([where, "whole plan", f"{s['trials_succeeded']} of {s['trials']}",
+                     f"{100 * s['trials_succeeded'] / max(s['trials'], 1):.1f} %",
+                     f"{100 * lo:.1f}-{100 * hi:.1f} %", "—"])
+        for r in s["reliability"]:
+            kinds = ", ".join(f"{k} {n}" for k, n in r["failures_by_kind"].items()) or "—"
+            rows.append(["", r["skill"], f"{r['successes']} of {r['attempts']}",
+                         f"{100 * r['rate']:.1f} %",
+                         f"{100 * r['wilson95'][0]:.1f}-{100 * r['wilson95'][1]:.1f} %", kinds])
+        notes.append(f"{where}: median wall time of a trial {median:.1f} s")
+    commit = (RES / "held-out" / "commit.txt").read_text().strip()
+    head = table(["scenes", "skill", "successes", "rate", "Wilson 95 %", "failures by kind"], rows)
+    return head + "\n\n" + "; ".join(notes) + f" (two trials at a time, commit `{commit}`)."
+
+
+
 TABLES = {
     "battery": t_battery, "settle": t_settle, "lasso": t_lasso,
     "validate": t_validate, "demo": t_demo, "trials-paper": t_trials_paper,
@@ -523,6 +552,7 @@ TABLES = {
     "reliability-match": t_reliability_match, "reliability-faults": t_reliability_faults,
     "reliability-fault-models": t_reliability_fault_models,
     "reliability-scanner": t_reliability_scanner,
+    "held-out": t_held_out,
 }
 
 
