@@ -416,6 +416,17 @@ def t_binding_tightening():
                   "touching pairs (25 s vs predicted)", "nearest enumerated minimum (settled)"], rows)
 
 
+def kind(failure):
+    """A failure's kind: its `kind`, or for a summary that records only the `reason` text, the
+    reason's leading words in snake case ("premature stop (the tow's end)" -> premature_stop)."""
+    if "kind" in failure:
+        return failure["kind"]
+    head = re.split(r"[(:]", failure["reason"], maxsplit=1)[0].strip()
+    if head.startswith("advanced"):
+        return "short_advance"
+    return re.sub(r"[^a-z0-9]+", "_", head.lower()).strip("_")
+
+
 def t_reliability_match():
     s = load("reliability/summary.json")
     paper = {r["skill"]: r for r in s["paper"]}
@@ -433,7 +444,7 @@ def t_reliability_match():
             ok &= inside
             cells.append(f"{100 * r['rate']:.1f} % ({'covers' if inside else 'misses'} "
                          f"{100 * paper[k]['rate']:.1f} %)")
-        prem = sum(f["count"] for f in l["failures"] if f["kind"] == "premature_stop")
+        prem = sum(f["count"] for f in l["failures"] if kind(f) == "premature_stop")
         first = [it[0] for it in l["by_iteration"] if it and it[0]["skill"] == "ratchet"]
         late = [r for it in l["by_iteration"] if it and it[0]["skill"] == "ratchet" for r in it[1:]]
         fr = (f"{first[0]['attempts'] - first[0]['successes']} / "
@@ -456,7 +467,7 @@ def t_reliability_faults():
         s = json.loads(f.read_text())
         l = s["levels"][0]
         sk = {r["skill"]: r for r in l["skills"]}
-        fails = "; ".join(f"{x['skill']} {x['kind']}: {x['count']}" for x in l["failures"]) or "none"
+        fails = "; ".join(f"{x['skill']} {kind(x)}: {x['count']}" for x in l["failures"]) or "none"
         rows.append([d.name, pct(sk.get("ratchet")), pct(sk.get("floss")), fails])
     return table(["fault (battery 100 %, no drain)", "ratchet", "floss", "failures"], rows)
 

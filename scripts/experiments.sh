@@ -7,8 +7,10 @@
 #
 # The runs are sized to finish within about 40 min on a shared 2-core machine at
 # `nice -n 10 --jobs 1`, and the fault models' 240 trials in about 50 min more
-# (JOBS=2 runs those two at a time). CORDON=path/to/cordon uses that binary instead of
-# building one.
+# (JOBS=2 runs the reliability experiments two trials at a time). A folder whose trial lines
+# belong to another resolved scenario (a scenario field or default changed since) is refused
+# with the line and both hashes: delete its trial lines to rerun it. CORDON=path/to/cordon
+# uses that binary instead of building one.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 if [[ "${1:-}" != "--render-only" ]]; then
@@ -32,7 +34,7 @@ if [[ "${1:-}" != "--render-only" ]]; then
         --out "$R/binding-tightening-60s"
     # Figure 9 under a battery fault: starting level 30-100 %, drain 0, 10 and 40 J/J.
     $C experiment reliability prebound --runs 3 --battery-levels 0.3,0.5,0.6,0.8,1.0 \
-        --drains 0,10,40 --plan ratchet:3,floss:2 --jobs 1 --progress lines \
+        --drains 0,10,40 --plan ratchet:3,floss:2 --jobs "${JOBS:-1}" --progress lines \
         --out-dir "$R/reliability"
     # The other faults at a full battery: sensor noise scaled 10x, rope friction drawn per
     # trial.
@@ -41,7 +43,7 @@ if [[ "${1:-}" != "--render-only" ]]; then
              "rope-friction faults.friction.rope_box={min=0.1,max=0.5}"; do
         set -- $f
         $C experiment reliability prebound --runs 2 --battery-levels 1.0 --set "$2" \
-            --plan ratchet:3,floss:2 --jobs 1 --progress lines --out-dir "$R/reliability-faults/$1"
+            --plan ratchet:3,floss:2 --jobs "${JOBS:-1}" --progress lines --out-dir "$R/reliability-faults/$1"
         # One level each: the figures say nothing the summary does not.
         rm -f "$R/reliability-faults/$1"/reliability*.svg "$R/reliability-faults/$1"/reliability*.png
     done
