@@ -91,7 +91,7 @@ const RATCHET_MAX_S_PER_ITERATION: f64 = 120.0;
 const FLOSS_MAX_S_PER_STROKE: f64 = 40.0;
 
 /// The protocols' numbers a plan runs with (a scenario's: `lab::scenario::Scenario::plan_params`).
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlanParams {
     /// Ratcheting's (the iteration count comes from the plan).
     pub ratchet: RatchetParams,

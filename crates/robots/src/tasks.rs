@@ -619,12 +619,6 @@ pub struct BindParams {
     pub max_s: f64,
 }
 
-impl Default for BindParams {
-    fn default() -> Self {
-        Self::for_scene(&BindScene::PAPER)
-    }
-}
-
 /// What binding's timing is derived from: the distances of the robots from the group at the
 /// start, from the scene (never handed to a controller as such: only the timeouts and
 /// delays derived from them are).
@@ -639,12 +633,12 @@ pub struct BindScene {
 }
 
 impl BindScene {
-    /// The `paper` scene's (scenarios/paper.toml): Clyde 2.77 m, Bonnie 2.84 m, Ben 1.80 m
-    /// from the group's centre.
-    pub const PAPER: BindScene = BindScene {
-        clyde_radius_m: 2.772,
-        bonnie_radius_m: 2.836,
-        ben_distance_m: 1.803,
+    /// A scene with every robot at the group's centre: the timing of a scenario that has no
+    /// boxes or not the three robots, where binding has nothing to do.
+    pub const EMPTY: BindScene = BindScene {
+        clyde_radius_m: 0.0,
+        bonnie_radius_m: 0.0,
+        ben_distance_m: 0.0,
     };
 }
 

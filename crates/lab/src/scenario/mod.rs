@@ -345,10 +345,8 @@ impl Scenario {
     /// ([`Scenario::bind_scene`], `robots::tasks::BindParams::for_scene`), with the
     /// scenario's `[bind]` fields.
     pub fn bind_params(&self) -> robots::tasks::BindParams {
-        let mut p = match self.bind_scene() {
-            Some(scene) => robots::tasks::BindParams::for_scene(&scene),
-            None => robots::tasks::BindParams::default(),
-        };
+        let scene = self.bind_scene().unwrap_or(robots::tasks::BindScene::EMPTY);
+        let mut p = robots::tasks::BindParams::for_scene(&scene);
         p.ben.park = self.file.bind.ben_park_m;
         p
     }

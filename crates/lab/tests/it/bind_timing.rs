@@ -8,16 +8,21 @@ fn paper() -> lab::scenario::Scenario {
     load(built_in("paper").expect("built-in"), &[]).unwrap()
 }
 
-#[test]
-fn the_paper_scenes_distances_are_the_default_binding_scene() {
-    let s = paper()
+/// The `paper` scene's binding distances, read from scenarios/paper.toml.
+fn paper_scene() -> BindScene {
+    paper()
         .bind_scene()
-        .expect("paper has Bonnie, Clyde, Ben and boxes");
-    let want = BindScene::PAPER;
+        .expect("paper has Bonnie, Clyde, Ben and boxes")
+}
+
+#[test]
+fn the_paper_scenes_distances_are_measured_from_its_file() {
+    let s = paper_scene();
+    // Clyde 2.77 m, Bonnie 2.84 m, Ben 1.80 m from the group's centre in scenarios/paper.toml.
     for (got, want, what) in [
-        (s.clyde_radius_m, want.clyde_radius_m, "Clyde"),
-        (s.bonnie_radius_m, want.bonnie_radius_m, "Bonnie"),
-        (s.ben_distance_m, want.ben_distance_m, "Ben"),
+        (s.clyde_radius_m, 2.772, "Clyde"),
+        (s.bonnie_radius_m, 2.836, "Bonnie"),
+        (s.ben_distance_m, 1.803, "Ben"),
     ] {
         assert!((got - want).abs() < 1e-3, "{what}: {got} m, want {want} m");
     }
@@ -25,9 +30,10 @@ fn the_paper_scenes_distances_are_the_default_binding_scene() {
 
 #[test]
 fn the_wake_is_the_calibration_and_clydes_half_circle_with_its_margin() {
-    let p = BindParams::for_scene(&BindScene::PAPER);
+    let scene = paper_scene();
+    let p = BindParams::for_scene(&scene);
     // 1.1 × (45 s + π × 2.772 m / 0.1 m/s) = 145.3 s.
-    let want = TIMING_MARGIN * (CALIBRATION_S + std::f64::consts::PI * 2.772 / 0.1);
+    let want = TIMING_MARGIN * (CALIBRATION_S + std::f64::consts::PI * scene.clyde_radius_m / 0.1);
     assert!((p.wake_s - want).abs() < 1e-9, "{} s", p.wake_s);
     assert!((p.wake_s - 145.3).abs() < 0.1, "{} s", p.wake_s);
     // Clyde waits for Bonnie's slack past the wake, and the bind's limit covers every phase.
@@ -42,7 +48,7 @@ fn the_wake_is_the_calibration_and_clydes_half_circle_with_its_margin() {
 /// delay and timeout longer, in proportion to the distances they travel.
 #[test]
 fn a_larger_scene_gets_longer_delays_and_timeouts() {
-    let small = BindParams::for_scene(&BindScene::PAPER);
+    let small = BindParams::for_scene(&paper_scene());
     let g = generate(&GenerateParams {
         seed: 3,
         boxes: (5, 5),
@@ -53,7 +59,7 @@ fn a_larger_scene_gets_longer_delays_and_timeouts() {
     let sc = load(&g.text, &[]).unwrap();
     let scene = sc.bind_scene().unwrap();
     assert!(
-        scene.clyde_radius_m > BindScene::PAPER.clyde_radius_m + 0.3,
+        scene.clyde_radius_m > paper_scene().clyde_radius_m + 0.3,
         "{scene:?}"
     );
     let big = sc.bind_params();
