@@ -320,6 +320,20 @@ impl World {
         true
     }
 
+    /// Elastic energy of rope `rope`'s stretched segments, J: ½·(EA/L)·(ℓ − L)² per segment
+    /// longer than its rest length L (a slack segment stores none).
+    pub fn rope_elastic_energy(&self, rope: RopeId) -> f64 {
+        let r = &self.model.ropes[rope.index()];
+        let k = r.axial_stiffness / r.segment_length;
+        self.rope_nodes(rope)
+            .windows(2)
+            .map(|p| {
+                let c = (p[0].distance(p[1]) - r.segment_length).max(0.0);
+                0.5 * k * c * c
+            })
+            .sum()
+    }
+
     /// Kinetic energy of everything, J.
     pub fn kinetic_energy(&self) -> f64 {
         let m = &self.model;

@@ -116,17 +116,7 @@ fn the_tightening_loop_runs_at_1000_segments() {
 
 /// Kinetic energy plus the segments' elastic energy ½·(EA/L)·(ℓ − L)², J.
 fn energy(w: &World) -> f64 {
-    let r = &w.model().ropes[0];
-    let k = r.axial_stiffness / r.segment_length;
-    let elastic: f64 = w
-        .rope_nodes(RopeId::from_index(0))
-        .windows(2)
-        .map(|p| {
-            let c = (p[0].distance(p[1]) - r.segment_length).max(0.0);
-            0.5 * k * c * c
-        })
-        .sum();
-    w.kinetic_energy() + elastic
+    w.kinetic_energy() + w.rope_elastic_energy(RopeId::from_index(0))
 }
 
 /// Fails today (known gap, issue 15), at every segment length: the energy falls from
