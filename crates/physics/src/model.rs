@@ -452,17 +452,25 @@ pub struct SolverParams {
     /// μ·N on the chain's push N into the body. What it holds: docs/physics-rope-contact.md.
     #[serde(default)]
     pub rope_segment_contact: bool,
-    /// Whether the chain's velocity solve holds each particle resting on a body along the
-    /// body's outward normal (experimental). Default false. Off, the solve moves resting
-    /// particles as if free and the contact projection after it pushes them back out: where
-    /// a segment's chord cuts a rounded corner the two undo each other every substep, and
-    /// that segment's stiffness is the bias's β·m̃/h² instead of EA/L (about 1.6·10³
-    /// against 3·10⁵ N/m in `tightening` at 16 substeps), so it stretches by O(h): 20 % at
-    /// 16 substeps, 10 % at 32, 4.5 % at 64. On, the solve gives the body the normal part
-    /// of such a particle's impulse (a particle it would pull off is released and the
-    /// rope solved again), and that stretch goes (2.5 % at 16 substeps, none at 64), but
-    /// the rope's friction on the body, an integral controller outside the solve, then
-    /// grips too little round a box's corners (docs/physics-convergence.md).
+    /// Whether the rope's resting contacts and their friction are solved inside the chain's
+    /// velocity solve (experimental). Default false.
+    ///
+    /// Off, the solve moves resting particles as if free, the contact projection after it
+    /// pushes them back out, and friction is a force each particle carries from substep to
+    /// substep (an integral controller). Where a segment's chord cuts a rounded corner the
+    /// solve and the projection undo each other every substep, and that segment stretches
+    /// by O(h) (20 % at 16 substeps in `tightening`); the end state of a wrap depends on
+    /// the substep count.
+    ///
+    /// On, a particle resting on a body is held along the rope's normal there (no speed
+    /// into or off the body; one the rope would pull off is released and the rope solved
+    /// again), and it either *sticks* (a fixed node of the chain, moving with the body,
+    /// which takes its chain impulse) or *slides* with friction at its capstan bound
+    /// (T₊/T₋ = e^(μ·Δθ) over its turn Δθ) against its sliding. Up to four solves a
+    /// substep settle which, as an active set. The capstan law then holds within 2 % at
+    /// the onset of slip and while sliding at 3.9 and 6.3 cm segments, and `tightening`
+    /// ends the same at 4× the substeps and at half the segment length
+    /// (docs/physics-rope-contact.md); a step costs about twice as much.
     #[serde(default)]
     pub rope_hold_resting: bool,
 }

@@ -55,6 +55,15 @@ pub(crate) struct ChainScratch {
     /// Per particle: the outward normal of the body it rests on, along which the chain
     /// solve holds it (zero if it moves freely); see [`solve_chain_velocities`].
     held: Vec<DVec2>,
+    /// Per particle (`rope_hold_resting`): whether it sticks to the body it rests on in
+    /// this substep's solve (kept from substep to substep as the contact's state).
+    stuck: Vec<bool>,
+    /// Per particle (`rope_hold_resting`): the friction impulse of a held particle that
+    /// slides, along the body's tangent perp(normal), N·s (zero when stuck or free).
+    slide: Vec<f64>,
+    /// Per particle (`rope_hold_resting`): whether it has changed between sticking and
+    /// sliding in this substep's passes (each may change once, so the passes cannot cycle).
+    flipped: Vec<bool>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
     /// rope's radius of it) after the last contact projection, zero if none; see
     /// [`update_rope_friction`].
@@ -96,6 +105,9 @@ impl ChainScratch {
             node_w: vec![0.0; particles],
             impulse: vec![DVec2::ZERO; particles],
             held: vec![DVec2::ZERO; particles],
+            stuck: vec![false; particles],
+            slide: vec![0.0; particles],
+            flipped: vec![false; particles],
             rest_normal: vec![DVec2::ZERO; particles],
             rest_body: vec![0; particles],
             under_body: vec![usize::MAX; particles],
@@ -287,26 +299,25 @@ pub(crate) fn solve_chain_velocities(
         let corners = model.params.rope_segment_contact;
         let rot = &scratch.rotations;
         let corners = corners.then_some(rot);
-        // With `rope_hold_resting`, the particles resting on a body move only along its
-        // surface in the solve, and the body takes the normal part of their impulses.
+        // With `rope_hold_resting`, the resting contacts and their friction are inside the
+        // solve: a particle resting on a body is held along the rope's normal there, and
+        // either sticks to the body (a fixed node of the chain) or slides with its capstan
+        // friction; the passes settle which (`begin_stick_slip`, `update_stick_slip`).
         // (Off, `held` stays zero and the solve's scalar path runs: no cost.)
         let hold = model.params.rope_hold_resting;
         if hold {
-            for k in 0..=n {
-                let i = first + k;
-                ch.held[i] = if k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
-                    ch.rest_normal[i]
-                } else {
-                    DVec2::ZERO
-                };
-            }
-            solve_chain_system::<true>(
-                model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
-            );
-            if release_pulled_off(ch, r, s0) {
+            begin_stick_slip(model, state, ch, rot, r, s0, h);
+            for pass in 0..STICK_SLIP_PASSES {
                 solve_chain_system::<true>(
                     model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
                 );
+                if pass + 1 == STICK_SLIP_PASSES {
+                    break;
+                }
+                let released = release_pulled_off(state, ch, r, s0);
+                if !(update_stick_slip(model, state, ch, rot, r, s0, h) || released) {
+                    break;
+                }
             }
         } else {
             solve_chain_system::<false>(
@@ -349,10 +360,222 @@ pub(crate) fn solve_chain_velocities(
     }
 }
 
+/// Most chain solves per substep for the resting particles' stick and slip
+/// (`rope_hold_resting`): the first, then one more each time a particle is released,
+/// starts or stops sliding, or a sliding one's friction changes by more than
+/// [`SLIDE_TOLERANCE`].
+const STICK_SLIP_PASSES: usize = 4;
+
+/// Relative change of a sliding particle's friction bound below which the solve is not
+/// repeated for it.
+const SLIDE_TOLERANCE: f64 = 0.02;
+
+/// Sets up the resting particles of rope `r` for the chain solve with friction inside it
+/// (`rope_hold_resting`). Each particle resting on a body is *held* along the body's
+/// outward normal. One that stuck in the previous substep, or has just come to rest, or
+/// moves along the body by less than [`STICK_SPEED`], *sticks*: it moves with the body's
+/// point under it and the solve treats it as a fixed node (the body takes its chain
+/// impulse), so the rope's tensions either side of it are whatever the segments' stretch
+/// holds, as on a real stuck wrap. One that slides carries the friction impulse of its
+/// capstan bound against its sliding, from the previous substep's tensions; the passes of
+/// [`update_stick_slip`] correct both.
+fn begin_stick_slip(
+    model: &Model,
+    state: &mut State,
+    ch: &mut ChainScratch,
+    rot: &Rotations,
+    r: &RopeModel,
+    s0: usize,
+    h: f64,
+) {
+    let (n, first) = (r.segments, r.first);
+    for k in 0..=n {
+        let i = first + k;
+        let nrm = if k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
+            hold_direction(state, i, ch.rest_normal[i])
+        } else {
+            DVec2::ZERO
+        };
+        ch.held[i] = nrm;
+        ch.slide[i] = 0.0;
+        ch.flipped[i] = false;
+        if nrm == DVec2::ZERO {
+            ch.stuck[i] = false;
+            continue;
+        }
+        let b = ch.rest_body[i];
+        let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
+        let t = perp(nrm);
+        let v_body = body_point_velocity(state, b, off);
+        // Resting: no speed along the normal relative to the body (the contact
+        // projection's push-out would otherwise carry on as an outward speed that the
+        // held solve never takes away, stretching the rope at every corner).
+        let vn = (state.particle_velocity[i] - v_body).dot(nrm);
+        state.particle_velocity[i] -= nrm * vn;
+        let vt = (state.particle_velocity[i] - v_body).dot(t);
+        let mu = friction_of(model, r, b);
+        let bound = capstan_impulse(ch, s0 + k, mu, h, |row| ch.tension_prev[row]);
+        if bound <= 0.0 {
+            // Where the rope does not turn (along a face) it has no friction to stick with.
+            ch.stuck[i] = false;
+        } else if ch.stuck[i] || vt.abs() < STICK_SPEED {
+            ch.stuck[i] = true;
+            stick_to_body(state, i, t, vt);
+        } else {
+            // Sliding: friction against the sliding, at the last substep's bound.
+            ch.stuck[i] = false;
+            ch.slide[i] = -vt.signum() * bound;
+            state.particle_velocity[i] += t * (ch.slide[i] * ch.node_w[i]);
+        }
+    }
+}
+
+/// The direction along which interior particle `i`, resting on a body whose outward
+/// normal there is `body_normal` (zero if it does not rest), is held: the rope's own
+/// outward normal at the particle, −(b − a)/|b − a| for the directions a, b of its two
+/// segments, where the rope turns round the body there; the body's normal where it runs
+/// straight. Held along the rope's normal, the contact's push lies along the bisector of
+/// the two segments and friction along the rope's tangent, so a frictionless particle
+/// passes one tension from segment to segment and friction changes it by the capstan law;
+/// held along the body's normal where the rope turns off a face, the push would change
+/// the tension by the cosine of the turn (1/cos Δθ: 6 % over a corner of 6.3 cm
+/// segments).
+fn hold_direction(state: &State, i: usize, body_normal: DVec2) -> DVec2 {
+    if body_normal == DVec2::ZERO {
+        return DVec2::ZERO;
+    }
+    let p = &state.particle_position;
+    let a = (p[i] - p[i - 1]).normalize_or_zero();
+    let b = (p[i + 1] - p[i]).normalize_or_zero();
+    match (a - b).try_normalize() {
+        Some(n) if (a - b).length() > ROPE_TURN_FOR_HOLD && n.dot(body_normal) > 0.0 => n,
+        _ => body_normal,
+    }
+}
+
+/// |b − a| of a particle's two segment directions (about its turn in radians) above
+/// which [`hold_direction`] holds it along the rope's normal rather than the body's.
+const ROPE_TURN_FOR_HOLD: f64 = 1e-3;
+
+/// Relative speed along the body below which a particle that comes to rest on it sticks,
+/// m/s.
+const STICK_SPEED: f64 = 1e-4;
+
+/// Makes particle `i` move with the body along its tangent `t`: takes away its relative
+/// tangential speed `vt` (m/s).
+#[inline(always)]
+fn stick_to_body(state: &mut State, i: usize, t: DVec2, vt: f64) {
+    state.particle_velocity[i] -= t * vt;
+}
+
+/// The rope's friction coefficient on body `b`: the body's own, else the rope's.
+#[inline(always)]
+fn friction_of(model: &Model, r: &RopeModel, b: usize) -> f64 {
+    model.bodies[b].rope_friction.unwrap_or(r.body_friction)
+}
+
+/// The capstan bound of the particle between segments `row − 1` and `row` as an impulse
+/// along the rope's tangent over the substep, N·s: (T₋ + T₊)·tanh(μ·Δθ/2)·cos(Δθ₀/2)·h,
+/// with the tensions `tension(row)`, N, Δθ the turn the rope takes at the particle (plus
+/// half of each neighbouring pulley row's turn, as in [`capstan_bound`]) and Δθ₀ its own
+/// turn there. The two segments meet the tangent (their bisector) at Δθ₀/2, so an impulse
+/// F along it changes the tension by F/cos(Δθ₀/2): the bound lets T₊ − T₋ reach
+/// (T₋ + T₊)·tanh(μ·Δθ/2), i.e. T₊/T₋ = e^(μ·Δθ), whatever the segment length.
+#[inline(always)]
+fn capstan_impulse(
+    ch: &ChainScratch,
+    row: usize,
+    mu: f64,
+    h: f64,
+    tension: impl Fn(usize) -> f64,
+) -> f64 {
+    let (u0, u1) = (ch.dir_b[row - 1], ch.dir[row]);
+    let shared = 0.5 * (ch.corner_turn[row - 1] + ch.corner_turn[row]);
+    let own = geom::cross(u0, u1).abs().atan2(u0.dot(u1));
+    let turn = own + shared;
+    (tension(row - 1) + tension(row)).max(0.0) * (0.5 * mu * turn).tanh() * (0.5 * own).cos() * h
+}
+
+/// The chain impulse the solve just found on interior node `k` of rope `r` (rows from
+/// `s0`), N·s.
+#[inline(always)]
+fn chain_impulse_on(ch: &ChainScratch, s0: usize, k: usize) -> DVec2 {
+    ch.dir_b[s0 + k - 1] * ch.dp[s0 + k - 1] - ch.dir[s0 + k] * ch.dp[s0 + k]
+}
+
+/// After a chain solve, the stick–slip state of rope `r`'s held particles, as an active
+/// set: a sticking particle whose chain impulse along the body exceeds its capstan bound
+/// (from this solve's tensions) starts to slide with that bound against the pull; a
+/// sliding one that the solve would turn back sticks; a sliding one's friction follows
+/// the bound. True if any changed enough to solve again.
+fn update_stick_slip(
+    model: &Model,
+    state: &mut State,
+    ch: &mut ChainScratch,
+    rot: &Rotations,
+    r: &RopeModel,
+    s0: usize,
+    h: f64,
+) -> bool {
+    let inv_h = 1.0 / h;
+    let mut changed = false;
+    for k in 1..r.segments {
+        let i = r.first + k;
+        let nrm = ch.held[i];
+        if nrm == DVec2::ZERO {
+            continue;
+        }
+        let t = perp(nrm);
+        let pull = chain_impulse_on(ch, s0, k).dot(t);
+        let b = ch.rest_body[i];
+        let mu = friction_of(model, r, b);
+        let bound = capstan_impulse(ch, s0 + k, mu, h, |row| -ch.dp[row] * inv_h);
+        if ch.stuck[i] {
+            if pull.abs() > bound && !ch.flipped[i] {
+                ch.stuck[i] = false;
+                ch.flipped[i] = true;
+                ch.slide[i] = -pull.signum() * bound;
+                state.particle_velocity[i] += t * (ch.slide[i] * ch.node_w[i]);
+                changed = true;
+            }
+            continue;
+        }
+        let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
+        let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
+        let after = vt + pull * ch.node_w[i];
+        // Friction acts against the sliding: the particle slides along −sign(slide), or,
+        // without friction so far, the way this solve moves it.
+        let sliding = if ch.slide[i] != 0.0 {
+            -ch.slide[i].signum()
+        } else {
+            after.signum()
+        };
+        if after * sliding <= 0.0 && ch.slide[i] != 0.0 && !ch.flipped[i] {
+            // The friction would turn it back: it sticks.
+            let unfrictioned = vt - ch.slide[i] * ch.node_w[i];
+            state.particle_velocity[i] -= t * (ch.slide[i] * ch.node_w[i]);
+            ch.slide[i] = 0.0;
+            ch.stuck[i] = true;
+            ch.flipped[i] = true;
+            stick_to_body(state, i, t, unfrictioned);
+            changed = true;
+        } else {
+            let new = -sliding * bound;
+            if (new - ch.slide[i]).abs() > SLIDE_TOLERANCE * ch.slide[i].abs() {
+                state.particle_velocity[i] += t * ((new - ch.slide[i]) * ch.node_w[i]);
+                ch.slide[i] = new;
+                changed = true;
+            }
+        }
+    }
+    changed
+}
+
 /// Releases the held particles of rope `r` (rows from `s0`) whose chain impulse of the
 /// solve just made pulls them off their body (a contact pushes, it does not pull); true if
-/// any was released.
-fn release_pulled_off(ch: &mut ChainScratch, r: &RopeModel, s0: usize) -> bool {
+/// any was released. A released particle moves freely in the next solve, with neither
+/// stick nor friction.
+fn release_pulled_off(state: &mut State, ch: &mut ChainScratch, r: &RopeModel, s0: usize) -> bool {
     let mut any = false;
     for k in 1..r.segments {
         let i = r.first + k;
@@ -360,9 +583,11 @@ fn release_pulled_off(ch: &mut ChainScratch, r: &RopeModel, s0: usize) -> bool {
         if n == DVec2::ZERO {
             continue;
         }
-        let p = ch.dir_b[s0 + k - 1] * ch.dp[s0 + k - 1] - ch.dir[s0 + k] * ch.dp[s0 + k];
-        if p.dot(n) > 0.0 {
+        if chain_impulse_on(ch, s0, k).dot(n) > 0.0 {
             ch.held[i] = DVec2::ZERO;
+            ch.stuck[i] = false;
+            state.particle_velocity[i] -= perp(n) * (ch.slide[i] * ch.node_w[i]);
+            ch.slide[i] = 0.0;
             any = true;
         }
     }
@@ -474,10 +699,15 @@ fn solve_chain_system<const HOLD: bool>(
         &state.particle_velocity[nodes.clone()],
     );
     let w = &ch.node_w[nodes.clone()];
-    let held = &ch.held[nodes];
-    // A particle's inverse mass along unit u, held along its body's normal if it is.
+    let held = &ch.held[nodes.clone()];
+    let stuck = &ch.stuck[nodes];
+    // A particle's inverse mass along unit u: held along its body's normal if it is,
+    // none if it sticks to the body.
     let wu = |k: usize, u: DVec2| {
         if HOLD {
+            if stuck[k] {
+                return 0.0;
+            }
             let nrm = held[k];
             w[k] * (1.0 - nrm.dot(u).powi(2))
         } else {
@@ -583,7 +813,8 @@ fn solve_chain_system<const HOLD: bool>(
             let c = dir_b[k].dot(dir[k + 1]);
             if HOLD {
                 let nrm = held[k + 1];
-                -w[k + 1] * (c - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
+                let free = if stuck[k + 1] { 0.0 } else { w[k + 1] };
+                -free * (c - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
             } else {
                 -w[k + 1] * c
             }
@@ -678,11 +909,18 @@ fn apply_particle_impulses(
                 continue;
             }
             // Held along its body's normal: the particle takes the tangential part, the
-            // body the normal part, at the contact point.
+            // body the normal part and the friction's reaction, at the contact point. A
+            // particle that sticks moves with the body, which takes all of it.
             let pn = nrm * p.dot(nrm);
-            state.particle_velocity[i] += (p - pn) * ch.node_w[i];
+            let (to_particle, to_body) = if ch.stuck[i] {
+                (DVec2::ZERO, p)
+            } else {
+                (p - pn, pn - perp(nrm) * ch.slide[i])
+            };
+            state.particle_velocity[i] += to_particle * ch.node_w[i];
             let b = ch.rest_body[i];
             let bm = &model.bodies[b];
+            let pn = to_body;
             if !bm.is_fixed() {
                 let off = scratch
                     .rotations
@@ -768,6 +1006,10 @@ pub(crate) fn end_substep(scratch: &mut Scratch, h: f64) {
 /// the forces wound up against each other until the wrap gave way at a corner, and the
 /// box twitched at 1-2 cm/s every few seconds.
 pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
+    if model.params.rope_hold_resting {
+        // The friction is inside the chain solve (`begin_stick_slip`).
+        return;
+    }
     let inv_h = 1.0 / h;
     for (ri, r) in model.ropes.iter().enumerate() {
         let n = r.segments;

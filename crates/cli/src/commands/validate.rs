@@ -34,12 +34,19 @@ pub struct ValidateArgs {
     /// Run the laws only, not the resolution rows (they take a few seconds more).
     #[arg(long)]
     pub laws_only: bool,
+    /// Measure the resolution rows with the rope's resting contacts and friction inside
+    /// the chain solve (the scenario field `world.rope_hold_resting`, experimental); the
+    /// laws stay at the defaults.
+    #[arg(long)]
+    pub rope_hold_resting: bool,
 }
 
 /// The JSON report.
 #[derive(Serialize)]
 struct Report<'a> {
     rows: &'a [LawRow],
+    /// Whether the resolution rows ran with `world.rope_hold_resting` on.
+    rope_hold_resting: bool,
     passed: usize,
     failed: usize,
     /// Passed and failed rows of the laws.
@@ -71,13 +78,18 @@ fn tally(rows: &[LawRow], group: Group) -> Tally {
 pub fn run(args: ValidateArgs) -> CliResult<()> {
     let mut rows = validation::all();
     if !args.laws_only {
-        rows.extend(validation::resolution_rows());
+        let base = physics::SolverParams {
+            rope_hold_resting: args.rope_hold_resting,
+            ..physics::SolverParams::default()
+        };
+        rows.extend(validation::resolution_rows(&base));
     }
     let failed = rows.iter().filter(|r| !r.pass).count();
     let (laws, resolution) = (tally(&rows, Group::Law), tally(&rows, Group::Resolution));
     if args.json {
         print_json(&Report {
             rows: &rows,
+            rope_hold_resting: args.rope_hold_resting,
             passed: rows.len() - failed,
             failed,
             laws,
@@ -102,8 +114,13 @@ pub fn run(args: ValidateArgs) -> CliResult<()> {
             );
             print_table(&open_rows);
             println!(
-                "{} resolution rows: {} passed, {} failed",
+                "{} resolution rows{}: {} passed, {} failed",
                 open_rows.len(),
+                if args.rope_hold_resting {
+                    " (world.rope_hold_resting)"
+                } else {
+                    ""
+                },
                 resolution.passed,
                 resolution.failed
             );

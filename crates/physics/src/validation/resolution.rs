@@ -51,11 +51,15 @@ pub struct TighteningEnd {
 }
 
 /// Runs [`scenes::three_boxes_loop_with`] (5 kg boxes, pullers at 0.2 m/s and 40 N) with
-/// `substeps` substeps and `segments` rope segments for 20 s.
-pub fn tightening_end(substeps: usize, segments: usize) -> Result<TighteningEnd, String> {
+/// the solver `base` at `substeps` substeps and `segments` rope segments for 20 s.
+pub fn tightening_end(
+    base: &SolverParams,
+    substeps: usize,
+    segments: usize,
+) -> Result<TighteningEnd, String> {
     let params = SolverParams {
         substeps,
-        ..SolverParams::default()
+        ..base.clone()
     };
     let mut w = scenes::three_boxes_loop_with(params, 5.0, segments, 0.2, 40.0);
     let n = (TIGHTENING_SECONDS / w.model().params.timestep).round() as usize;
@@ -131,13 +135,14 @@ impl Refinement {
 /// The two rows of the tightening scene's convergence against `refined`: the hull perimeter
 /// at the end within 1 % of the refined run's (relative), and the largest difference of a
 /// box heading within 3° (absolute, deg). `default` is the run at the defaults
-/// ([`tightening_end`]`(16, 110)`), shared by the rows.
+/// ([`tightening_end`]`(base, 16, 110)`), shared by the rows.
 pub fn tightening_convergence(
+    base: &SolverParams,
     default: &Result<TighteningEnd, String>,
     refined: Refinement,
 ) -> [LawRow; 2] {
     let (sub, seg) = refined.resolution();
-    let fine = tightening_end(sub, seg);
+    let fine = tightening_end(base, sub, seg);
     let expected = fine.as_ref().map_or(f64::NAN, |f| f.perimeter);
     let both = match (default, &fine) {
         (Ok(d), Ok(f)) => Ok((d, f)),
@@ -233,11 +238,11 @@ pub fn tightening_worst_strain(default: &Result<TighteningEnd, String>) -> LawRo
 
 /// The two rows of [`tightening_convergence`] for each [`Refinement`] and the row of
 /// [`tightening_worst_strain`], from one run at the defaults. About 2 s in release.
-pub fn tightening_rows() -> Vec<LawRow> {
-    let default = tightening_end(16, TIGHTENING_SEGMENTS);
+pub fn tightening_rows(base: &SolverParams) -> Vec<LawRow> {
+    let default = tightening_end(base, 16, TIGHTENING_SEGMENTS);
     let mut rows = Vec::new();
     for r in [Refinement::Substeps, Refinement::Segments] {
-        rows.extend(tightening_convergence(&default, r));
+        rows.extend(tightening_convergence(base, &default, r));
     }
     rows.push(tightening_worst_strain(&default));
     rows
@@ -294,8 +299,9 @@ fn box_wrap_path(phi_deg: f64, rope_r: f64, corner: f64) -> Result<(Vec<DVec2>, 
 }
 
 /// The capstan ratio round a fixed 0.4 m box by `phi_deg`, rope–box friction `mu`,
-/// segments of about `segment` m, 16 substeps, no floor friction.
+/// segments of about `segment` m, the solver `base` at 16 substeps, no floor friction.
 fn box_capstan_ratio(
+    base: &SolverParams,
     mode: CapstanMode,
     mu: f64,
     phi_deg: f64,
@@ -306,11 +312,14 @@ fn box_capstan_ratio(
         length: 2.0 * BOX_HALF,
         width: 2.0 * BOX_HALF,
     };
-    let corner = shape.rope_corner_radius(SolverParams::default().rope_corner_radius);
+    let corner = shape.rope_corner_radius(base.rope_corner_radius);
     let (path, exit) = box_wrap_path(phi_deg, rope_r, corner)?;
     let len: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
     let segments = (len / segment).round().max(1.0) as usize;
-    let mut b = WorldBuilder::new();
+    let mut b = WorldBuilder::new().params(SolverParams {
+        substeps: 16,
+        ..base.clone()
+    });
     b.add_body(BodyDef::new(shape, MassSpec::Fixed, DVec2::ZERO, 0.0));
     let end = *path.last().expect("a path");
     let limit = DVec2::splat(500.0);
@@ -389,9 +398,15 @@ fn box_capstan_ratio(
 
 /// The capstan law round a fixed 0.4 m box (corners as the defaults round them) at 16
 /// substeps and segments of `segment` m, at the onset of slip or while sliding: the ratio
-/// within 5 % of e^(μφ).
-pub fn capstan_at_resolution(mode: CapstanMode, mu: f64, phi_deg: f64, segment: f64) -> LawRow {
-    let outcome = box_capstan_ratio(mode, mu, phi_deg, segment).map(|(hi, lo)| {
+/// within 5 % of e^(μφ), with the solver `base` (its substeps set to 16).
+pub fn capstan_at_resolution(
+    base: &SolverParams,
+    mode: CapstanMode,
+    mu: f64,
+    phi_deg: f64,
+    segment: f64,
+) -> LawRow {
+    let outcome = box_capstan_ratio(base, mode, mu, phi_deg, segment).map(|(hi, lo)| {
         let what = match mode {
             CapstanMode::Onset => format!(
                 "high side 50 N, low side lowered 0.4 %/step; at onset T_high = {hi:.3} N, \
@@ -430,13 +445,16 @@ pub fn capstan_at_resolution(mode: CapstanMode, mu: f64, phi_deg: f64, segment: 
 /// convergence and worst strain ([`tightening_rows`]), then [`capstan_at_resolution`] for
 /// each of [`RESOLUTION_SEGMENTS`] × onset and sliding × [`super::CAPSTAN_MUS`] ×
 /// [`super::CAPSTAN_ANGLES_DEG`].
-pub fn resolution_rows() -> Vec<LawRow> {
-    let mut rows = tightening_rows();
+///
+/// `base` is the solver measured: [`SolverParams::default`] for `cordon validate`, or a
+/// variant of it (`cordon validate --rope-hold-resting`).
+pub fn resolution_rows(base: &SolverParams) -> Vec<LawRow> {
+    let mut rows = tightening_rows(base);
     for seg in RESOLUTION_SEGMENTS {
         for mode in [CapstanMode::Onset, CapstanMode::Sliding] {
             for mu in super::CAPSTAN_MUS {
                 for phi in super::CAPSTAN_ANGLES_DEG {
-                    rows.push(capstan_at_resolution(mode, mu, phi, seg));
+                    rows.push(capstan_at_resolution(base, mode, mu, phi, seg));
                 }
             }
         }
