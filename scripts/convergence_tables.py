@@ -82,8 +82,8 @@ def t_scenes():
         rows)
 
 
-def t_resolution():
-    v = load("validate.json")
+def t_resolution(name="validate.json", command="cordon validate --json"):
+    v = load(name)
     rows = []
     for r in v["rows"]:
         if r["group"] != "resolution":
@@ -98,7 +98,11 @@ def t_resolution():
     return table(["row", "expected", "measured", "error", "tolerance", "holds"], rows) + (
         f"\n\n{res['passed']} of {res['passed'] + res['failed']} resolution rows hold; "
         f"{laws['passed']} of {laws['passed'] + laws['failed']} laws hold "
-        "(`cordon validate --json`, `docs/results/convergence/validate.json`).")
+        f"(`{command}`, `docs/results/convergence/{name}`).")
+
+
+def t_resolution_hold():
+    return t_resolution("validate-hold.json", "cordon validate --rope-hold-resting --json")
 
 
 def t_energy():
@@ -155,14 +159,16 @@ def t_machine():
         f"; commit `{(RES / 'commit.txt').read_text().strip()}`."
 
 
-TABLES = {"scenes": t_scenes, "resolution": t_resolution, "energy": t_energy,
+TABLES = {"scenes": t_scenes, "resolution": t_resolution,
+          "resolution-hold": t_resolution_hold, "energy": t_energy,
           "cost": t_cost, "profile": t_profile, "machine": t_machine}
 
 
 def main():
     pat = re.compile(r"(<!-- convergence:([a-z-]+) -->\n)(.*?)(<!-- /convergence -->)", re.S)
     status = 0
-    for md in [ROOT / "docs" / "physics-convergence.md", ROOT / "docs" / "performance.md"]:
+    for md in [ROOT / "docs" / "physics-convergence.md", ROOT / "docs" / "performance.md",
+               ROOT / "docs" / "physics-rope-contact.md"]:
         text = md.read_text()
 
         def sub(m):

@@ -59,7 +59,7 @@ pub fn tightening_end(
 ) -> Result<TighteningEnd, String> {
     let params = SolverParams {
         substeps,
-        ..base.clone()
+        ..*base
     };
     let mut w = scenes::three_boxes_loop_with(params, 5.0, segments, 0.2, 40.0);
     let n = (TIGHTENING_SECONDS / w.model().params.timestep).round() as usize;
@@ -318,7 +318,7 @@ fn box_capstan_ratio(
     let segments = (len / segment).round().max(1.0) as usize;
     let mut b = WorldBuilder::new().params(SolverParams {
         substeps: 16,
-        ..base.clone()
+        ..*base
     });
     b.add_body(BodyDef::new(shape, MassSpec::Fixed, DVec2::ZERO, 0.0));
     let end = *path.last().expect("a path");
