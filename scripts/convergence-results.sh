@@ -5,8 +5,9 @@
 #   scripts/convergence-results.sh [PROFILE]     (PROFILE: release (default) or ci)
 #
 # Each FILE.json is one command's --json output, FILE.json.time its `user system elapsed`
-# seconds (GNU time); trials-paper-hold-digN.{jsonl,txt} the `paper` trials (seeds 1-24)
-# under world.rope_hold_resting with the approach's dig-in N s; energy-probe.jsonl is the energy probe's output, convergence-tests.txt
+# seconds (GNU time); trials-paper-default.{jsonl,txt} the `paper` trials (seeds 1-24) and
+# trials-paper-hold-digN.{jsonl,txt} the same under world.rope_hold_resting with the
+# approach's dig-in N s; energy-probe.jsonl is the energy probe's output, convergence-tests.txt
 # the measurements the convergence tests print (the prebound tow's among them), and
 # perf-tightening-N.txt the flat profile (`perf record`, `perf report --no-children`) of the
 # tightening scene at N segments for 60 s. Then run scripts/convergence_tables.py.
@@ -27,12 +28,18 @@ run() { # run FILE CMD... : the command's stdout into $R/FILE, atomically
 }
 run validate.json validate --json
 run validate-hold.json validate --rope-hold-resting --json
-# The robots under the resting contacts in the solve (docs/physics-rope-contact.md).
+# The robots under the resting contacts in the solve (docs/physics-rope-contact.md), after
+# the same trials at the defaults (side by side for the cost).
+/usr/bin/time -f '%U %S %e' -o "$R/trials-paper-default.time" "$C" trials paper --runs 24 \
+    --jobs 2 --out "$R/trials-paper-default.jsonl.tmp" 2>/dev/null
+mv "$R/trials-paper-default.jsonl.tmp" "$R/trials-paper-default.jsonl"
+"$C" trials merge "$R/trials-paper-default.jsonl" >"$R/trials-paper-default.txt"
 for dig in 4 6; do
     /usr/bin/time -f '%U %S %e' -o "$R/trials-paper-hold-dig$dig.time" "$C" trials paper \
         --runs 24 --jobs 2 --set world.rope_hold_resting=true --set ratchet.dig_in_s=$dig \
-        --out "$R/trials-paper-hold-dig$dig.jsonl.tmp" 2>/dev/null >"$R/trials-paper-hold-dig$dig.txt"
+        --out "$R/trials-paper-hold-dig$dig.jsonl.tmp" 2>/dev/null
     mv "$R/trials-paper-hold-dig$dig.jsonl.tmp" "$R/trials-paper-hold-dig$dig.jsonl"
+    "$C" trials merge "$R/trials-paper-hold-dig$dig.jsonl" >"$R/trials-paper-hold-dig$dig.txt"
 done
 for scene in tightening:110 lasso:160; do
     name="${scene%%:*}"; n="${scene##*:}"

@@ -45,6 +45,9 @@ pub(crate) struct ChainScratch {
     lambda: Vec<f64>,
     /// Whether each row takes part in this pass (a rope pulls, it does not push).
     active: Vec<bool>,
+    /// Each active row's position bias β·(ℓ − L)/h from the substep's first solve, m/s
+    /// (the later passes of the stick–slip solve reuse it; positions do not change).
+    bias: Vec<f64>,
     /// Tension of each segment in the previous substep, N (for the geometric stiffness).
     pub tension_prev: Vec<f64>,
     /// Inverse of each particle's stabilised mass in the chain solve, 1/kg (flat over
@@ -64,6 +67,13 @@ pub(crate) struct ChainScratch {
     /// Per particle (`rope_hold_resting`): whether it has changed between sticking and
     /// sliding in this substep's passes (each may change once, so the passes cannot cycle).
     flipped: Vec<bool>,
+    /// Per particle (`rope_hold_resting`): whether the last stick–slip update changed it
+    /// (its mobility in the solve or its velocity), so that the stretch of chain it is on
+    /// must be solved again.
+    dirty: Vec<bool>,
+    /// Per particle (`rope_hold_resting`): its [`capstan_factor`] from this substep's
+    /// directions, set after the first solve (the later passes do not move the particles).
+    capstan: Vec<f64>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
     /// rope's radius of it) after the last contact projection, zero if none; see
     /// [`update_rope_friction`].
@@ -101,6 +111,7 @@ impl ChainScratch {
     pub fn new(segments: usize, particles: usize) -> Self {
         Self {
             active: vec![false; segments],
+            bias: vec![0.0; segments],
             tension_prev: vec![0.0; segments],
             node_w: vec![0.0; particles],
             impulse: vec![DVec2::ZERO; particles],
@@ -108,6 +119,8 @@ impl ChainScratch {
             stuck: vec![false; particles],
             slide: vec![0.0; particles],
             flipped: vec![false; particles],
+            dirty: vec![false; particles],
+            capstan: vec![0.0; particles],
             rest_normal: vec![DVec2::ZERO; particles],
             rest_body: vec![0; particles],
             under_body: vec![usize::MAX; particles],
@@ -307,16 +320,28 @@ pub(crate) fn solve_chain_velocities(
         let hold = model.params.rope_hold_resting;
         if hold {
             begin_stick_slip(model, state, ch, rot, r, s0, h);
-            for pass in 0..STICK_SLIP_PASSES {
-                solve_chain_system::<true>(
-                    model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
-                );
-                if pass + 1 == STICK_SLIP_PASSES {
+            solve_chain_system::<true>(
+                model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+            );
+            for k in 1..n {
+                let i = first + k;
+                if ch.held[i] != DVec2::ZERO {
+                    ch.capstan[i] =
+                        capstan_factor(ch, s0 + k, friction_of(model, r, ch.rest_body[i]));
+                }
+            }
+            for _ in 1..STICK_SLIP_PASSES {
+                let released = release_pulled_off(state, ch, r, s0);
+                if !(update_stick_slip(state, ch, rot, r, s0, h) || released) {
                     break;
                 }
-                let released = release_pulled_off(state, ch, r, s0);
-                if !(update_stick_slip(model, state, ch, rot, r, s0, h) || released) {
-                    break;
+                if corners.is_some() {
+                    // Pulley rows read the bodies' corners: solve the whole chain again.
+                    solve_chain_system::<true>(
+                        model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
+                    );
+                } else {
+                    resolve_dirty_stretches(model, state, ch, r, s0, start, end, alpha);
                 }
             }
         } else {
@@ -399,6 +424,7 @@ fn begin_stick_slip(
         ch.held[i] = nrm;
         ch.slide[i] = 0.0;
         ch.flipped[i] = false;
+        ch.dirty[i] = false;
         if nrm == DVec2::ZERO {
             ch.stuck[i] = false;
             continue;
@@ -489,11 +515,17 @@ fn capstan_impulse(
     h: f64,
     tension: impl Fn(usize) -> f64,
 ) -> f64 {
+    (tension(row - 1) + tension(row)).max(0.0) * capstan_factor(ch, row, mu) * h
+}
+
+/// tanh(μ·Δθ/2)·cos(Δθ₀/2) of [`capstan_impulse`] for the particle between segments
+/// `row − 1` and `row`, from the segments' current directions.
+#[inline(always)]
+fn capstan_factor(ch: &ChainScratch, row: usize, mu: f64) -> f64 {
     let (u0, u1) = (ch.dir_b[row - 1], ch.dir[row]);
     let shared = 0.5 * (ch.corner_turn[row - 1] + ch.corner_turn[row]);
     let own = geom::cross(u0, u1).abs().atan2(u0.dot(u1));
-    let turn = own + shared;
-    (tension(row - 1) + tension(row)).max(0.0) * (0.5 * mu * turn).tanh() * (0.5 * own).cos() * h
+    (0.5 * mu * (own + shared)).tanh() * (0.5 * own).cos()
 }
 
 /// The chain impulse the solve just found on interior node `k` of rope `r` (rows from
@@ -509,7 +541,6 @@ fn chain_impulse_on(ch: &ChainScratch, s0: usize, k: usize) -> DVec2 {
 /// sliding one that the solve would turn back sticks; a sliding one's friction follows
 /// the bound. True if any changed enough to solve again.
 fn update_stick_slip(
-    model: &Model,
     state: &mut State,
     ch: &mut ChainScratch,
     rot: &Rotations,
@@ -525,11 +556,13 @@ fn update_stick_slip(
         if nrm == DVec2::ZERO {
             continue;
         }
+        let before = changed;
+        changed = false;
         let t = perp(nrm);
         let pull = chain_impulse_on(ch, s0, k).dot(t);
         let b = ch.rest_body[i];
-        let mu = friction_of(model, r, b);
-        let bound = capstan_impulse(ch, s0 + k, mu, h, |row| -ch.dp[row] * inv_h);
+        let (t0, t1) = (-ch.dp[s0 + k - 1] * inv_h, -ch.dp[s0 + k] * inv_h);
+        let bound = (t0 + t1).max(0.0) * ch.capstan[i] * h;
         if ch.stuck[i] {
             if pull.abs() > bound && !ch.flipped[i] {
                 ch.stuck[i] = false;
@@ -538,6 +571,8 @@ fn update_stick_slip(
                 state.particle_velocity[i] += t * (ch.slide[i] * ch.node_w[i]);
                 changed = true;
             }
+            ch.dirty[i] |= changed;
+            changed |= before;
             continue;
         }
         let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
@@ -567,8 +602,53 @@ fn update_stick_slip(
                 changed = true;
             }
         }
+        ch.dirty[i] |= changed;
+        changed |= before;
     }
     changed
+}
+
+/// Solves again, after a stick–slip update, the stretches of rope `r`'s chain (rows from
+/// `s0`) that hold a changed particle (`ChainScratch::dirty`), and clears the marks. A
+/// stuck particle is a fixed node (no mobility), so the chain falls apart at the stuck
+/// particles into stretches that do not couple: each is its own tridiagonal system, and
+/// solving only the changed ones gives, bit for bit, what solving the whole chain again
+/// would. The rows' directions, activity and position bias are the first solve's (the
+/// positions have not moved); only the mobilities and velocities are read again. Not for
+/// pulley rows (`rope_segment_contact`), whose bodies' corners the first solve read.
+#[allow(clippy::too_many_arguments)]
+fn resolve_dirty_stretches(
+    model: &Model,
+    state: &State,
+    ch: &mut ChainScratch,
+    r: &RopeModel,
+    s0: usize,
+    start: Node,
+    end: Node,
+    alpha: f64,
+) {
+    let (n, first) = (r.segments, r.first);
+    // Stretch [a, b) of rows: from node a (the start, or a stuck particle) to node b (the
+    // end, or the next stuck particle).
+    let mut a = 0;
+    let mut dirty = false;
+    for node in 0..=n {
+        let i = first + node;
+        dirty |= ch.dirty[i];
+        let boundary = node == n || (node > 0 && ch.stuck[i]);
+        if !boundary {
+            continue;
+        }
+        if dirty && node > a {
+            solve_rows::<true>(model, state, ch, r, s0, start, end, alpha, a, node);
+        }
+        // A stuck particle that changed bounds the next stretch too.
+        dirty = ch.dirty[i];
+        a = node;
+    }
+    for i in first..=first + n {
+        ch.dirty[i] = false;
+    }
 }
 
 /// Releases the held particles of rope `r` (rows from `s0`) whose chain impulse of the
@@ -588,6 +668,7 @@ fn release_pulled_off(state: &mut State, ch: &mut ChainScratch, r: &RopeModel, s
             ch.stuck[i] = false;
             state.particle_velocity[i] -= perp(n) * (ch.slide[i] * ch.node_w[i]);
             ch.slide[i] = 0.0;
+            ch.dirty[i] = true;
             any = true;
         }
     }
@@ -720,12 +801,12 @@ fn solve_chain_system<const HOLD: bool>(
     let active = &mut ch.active[rows.clone()];
     let diag = &mut ch.diag[rows.clone()];
     let dp = &mut ch.dp[rows.clone()];
-    let cp = &mut ch.cp[rows.clone()];
     let corner_body = &ch.corner_body[rows.clone()];
     let corner_local = &ch.corner_local[rows.clone()];
     let corner_radius = &ch.corner_radius[rows.clone()];
     let corner_normal = &ch.corner_normal[rows.clone()];
-    let corner_turn = &mut ch.corner_turn[rows];
+    let corner_turn = &mut ch.corner_turn[rows.clone()];
+    let bias = &mut ch.bias[rows];
     let mut pa = node_position(state, start);
     let mut va = node_velocity(state, start);
     let mut prev_u = DVec2::X;
@@ -794,7 +875,9 @@ fn solve_chain_system<const HOLD: bool>(
                     * j.length_squared();
                 jv += j.dot(body_point_velocity(state, b, off));
             }
-            dp[k] = -jv - beta * (len - r.segment_length) * inv_h;
+            let b = beta * (len - r.segment_length) * inv_h;
+            bias[k] = b;
+            dp[k] = -jv - b;
         } else {
             diag[k] = 1.0;
             dp[k] = 0.0;
@@ -802,14 +885,114 @@ fn solve_chain_system<const HOLD: bool>(
         pa = pb;
         va = vb;
     }
-    // Thomas forward sweep. Off-diagonal between rows k and k+1: −dₖ·W(k+1)·dₖ₊₁,
-    // always through an interior particle.
+    thomas_sweep::<HOLD>(ch, r, s0, 0, n);
+}
+
+/// Assembles rows `a..b` of rope `r`'s chain (rows from `s0`) again from the directions,
+/// activity and position bias the substep's first [`solve_chain_system`] left, with the
+/// particles' current mobilities and velocities, and solves them (`a` at the start node
+/// or a stuck particle, `b` at the end node or a stuck particle, so that they do not
+/// couple to the rows outside). Straight rows only: no pulley rows.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn solve_rows<const HOLD: bool>(
+    model: &Model,
+    state: &State,
+    ch: &mut ChainScratch,
+    r: &RopeModel,
+    s0: usize,
+    start: Node,
+    end: Node,
+    alpha: f64,
+    a: usize,
+    b: usize,
+) {
+    let (n, first) = (r.segments, r.first);
+    let nodes = first..first + n + 1;
+    let vel = &state.particle_velocity[nodes.clone()];
+    let w = &ch.node_w[nodes.clone()];
+    let held = &ch.held[nodes.clone()];
+    let stuck = &ch.stuck[nodes];
+    let wu = |k: usize, u: DVec2| {
+        if HOLD {
+            if stuck[k] {
+                return 0.0;
+            }
+            let nrm = held[k];
+            w[k] * (1.0 - nrm.dot(u).powi(2))
+        } else {
+            w[k]
+        }
+    };
+    let rows = s0..s0 + n;
+    let dir = &ch.dir[rows.clone()];
+    let active = &ch.active[rows.clone()];
+    let bias = &ch.bias[rows.clone()];
+    let diag = &mut ch.diag[rows.clone()];
+    let dp = &mut ch.dp[rows];
+    let velocity = |k: usize| {
+        if k == 0 {
+            node_velocity(state, start)
+        } else if k == n {
+            node_velocity(state, end)
+        } else {
+            vel[k]
+        }
+    };
+    for k in a..b {
+        if !active[k] {
+            diag[k] = 1.0;
+            dp[k] = 0.0;
+            continue;
+        }
+        let u = dir[k];
+        let wa = if k == 0 {
+            node_mobility(model, w, first, start, u)
+        } else {
+            wu(k, u)
+        };
+        let wb = if k + 1 == n {
+            node_mobility(model, w, first, end, u)
+        } else {
+            wu(k + 1, u)
+        };
+        diag[k] = wa + wb + alpha;
+        let jv = u.dot(velocity(k + 1) - velocity(k));
+        dp[k] = -jv - bias[k];
+    }
+    thomas_sweep::<HOLD>(ch, r, s0, a, b);
+}
+
+/// The Thomas solve of rows `a..b` of rope `r`'s chain (rows from `s0`), assembled in
+/// `diag` and `dp`: leaves λ (N·s) in `dp`. Off-diagonal between rows k and k + 1:
+/// −dₖ·W(k + 1)·dₖ₊₁, through the particle between them (none through a stuck one, and
+/// none across `a` or `b`, which start or end the chain or are stuck).
+#[inline(always)]
+fn thomas_sweep<const HOLD: bool>(
+    ch: &mut ChainScratch,
+    r: &RopeModel,
+    s0: usize,
+    a: usize,
+    b: usize,
+) {
+    let (n, first) = (r.segments, r.first);
+    let nodes = first..first + n + 1;
+    let w = &ch.node_w[nodes.clone()];
+    let held = &ch.held[nodes.clone()];
+    let stuck = &ch.stuck[nodes];
+    let rows = s0..s0 + n;
+    let dir = &ch.dir[rows.clone()];
+    let dir_b = &ch.dir_b[rows.clone()];
+    let active = &ch.active[rows.clone()];
+    let diag = &ch.diag[rows.clone()];
+    let dp = &mut ch.dp[rows.clone()];
+    let cp = &mut ch.cp[rows];
     let mut prev_c = 0.0;
     let mut prev_d = 0.0;
     let mut prev_off = 0.0;
-    for k in 0..n {
+    for k in a..b {
         let m = diag[k] - prev_off * prev_c;
-        let off = if k + 1 < n && active[k] && active[k + 1] {
+        let off = if k + 1 < b && active[k] && active[k + 1] {
             let c = dir_b[k].dot(dir[k + 1]);
             if HOLD {
                 let nrm = held[k + 1];
@@ -831,9 +1014,9 @@ fn solve_chain_system<const HOLD: bool>(
     }
     // Back substitution: dp becomes λ (the row below carried in a register, not
     // reloaded from the store just made).
-    if n > 0 {
-        let mut below = dp[n - 1];
-        for k in (0..n - 1).rev() {
+    if b > a {
+        let mut below = dp[b - 1];
+        for k in (a..b - 1).rev() {
             let l = dp[k] - cp[k] * below;
             dp[k] = l;
             below = l;

@@ -57,10 +57,7 @@ pub fn tightening_end(
     substeps: usize,
     segments: usize,
 ) -> Result<TighteningEnd, String> {
-    let params = SolverParams {
-        substeps,
-        ..*base
-    };
+    let params = SolverParams { substeps, ..*base };
     let mut w = scenes::three_boxes_loop_with(params, 5.0, segments, 0.2, 40.0);
     let n = (TIGHTENING_SECONDS / w.model().params.timestep).round() as usize;
     let mut worst = (0.0, 0.01);
