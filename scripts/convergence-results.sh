@@ -5,9 +5,8 @@
 #   scripts/convergence-results.sh [PROFILE]     (PROFILE: release (default) or ci)
 #
 # Each FILE.json is one command's --json output, FILE.json.time its `user system elapsed`
-# seconds (GNU time); trials-paper-default.{jsonl,txt} the `paper` trials (seeds 1-24) and
-# trials-paper-hold-digN.{jsonl,txt} the same under world.rope_hold_resting with the
-# approach's dig-in N s; energy-probe.jsonl is the energy probe's output, convergence-tests.txt
+# seconds (GNU time); trials-paper-{default,dig4,outside}.{jsonl,txt,time} the `paper`
+# trials (seeds 1-24) at the defaults, with a 4 s dig-in, and under the former model; energy-probe.jsonl is the energy probe's output, convergence-tests.txt
 # the measurements the convergence tests print (the prebound tow's among them), and
 # perf-tightening-N.txt the flat profile (`perf record`, `perf report --no-children`) of the
 # tightening scene at N segments for 60 s. Then run scripts/convergence_tables.py.
@@ -27,20 +26,21 @@ run() { # run FILE CMD... : the command's stdout into $R/FILE, atomically
     mv "$R/$f.time.tmp" "$R/$f.time"
 }
 run validate.json validate --json
-run validate-hold.json validate --rope-hold-resting --json
-# The robots under the resting contacts in the solve (docs/physics-rope-contact.md), after
-# the same trials at the defaults (side by side for the cost).
-/usr/bin/time -f '%U %S %e' -o "$R/trials-paper-default.time" "$C" trials paper --runs 24 \
-    --jobs 2 --out "$R/trials-paper-default.jsonl.tmp" 2>/dev/null
-mv "$R/trials-paper-default.jsonl.tmp" "$R/trials-paper-default.jsonl"
-"$C" trials merge "$R/trials-paper-default.jsonl" >"$R/trials-paper-default.txt"
-for dig in 4 6; do
-    /usr/bin/time -f '%U %S %e' -o "$R/trials-paper-hold-dig$dig.time" "$C" trials paper \
-        --runs 24 --jobs 2 --set world.rope_hold_resting=true --set ratchet.dig_in_s=$dig \
-        --out "$R/trials-paper-hold-dig$dig.jsonl.tmp" 2>/dev/null
-    mv "$R/trials-paper-hold-dig$dig.jsonl.tmp" "$R/trials-paper-hold-dig$dig.jsonl"
-    "$C" trials merge "$R/trials-paper-hold-dig$dig.jsonl" >"$R/trials-paper-hold-dig$dig.txt"
-done
+run validate-outside.json validate --outside-friction --json
+# The robots' paper trials (seeds 1-24) at the defaults, with the approach's dig-in at its
+# former 4 s, and under the rope's friction outside the chain solve (the former default
+# model) with that dig-in; side by side for the cost (docs/physics-rope-contact.md).
+trials() { # trials NAME SET... : trials-paper-NAME.{jsonl,time,txt}
+    local f="$R/trials-paper-$1"; shift
+    rm -f "$f.jsonl.tmp"
+    /usr/bin/time -f '%U %S %e' -o "$f.time" "$C" trials paper --runs 24 --jobs 2 "$@" \
+        --out "$f.jsonl.tmp" 2>/dev/null
+    mv "$f.jsonl.tmp" "$f.jsonl"
+    "$C" trials merge "$f.jsonl" >"$f.txt"
+}
+trials default
+trials dig4 --set ratchet.dig_in_s=4
+trials outside --set world.rope_hold_resting=false --set ratchet.dig_in_s=4
 for scene in tightening:110 lasso:160; do
     name="${scene%%:*}"; n="${scene##*:}"
     run "sim-$name-defaults.json" sim "$name" --json

@@ -101,8 +101,8 @@ def t_resolution(name="validate.json", command="cordon validate --json"):
         f"(`{command}`, `docs/results/convergence/{name}`).")
 
 
-def t_resolution_hold():
-    return t_resolution("validate-hold.json", "cordon validate --rope-hold-resting --json")
+def t_resolution_outside():
+    return t_resolution("validate-outside.json", "cordon validate --outside-friction --json")
 
 
 def t_energy():
@@ -160,7 +160,7 @@ def t_machine():
 
 
 TABLES = {"scenes": t_scenes, "resolution": t_resolution,
-          "resolution-hold": t_resolution_hold, "energy": t_energy,
+          "resolution-outside": t_resolution_outside, "energy": t_energy,
           "cost": t_cost, "profile": t_profile, "machine": t_machine}
 
 

@@ -24,7 +24,7 @@ VARIANTS = [
     ("damping time 0.2 ms", ["world.rope_damping_time=0.0002"], [16, 32, 64]),
     ("damping time 5 ms", ["world.rope_damping_time=0.005"], [16, 64]),
     ("drift sweep on", ["world.rope_drift_projection=true"], [16, 32, 64]),
-    ("resting contacts in the solve (world.rope_hold_resting=true)", ["world.rope_hold_resting=true"], [16, 32, 64, 128]),
+    ("friction outside the chain solve (world.rope_hold_resting=false)", ["world.rope_hold_resting=false"], [16, 32, 64, 128]),
     ("segments contact, sharp corners", ["world.rope_segment_contact=true", "world.rope_corner_radius=0"], [16, 32, 64, 128]),
 ]
 

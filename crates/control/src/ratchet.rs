@@ -102,6 +102,10 @@ pub struct RatchetParams {
     /// faster approach leaves more slack to pull out first: at 0.13 m/s, 4 s is noticed in
     /// none of 36 iterations of `paper`, and the passive robot pulls on into the active
     /// robot's next wait, which takes that pull for the next tug; 8 s is noticed in all 36.
+    /// With the rope's friction in the chain solve (it grips the group by the capstan law)
+    /// the passive robot's strand takes longer to draw taut round the group: 4 s is
+    /// noticed in 21 of 72 iterations of `paper` seeds 1-24 (one 4.05 s after the dig-in
+    /// began), 6 s in all 72 (docs/physics-rope-contact.md).
     pub dig_in_s: f64,
     /// Pause after an iteration before the next tug, s.
     pub pause_s: f64,
@@ -153,7 +157,7 @@ impl Default for RatchetParams {
             approach_power: 0.5,
             signal_hold_s: 3.0,
             release_delay_s: 1.5,
-            dig_in_s: 4.0,
+            dig_in_s: 6.0,
             pause_s: 3.0,
             stop_grace_s: 1.0,
             stop_debounce_s: 0.25,

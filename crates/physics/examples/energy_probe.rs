@@ -69,6 +69,10 @@ fn main() {
             "segment contact",
             d.with_rope_model(RopeModelOptions::SEGMENTS),
         ),
+        (
+            "friction outside the solve",
+            d.with_rope_model(RopeModelOptions::OUTSIDE_FRICTION),
+        ),
     ];
     for &seg in &segs {
         for (name, params) in &variants {

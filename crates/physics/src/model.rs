@@ -453,30 +453,35 @@ pub struct SolverParams {
     #[serde(default)]
     pub rope_segment_contact: bool,
     /// Whether the rope's resting contacts and their friction are solved inside the chain's
-    /// velocity solve (experimental). Default false.
-    ///
-    /// Off, the solve moves resting particles as if free, the contact projection after it
-    /// pushes them back out, and friction is a force each particle carries from substep to
-    /// substep (an integral controller). Where a segment's chord cuts a rounded corner the
-    /// solve and the projection undo each other every substep, and that segment stretches
-    /// by O(h) (20 % at 16 substeps in `tightening`); the end state of a wrap depends on
-    /// the substep count.
+    /// velocity solve. Default true.
     ///
     /// On, a particle resting on a body is held along the rope's normal there (no speed
     /// into or off the body; one the rope would pull off is released and the rope solved
     /// again), and it either *sticks* (a fixed node of the chain, moving with the body,
     /// which takes its chain impulse) or *slides* with friction at its capstan bound
     /// (T₊/T₋ = e^(μ·Δθ) over its turn Δθ) against its sliding. Up to four solves a
-    /// substep settle which, as an active set. The capstan law then holds within 2 % at
-    /// the onset of slip and while sliding at 3.9 and 6.3 cm segments, and `tightening`
-    /// ends the same at 4× the substeps and at half the segment length
-    /// (docs/physics-rope-contact.md); a step costs about twice as much.
-    #[serde(default)]
+    /// substep settle which, as an active set. The capstan law holds within 2 % at the
+    /// onset of slip and while sliding at 3.9 and 6.3 cm segments, and `tightening` ends
+    /// the same at 4× the substeps and at half the segment length
+    /// (docs/physics-rope-contact.md).
+    ///
+    /// Off ([`RopeModelOptions::OUTSIDE_FRICTION`]), the solve moves resting particles as
+    /// if free, the contact projection after it pushes them back out, and friction is a
+    /// force each particle carries from substep to substep (an integral controller). Where
+    /// a segment's chord cuts a rounded corner the solve and the projection undo each
+    /// other every substep, and that segment stretches by O(h) (20 % at 16 substeps in
+    /// `tightening`); the end state of a wrap depends on the substep count. A step costs
+    /// about two thirds of the default's.
+    #[serde(default = "default_rope_hold_resting")]
     pub rope_hold_resting: bool,
 }
 
 fn default_rope_damping_time() -> f64 {
     RopeModelOptions::DEFAULT.damping_time
+}
+
+fn default_rope_hold_resting() -> bool {
+    RopeModelOptions::DEFAULT.hold_resting
 }
 
 fn default_rope_corner_radius() -> f64 {
@@ -496,7 +501,7 @@ impl Default for SolverParams {
             rope_drift_projection: RopeModelOptions::DEFAULT.drift_projection,
             rope_damping_time: RopeModelOptions::DEFAULT.damping_time,
             rope_segment_contact: RopeModelOptions::DEFAULT.segment_contact,
-            rope_hold_resting: false,
+            rope_hold_resting: RopeModelOptions::DEFAULT.hold_resting,
         }
     }
 }
@@ -514,6 +519,8 @@ pub struct RopeModelOptions {
     pub damping_time: f64,
     /// `SolverParams::rope_segment_contact`.
     pub segment_contact: bool,
+    /// `SolverParams::rope_hold_resting`.
+    pub hold_resting: bool,
 }
 
 impl RopeModelOptions {
@@ -528,6 +535,17 @@ impl RopeModelOptions {
         drift_projection: false,
         damping_time: 1.5625e-3,
         segment_contact: false,
+        hold_resting: true,
+    };
+    /// [`Self::DEFAULT`] with friction outside the chain solve
+    /// (`SolverParams::rope_hold_resting` off): each resting particle carries a friction
+    /// force from substep to substep and the contact projection pushes it out after the
+    /// solve. The capstan holds while sliding at 3.9 cm segments, but a segment straddling
+    /// a rounded corner stretches by O(h) and the end state of a wrap depends on the
+    /// substep count (docs/physics-convergence.md).
+    pub const OUTSIDE_FRICTION: Self = Self {
+        hold_resting: false,
+        ..Self::DEFAULT
     };
     /// [`Self::DEFAULT`] with the damping time 1/240 s ≈ 4.17 ms (the chain closing 0.2 of
     /// the stretch per substep at 16 substeps of 1/60 s): the wrap laws hold, but the rope
@@ -546,6 +564,7 @@ impl RopeModelOptions {
         drift_projection: true,
         damping_time: 1.0 / 240.0,
         segment_contact: false,
+        hold_resting: false,
     };
     /// The *segments* rope contact (`SolverParams::rope_segment_contact`): the rope's
     /// segments wrap the bodies' corners as pulley rows of the chain solve and every
@@ -556,6 +575,7 @@ impl RopeModelOptions {
         drift_projection: false,
         damping_time: 1.5625e-3,
         segment_contact: true,
+        hold_resting: false,
     };
 }
 
@@ -576,6 +596,7 @@ impl SolverParams {
             rope_drift_projection: rope.drift_projection,
             rope_damping_time: rope.damping_time,
             rope_segment_contact: rope.segment_contact,
+            rope_hold_resting: rope.hold_resting,
             ..self
         }
     }

@@ -34,19 +34,20 @@ pub struct ValidateArgs {
     /// Run the laws only, not the resolution rows (they take a few seconds more).
     #[arg(long)]
     pub laws_only: bool,
-    /// Measure the resolution rows with the rope's resting contacts and friction inside
-    /// the chain solve (the scenario field `world.rope_hold_resting`, experimental); the
-    /// laws stay at the defaults.
+    /// Measure the resolution rows with the rope's friction outside the chain solve (the
+    /// scenario field `world.rope_hold_resting = false`, the model the default replaced), to
+    /// compare; the laws stay at the defaults.
     #[arg(long)]
-    pub rope_hold_resting: bool,
+    pub outside_friction: bool,
 }
 
 /// The JSON report.
 #[derive(Serialize)]
 struct Report<'a> {
     rows: &'a [LawRow],
-    /// Whether the resolution rows ran with `world.rope_hold_resting` on.
-    rope_hold_resting: bool,
+    /// Whether the resolution rows ran with the rope's friction outside the chain solve
+    /// (`--outside-friction`).
+    outside_friction: bool,
     passed: usize,
     failed: usize,
     /// Passed and failed rows of the laws.
@@ -79,7 +80,7 @@ pub fn run(args: ValidateArgs) -> CliResult<()> {
     let mut rows = validation::all();
     if !args.laws_only {
         let base = physics::SolverParams {
-            rope_hold_resting: args.rope_hold_resting,
+            rope_hold_resting: !args.outside_friction,
             ..physics::SolverParams::default()
         };
         rows.extend(validation::resolution_rows(&base));
@@ -89,7 +90,7 @@ pub fn run(args: ValidateArgs) -> CliResult<()> {
     if args.json {
         print_json(&Report {
             rows: &rows,
-            rope_hold_resting: args.rope_hold_resting,
+            outside_friction: args.outside_friction,
             passed: rows.len() - failed,
             failed,
             laws,
@@ -116,8 +117,8 @@ pub fn run(args: ValidateArgs) -> CliResult<()> {
             println!(
                 "{} resolution rows{}: {} passed, {} failed",
                 open_rows.len(),
-                if args.rope_hold_resting {
-                    " (world.rope_hold_resting)"
+                if args.outside_friction {
+                    " (friction outside the chain solve)"
                 } else {
                     ""
                 },

@@ -6,7 +6,7 @@ use std::process::Command;
 
 /// `cordon run prebound --plan stage`'s world at the end (seed 1). It changes when the
 /// physics or the staging changes; the failure prints the new one.
-const PREBOUND_STAGE_HASH: &str = "4380205808ef79c6";
+const PREBOUND_STAGE_HASH: &str = "cff2bd7e2f1159bc";
 
 #[test]
 fn a_short_run_ends_in_its_committed_state() {

@@ -176,13 +176,14 @@ fn the_tightening_groups_are_the_lasso_check_starts() {
     );
     let l = &lines(&dir.join("trials.jsonl"))[0];
     // crates/lab/tests/tightening.rs, first start (docs/results/tightening-test.txt):
-    // perimeter 3.764 -> sim 3.391 / settle 3.425, all three pairs touching, agree.
+    // perimeter 3.764 -> sim 3.403 / settle 3.425; the lasso ends with two pairs touching,
+    // the descent with three.
     assert!(
         (l["start_perimeter"].as_f64().unwrap() - 3.764).abs() < 5e-4,
         "{l}"
     );
     assert!(
-        (l["lasso"]["perimeter"].as_f64().unwrap() - 3.391).abs() < 5e-4,
+        (l["lasso"]["perimeter"].as_f64().unwrap() - 3.403).abs() < 5e-4,
         "{l}"
     );
     assert!(

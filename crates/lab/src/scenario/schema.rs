@@ -198,9 +198,9 @@ pub struct WorldSection {
     /// every resting particle (`physics::SolverParams::rope_segment_contact`; experimental,
     /// see docs/physics-rope-contact.md). Default false.
     pub rope_segment_contact: bool,
-    /// Whether the chain solve holds rope particles resting on a body along its normal
-    /// (`physics::SolverParams::rope_hold_resting`; experimental, see
-    /// docs/physics-convergence.md). Default false.
+    /// Whether the rope's resting contacts and their friction are solved inside the chain
+    /// solve (`physics::SolverParams::rope_hold_resting`, see
+    /// docs/physics-rope-contact.md). Default true.
     pub rope_hold_resting: bool,
 }
 
@@ -217,7 +217,7 @@ impl Default for WorldSection {
             rope_drift_projection: physics::RopeModelOptions::DEFAULT.drift_projection,
             rope_damping_time: physics::RopeModelOptions::DEFAULT.damping_time,
             rope_segment_contact: physics::RopeModelOptions::DEFAULT.segment_contact,
-            rope_hold_resting: false,
+            rope_hold_resting: physics::RopeModelOptions::DEFAULT.hold_resting,
         }
     }
 }

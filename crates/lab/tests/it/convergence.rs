@@ -3,11 +3,12 @@
 //! the same scene at 4× the substeps and at half the segment length: the boxes' hull
 //! perimeter within 1 % and every box heading within 3°.
 //!
-//! Each comparison is its own test, so that those that fail today carry their measured gap
-//! in their `#[ignore]` reason (docs/physics-convergence.md). The rope's damping is a time
+//! Each comparison is its own test, so that one that fails carries its measured gap in its
+//! `#[ignore]` reason (docs/physics-convergence.md). The rope's damping is a time
 //! (`world.rope_damping_time`), so 4× the substeps is the same material. Passing:
-//! `tightening` at half the segment length (0.29 %, 2.1°), `lasso` at 4× the substeps
-//! (0.09 %, 0.9°), the tow at half the segment length (0.00 %, 0.9°).
+//! `tightening` at half the segment length (0.01 %, 2.2°), `lasso` at 4× the substeps
+//! (0.07 %, 0.3°) and at half the segment length (0.00 %, 0.1°), the tow at both (0.00 %,
+//! 1.5° and 1.8°); failing: `tightening` at 4× the substeps (0.08 %, one heading 4.1°).
 //! `cargo test --profile ci -p lab --test it convergence:: -- --include-ignored --nocapture`
 //! prints every measurement.
 
@@ -29,7 +30,7 @@ struct End {
 
 /// The built-in scenario `name` with the overrides in `CORDON_CONVERGENCE_SET` (`;`
 /// between them; both sides of a comparison get them, to measure a rope model's
-/// convergence: `CORDON_CONVERGENCE_SET="world.rope_hold_resting=true"`), then `set`.
+/// convergence: `CORDON_CONVERGENCE_SET="world.rope_hold_resting=false"`), then `set`.
 fn scenario(name: &str, set: &[String]) -> Scenario {
     let mut all: Vec<String> = std::env::var("CORDON_CONVERGENCE_SET")
         .map(|v| v.split(';').map(str::to_string).collect())
@@ -140,7 +141,7 @@ fn half_segments(name: &str) -> Vec<String> {
 }
 
 #[test]
-#[ignore = "fails: hull perimeter 3.764 m at 16 substeps vs 4.091 m at 64 (8.0 %), a box heading 33.4° apart: a segment straddling a corner stretches 20 % at 16 substeps (issue 15, docs/physics-convergence.md)"]
+#[ignore = "fails in one heading: hull perimeter 4.114 m at 16 substeps vs 4.111 m at 64 (0.08 %), a box heading 4.1° apart, bound 3° (issue 15, docs/physics-convergence.md)"]
 fn tightening_is_converged_in_the_substeps() {
     let fine = sim_end("tightening", &substeps_x4("tightening"));
     assert_converged(
@@ -167,14 +168,12 @@ fn lasso_is_converged_in_the_substeps() {
 }
 
 #[test]
-#[ignore = "fails: hull perimeter 3.607 m at 160 segments vs 3.473 m at 320 (3.9 %), a box heading 20.3° apart (issue 15)"]
 fn lasso_is_converged_in_the_segment_length() {
     let fine = sim_end("lasso", &half_segments("lasso"));
     assert_converged("lasso, 160 vs 320 segments", &sim_end("lasso", &[]), &fine);
 }
 
 #[test]
-#[ignore = "fails: the group's heading 16.8° at 16 substeps vs 8.7° at 64 (8.0° apart; perimeter within 0.01 %) (issue 15)"]
 fn the_prebound_tow_is_converged_in_the_substeps() {
     let fine = tow_end(&substeps_x4("prebound"));
     assert_converged("prebound tow, 16 vs 64 substeps", &tow_end(&[]), &fine);

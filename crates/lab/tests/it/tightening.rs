@@ -4,19 +4,17 @@
 /// NOT REPRODUCED, for the paper's reason. The issue asks for the simulated end state to
 /// agree with the potential's descent (same touching pairs, perimeters within 2 %) in at
 /// least 8 of 10 starts. Measured (seed 1, the default rope, under which every law of
-/// `cordon validate` holds): 3 of 10 (docs/results/tightening-test.txt). 7 of 10 end with all
-/// three boxes touching, as the descent always does; the perimeters are 0.1-5.3 % from the
-/// descent's (mean 2.7 %); of the seven that disagree, three end with the descent's contacts
-/// *below* its minimum, by 2.7-4.6 % (the local descent stops in a higher valley than the
-/// loop finds), three with one pair fewer touching (held by friction at a box), one 5.3 %
-/// above. `CORDON_TIGHTENING_SET="world.rope_corner_radius=0;world.rope_drift_projection=true;world.rope_damping_time=0.004166666666666667"`
-/// runs the same starts on the swept rope.
+/// `cordon validate` holds): 1 of 10 (docs/results/tightening-test.txt). Four end with all
+/// three boxes touching, as the descent always does; the other six with one pair fewer
+/// touching, held by the rope's friction at a box. The perimeters are 0.6-9.5 % from the
+/// descent's. `CORDON_TIGHTENING_SET="world.rope_hold_resting=false"` runs the same starts
+/// with the rope's friction outside the chain solve (3 of 10 agree there).
 /// `cargo test --release -p lab --test it -- --ignored --nocapture
 /// tightening::lasso_ends_where_the_potential_settles` prints each trial. Why each start disagrees (still moving, jammed by friction,
 /// or the descent stopping in a higher valley than the lasso finds): docs/binding.md, from
 /// `cordon experiment binding --groups tightening --runs 10`.
 #[test]
-#[ignore = "fails: 3 of 10 starts agree, 8 asked (docs/binding.md)"]
+#[ignore = "fails: 1 of 10 starts agree, 8 asked (docs/binding.md)"]
 fn lasso_ends_where_the_potential_settles() {
     // CORDON_TIGHTENING_SET="world.rope_corner_radius=0.039" runs the same starts with
     // overrides (separated by `;`, since values may hold commas).

@@ -444,7 +444,7 @@ pub fn capstan_at_resolution(
 /// [`super::CAPSTAN_ANGLES_DEG`].
 ///
 /// `base` is the solver measured: [`SolverParams::default`] for `cordon validate`, or a
-/// variant of it (`cordon validate --rope-hold-resting`).
+/// variant of it (`cordon validate --outside-friction`).
 pub fn resolution_rows(base: &SolverParams) -> Vec<LawRow> {
     let mut rows = tightening_rows(base);
     for seg in RESOLUTION_SEGMENTS {

@@ -7,7 +7,7 @@ use crate::demo_cli::scratch;
 /// The state hashes of the default demo's acts at their ends (`state_hash` in each act's
 /// report): `paper` seed 1 and `prebound` seed 1. They change when the physics, a robot or a
 /// controller changes; the failure prints the new ones.
-const ACT_HASHES: [&str; 2] = ["cc47ffe6e616f6f0", "300b12f63e5e321d"];
+const ACT_HASHES: [&str; 2] = ["29d9375746ab31d8", "f203ac9ace805d42"];
 
 /// The default demo runs the paper's experiment on `paper` and the manipulation act on
 /// `prebound`, every task succeeding (exit status 0), each act ending in its committed state.

@@ -10,7 +10,7 @@ use std::process::Command;
 
 /// The world's state at the end of `cordon run paper --seed 2` (`state_hash`). It changes
 /// when the physics, a robot or a controller changes; the failure prints the new one.
-const SEED_2_HASH: &str = "6d4b40c0ce851a9e";
+const SEED_2_HASH: &str = "4f893801ee4ed21a";
 
 fn run_paper(seed: &str) -> (Option<i32>, serde_json::Value) {
     let out = Command::new(env!("CARGO_BIN_EXE_cordon"))

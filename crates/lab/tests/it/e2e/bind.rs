@@ -91,7 +91,7 @@ fn the_paper_scene_binds_through_the_rope_signals_in_order() {
 
 /// The world's state when seed 2's binding ends. It changes when the physics, a robot or a
 /// controller changes; the failure prints the new one.
-const SEED_2_HASH: u64 = 0xc7a05d6b01794b2f;
+const SEED_2_HASH: u64 = 0xa96fddfacefee6fd;
 
 #[test]
 #[ignore = "tier 2: one whole binding"]

@@ -29,7 +29,7 @@ fn run(seed: u64) -> (robots::plan::PlanReport, u64, f64) {
 
 /// The world's state when seed 1's plan ends. It changes when the physics, a robot or a
 /// controller changes; the failure prints the new one.
-const STATE_HASH: u64 = 0xc090a07a10df3c33;
+const STATE_HASH: u64 = 0x3e315d38c80fee47;
 
 #[test]
 #[ignore = "tier 2: the prebound plan, stage, ratchet:2, floss:2"]

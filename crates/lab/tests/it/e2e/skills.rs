@@ -75,20 +75,16 @@ fn flossing_turns_the_group_back_and_forth() {
     assert!(res.iter().all(|r| r.success));
 }
 
-/// The paper: with a low battery the passive robot's signal is missed. At 50 % Bonnie's
+/// The paper: with a low battery the passive robot's signal is missed. At 45 % Bonnie's
 /// tugs, the signal that starts Clyde's tow, no longer pull through the wrap to him: he
-/// never notices one, she tugs again every 8.1 s, and the iteration fails (measured at 16
-/// substeps: at 50 % and below the tug is missed, at 55 % he notices it).
-/// On the `prebound` scenario file (`cordon run prebound --plan stage,ratchet:1 --set
-/// robot.1.battery=0.55`) it is her stop signal that is missed: a later tug starts him
-/// (52.1 s), she digs in at 69.4 s, he does not slow below 0.65 of his command and tows on
-/// to his timeout (92.1 s), and she takes his tow for his stop signal at 76.9 s
-/// (premature); at 50 % her tugs are missed there too, at 60 % and above he notices her
-/// stop signal within 2.5 s.
+/// never notices one, she tugs again every 8.1 s, and the iteration fails. At 50 % a later
+/// tug reaches him, and it is her stop signal that is missed: he tows on to the plan's
+/// timeout (`cordon run prebound --plan stage,ratchet:1 --set robot.1.battery=0.5`); at
+/// 60 % and above he notices both.
 #[test]
 #[ignore = "tier 2: staging and a ratchet iteration run to its 120 s timeout"]
 fn a_low_battery_passive_robots_signal_is_missed() {
-    let mut rig = staged(&["robot.1.battery=0.5".into()]);
+    let mut rig = staged(&["robot.1.battery=0.45".into()]);
     let p = RatchetParams {
         iterations: 1,
         ..Default::default()
