@@ -154,13 +154,43 @@ def t_profile():
     return "\n\n".join(out)
 
 
+
+def t_robots():
+    rows = []
+    for name, what in (("default", "the defaults (dig-in 6 s)"),
+                       ("dig4", "dig-in 4 s"),
+                       ("outside", "friction outside the solve, dig-in 4 s")):
+        plans = 0
+        skills = {}
+        fails = {}
+        n = 0
+        for line in (RES / f"trials-paper-{name}.jsonl").read_text().splitlines():
+            t = json.loads(line)
+            if "tasks" not in t:
+                continue
+            n += 1
+            plans += bool(t.get("success"))
+            for task in t["tasks"]:
+                ok, tot = skills.get(task["skill"], (0, 0))
+                skills[task["skill"]] = (ok + bool(task["success"]), tot + 1)
+                if not task["success"]:
+                    k = f"{task['skill']}: {task.get('failure_kind') or 'other'}"
+                    fails[k] = fails.get(k, 0) + 1
+        user, system, elapsed = (RES / f"trials-paper-{name}.time").read_text().split()[:3]
+        sk = lambda k: "{}/{}".format(*skills.get(k, (0, 0)))
+        rows.append([what, f"{plans}/{n}", sk("bind"), sk("ratchet"), sk("floss"),
+                     ", ".join(f"{k} {v}" for k, v in sorted(fails.items())) or "none",
+                     f"{float(elapsed):.0f} s ({float(user) + float(system):.0f} s CPU)"])
+    return table(["run", "plans", "bind", "ratchet iterations", "floss strokes",
+                  "failures by kind", "24 trials at --jobs 2: wall (CPU)"], rows)
+
 def t_machine():
     return (RES / "machine.txt").read_text().strip().replace("\n", "; ") + \
         f"; commit `{(RES / 'commit.txt').read_text().strip()}`."
 
 
 TABLES = {"scenes": t_scenes, "resolution": t_resolution,
-          "resolution-outside": t_resolution_outside, "energy": t_energy,
+          "resolution-outside": t_resolution_outside, "robots": t_robots, "energy": t_energy,
           "cost": t_cost, "profile": t_profile, "machine": t_machine}
 
 

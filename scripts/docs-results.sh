@@ -47,7 +47,7 @@ run sim-lasso.json sim lasso --json
 run run-paper-seed1.json run paper --seed 1 --json
 run run-prebound-rope0.json run prebound --plan stage,ratchet:3 --seed 1 --set rope.friction=0 --json
 run run-prebound-rope03.json run prebound --plan stage,ratchet:3 --seed 1 --json
-for b in 0.5 0.55 0.6 1; do
+for b in 0.45 0.5 0.55 0.6 1; do
     run "run-prebound-battery-$b.json" run prebound --plan stage,ratchet:1 --seed 1 --set robot.1.battery=$b --json
 done
 run trials-prebound.jsonl trials prebound --runs 8 --plan stage,ratchet:3,floss:4 --jobs 2 --json

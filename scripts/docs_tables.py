@@ -267,7 +267,7 @@ def t_machine():
 
 def t_battery():
     rows = []
-    for b in ("0.5", "0.55", "0.6", "1"):
+    for b in ("0.45", "0.5", "0.55", "0.6", "1"):
         r = load(f"run-prebound-battery-{b}.json")
         it = [t for t in r["tasks"] if t["skill"] == "ratchet"][0]
         ev = it["events"]
@@ -528,7 +528,7 @@ def t_held_out():
     """The held-out generated scenes beside `paper` (scripts/held-out.sh)."""
     rows = []
     notes = []
-    for label, name in (("generated, seeds 10001-", "held-out/generated-summary.json"),
+    for label, name in (("generated, seeds 20001-", "held-out/generated-summary.json"),
                         ("`paper`, seeds 1-", "held-out/paper-summary.json")):
         s = load(name)
         lines = load(name.replace("-summary.json", ".jsonl"))

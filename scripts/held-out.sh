@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # The held-out experiment of the generated scenes (docs/generated-scenes.md): the plan bind,
-# ratchet:3, floss:2 on the generated scenes of seeds 10001-10200, which no protocol
-# parameter was tuned on, beside `paper` seeds 1-24 under the same rules. Resumes from the
-# trial lines already in docs/results/held-out/ (delete the folder to rerun it); the
-# summaries are rewritten from the lines each time.
+# ratchet:3, floss:2 on the generated scenes of seeds 20001-20200, which no protocol
+# parameter was tuned on and nobody looked at before the run, beside `paper` seeds 1-24
+# under the same rules. (Seeds 10001-10200 were the held-out set of the protocols before the
+# rope's friction moved into the chain solve; their failures were studied since, so they
+# are no longer held out.) Resumes from the trial lines already in docs/results/held-out/
+# (delete the folder to rerun it); the summaries are rewritten from the lines each time.
 #
-#   scripts/held-out.sh [RUNS]        # RUNS generated scenes from seed 10001 (default 200)
+#   scripts/held-out.sh [RUNS]        # RUNS generated scenes from seed 20001 (default 200)
 #
 # About 200 × 10 s of CPU: 20-30 min at --jobs 2 on a quiet 2-core machine.
 # CORDON=path/to/cordon uses that binary instead of building one.
@@ -19,7 +21,7 @@ fi
 out=docs/results/held-out
 mkdir -p "$out"
 plan=bind,ratchet:3,floss:2
-"$CORDON" trials --generated --seed-start 10001 --runs "$runs" --plan "$plan" --jobs 2 \
+"$CORDON" trials --generated --seed-start 20001 --runs "$runs" --plan "$plan" --jobs 2 \
     --progress lines --out "$out/generated.jsonl" --json > "$out/generated-run.json"
 "$CORDON" trials merge --json "$out/generated.jsonl" > "$out/generated-summary.json"
 "$CORDON" trials merge "$out/generated.jsonl" > "$out/generated-summary.txt"

@@ -15,17 +15,23 @@ CORDON = sys.argv[1] if len(sys.argv) > 1 else "target/release/cordon"
 SIZES = [(0.6, 0.4), (0.5, 0.5), (0.4, 0.4)]
 
 VARIANTS = [
-    ("defaults", [], [16, 32, 64, 128]),
-    ("no rope-box friction (rope.friction=0)", ["rope.friction=0"], [16, 64]),
-    ("no box-box friction", [f"box.{i}.contact_friction=0" for i in (1, 2, 3)], [16, 64]),
-    ("floor mu_s = mu_k = 0.4", ["world.floor_static_friction=0.4"], [16, 64]),
-    ("drive limit 1000 N", [f"puller.{i}.max_force=[1000.0, 1000.0]" for i in (1, 2)], [16, 64]),
-    ("no rope-floor friction", ["rope.floor_friction=0"], [16, 64]),
-    ("damping time 0.2 ms", ["world.rope_damping_time=0.0002"], [16, 32, 64]),
-    ("damping time 5 ms", ["world.rope_damping_time=0.005"], [16, 64]),
-    ("drift sweep on", ["world.rope_drift_projection=true"], [16, 32, 64]),
-    ("friction outside the chain solve (world.rope_hold_resting=false)", ["world.rope_hold_resting=false"], [16, 32, 64, 128]),
-    ("segments contact, sharp corners", ["world.rope_segment_contact=true", "world.rope_corner_radius=0"], [16, 32, 64, 128]),
+    ("defaults (friction in the chain solve)", [], [16, 32, 64, 128]),
+] + [
+    # The diagnosis of the friction outside the chain solve: that model, one term switched
+    # or changed at a time.
+    (f"outside: {name}", ["world.rope_hold_resting=false"] + sets, subs)
+    for name, sets, subs in [
+        ("friction outside the chain solve (world.rope_hold_resting=false)", [], [16, 32, 64, 128]),
+        ("no rope-box friction (rope.friction=0)", ["rope.friction=0"], [16, 64]),
+        ("no box-box friction", [f"box.{i}.contact_friction=0" for i in (1, 2, 3)], [16, 64]),
+        ("floor mu_s = mu_k = 0.4", ["world.floor_static_friction=0.4"], [16, 64]),
+        ("drive limit 1000 N", [f"puller.{i}.max_force=[1000.0, 1000.0]" for i in (1, 2)], [16, 64]),
+        ("no rope-floor friction", ["rope.floor_friction=0"], [16, 64]),
+        ("damping time 0.2 ms", ["world.rope_damping_time=0.0002"], [16, 32, 64]),
+        ("damping time 5 ms", ["world.rope_damping_time=0.005"], [16, 64]),
+        ("drift sweep on", ["world.rope_drift_projection=true"], [16, 32, 64]),
+        ("segments contact, sharp corners", ["world.rope_segment_contact=true", "world.rope_corner_radius=0"], [16, 32, 64, 128]),
+    ]
 ]
 
 

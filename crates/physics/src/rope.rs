@@ -549,20 +549,19 @@ fn update_stick_slip(
     h: f64,
 ) -> bool {
     let inv_h = 1.0 / h;
-    let mut changed = false;
+    let mut any = false;
     for k in 1..r.segments {
         let i = r.first + k;
         let nrm = ch.held[i];
         if nrm == DVec2::ZERO {
             continue;
         }
-        let before = changed;
-        changed = false;
         let t = perp(nrm);
         let pull = chain_impulse_on(ch, s0, k).dot(t);
         let b = ch.rest_body[i];
         let (t0, t1) = (-ch.dp[s0 + k - 1] * inv_h, -ch.dp[s0 + k] * inv_h);
         let bound = (t0 + t1).max(0.0) * ch.capstan[i] * h;
+        let mut changed = false;
         if ch.stuck[i] {
             if pull.abs() > bound && !ch.flipped[i] {
                 ch.stuck[i] = false;
@@ -571,41 +570,39 @@ fn update_stick_slip(
                 state.particle_velocity[i] += t * (ch.slide[i] * ch.node_w[i]);
                 changed = true;
             }
-            ch.dirty[i] |= changed;
-            changed |= before;
-            continue;
-        }
-        let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
-        let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
-        let after = vt + pull * ch.node_w[i];
-        // Friction acts against the sliding: the particle slides along −sign(slide), or,
-        // without friction so far, the way this solve moves it.
-        let sliding = if ch.slide[i] != 0.0 {
-            -ch.slide[i].signum()
         } else {
-            after.signum()
-        };
-        if after * sliding <= 0.0 && ch.slide[i] != 0.0 && !ch.flipped[i] {
-            // The friction would turn it back: it sticks.
-            let unfrictioned = vt - ch.slide[i] * ch.node_w[i];
-            state.particle_velocity[i] -= t * (ch.slide[i] * ch.node_w[i]);
-            ch.slide[i] = 0.0;
-            ch.stuck[i] = true;
-            ch.flipped[i] = true;
-            stick_to_body(state, i, t, unfrictioned);
-            changed = true;
-        } else {
-            let new = -sliding * bound;
-            if (new - ch.slide[i]).abs() > SLIDE_TOLERANCE * ch.slide[i].abs() {
-                state.particle_velocity[i] += t * ((new - ch.slide[i]) * ch.node_w[i]);
-                ch.slide[i] = new;
+            let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
+            let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
+            let after = vt + pull * ch.node_w[i];
+            // Friction acts against the sliding: the particle slides along −sign(slide),
+            // or, without friction so far, the way this solve moves it.
+            let sliding = if ch.slide[i] != 0.0 {
+                -ch.slide[i].signum()
+            } else {
+                after.signum()
+            };
+            if after * sliding <= 0.0 && ch.slide[i] != 0.0 && !ch.flipped[i] {
+                // The friction would turn it back: it sticks.
+                let unfrictioned = vt - ch.slide[i] * ch.node_w[i];
+                state.particle_velocity[i] -= t * (ch.slide[i] * ch.node_w[i]);
+                ch.slide[i] = 0.0;
+                ch.stuck[i] = true;
+                ch.flipped[i] = true;
+                stick_to_body(state, i, t, unfrictioned);
                 changed = true;
+            } else {
+                let new = -sliding * bound;
+                if (new - ch.slide[i]).abs() > SLIDE_TOLERANCE * ch.slide[i].abs() {
+                    state.particle_velocity[i] += t * ((new - ch.slide[i]) * ch.node_w[i]);
+                    ch.slide[i] = new;
+                    changed = true;
+                }
             }
         }
         ch.dirty[i] |= changed;
-        changed |= before;
+        any |= changed;
     }
-    changed
+    any
 }
 
 /// Solves again, after a stick–slip update, the stretches of rope `r`'s chain (rows from
