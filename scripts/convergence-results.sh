@@ -51,6 +51,9 @@ done
 for n in 28 55 110 220; do
     run "sim-tightening-cost-$n.json" sim tightening --set rope.segments=$n --json
 done
+# The capstan grid: φ 90/180/360°, μ 0.1/0.3, 2/4/8 cm, 8/16/32 substeps, per model.
+cargo test --profile "$profile" -p physics --test it segment_contact::capstan_grid -- --ignored \
+    --nocapture 2>&1 | grep -E '^(onset|sliding) |failing' >"$R/capstan-grid.txt"
 cargo run --profile "$profile" -p physics --example energy_probe >"$R/energy-probe.jsonl.tmp"
 mv "$R/energy-probe.jsonl.tmp" "$R/energy-probe.jsonl"
 cargo test --profile "$profile" -p lab --test it convergence:: -- --include-ignored --nocapture \

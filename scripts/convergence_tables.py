@@ -184,13 +184,42 @@ def t_robots():
     return table(["run", "plans", "bind", "ratchet iterations", "floss strokes",
                   "failures by kind", "24 trials at --jobs 2: wall (CPU)"], rows)
 
+
+def t_capstan_grid():
+    pat = re.compile(r"(onset|sliding)\s+(.+?) mu ([0-9.]+) phi\s+(\d+) seg\s+([0-9.]+) cm\s+(\d+) "
+                     r"sub: ratio ([0-9.]+) vs ([0-9.]+) \(\s*([-+0-9.]+) %\), worst strain "
+                     r"([0-9.]+) % \(bound ([0-9.]+) %\)")
+    rigs = [m.groups() for m in map(pat.match, (RES / "capstan-grid.txt").read_text().splitlines())
+            if m]
+    names = {"particles r=0.078": "the default (friction in the solve, corners rounded 0.078 m)",
+             "particles r=0": "the default with sharp corners",
+             "segments": "the segments contact (friction outside the solve, sharp corners)"}
+    rows = []
+    for model, what in names.items():
+        for mode in ("onset", "sliding"):
+            rs = [r for r in rigs if r[1] == model and r[0] == mode]
+            if not rs:
+                continue
+            ratio = lambda r: abs(float(r[8])) <= 5.0
+            strain = lambda r: float(r[9]) <= float(r[10])
+            both = lambda r: ratio(r) and strain(r)
+            per_sub = ", ".join(
+                f"{sum(both(r) for r in rs if r[5] == sub)}/{sum(1 for r in rs if r[5] == sub)}"
+                for sub in ("8", "16", "32"))
+            worst = max(rs, key=lambda r: abs(float(r[8])))
+            rows.append([what, mode, f"{sum(ratio(r) for r in rs)}/{len(rs)}",
+                         f"{sum(strain(r) for r in rs)}/{len(rs)}", f"{sum(both(r) for r in rs)}/{len(rs)}",
+                         per_sub, f"{worst[8]} % (μ {worst[2]}, {worst[3]}°, {worst[4]} cm, {worst[5]} substeps)"])
+    return table(["model", "mode", "ratio within 5 %", "strain under the bound", "both",
+                  "both at 8, 16, 32 substeps", "worst ratio"], rows)
+
 def t_machine():
     return (RES / "machine.txt").read_text().strip().replace("\n", "; ") + \
         f"; commit `{(RES / 'commit.txt').read_text().strip()}`."
 
 
 TABLES = {"scenes": t_scenes, "resolution": t_resolution,
-          "resolution-outside": t_resolution_outside, "robots": t_robots, "energy": t_energy,
+          "resolution-outside": t_resolution_outside, "robots": t_robots, "capstan-grid": t_capstan_grid, "energy": t_energy,
           "cost": t_cost, "profile": t_profile, "machine": t_machine}
 
 
