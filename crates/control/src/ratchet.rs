@@ -104,7 +104,7 @@ pub struct RatchetParams {
     /// robot's next wait, which takes that pull for the next tug; 8 s is noticed in all 36.
     /// With the rope's friction in the chain solve (it grips the group by the capstan law)
     /// the passive robot's strand takes longer to draw taut round the group: 4 s is
-    /// noticed in 21 of 72 iterations of `paper` seeds 1-24 (one 4.05 s after the dig-in
+    /// noticed in 19 of 72 iterations of `paper` seeds 1-24 (one 4.05 s after the dig-in
     /// began), 6 s in all 72 (docs/physics-rope-contact.md).
     pub dig_in_s: f64,
     /// Pause after an iteration before the next tug, s.
