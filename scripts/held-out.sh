@@ -2,9 +2,8 @@
 # The held-out experiment of the generated scenes (docs/generated-scenes.md): the plan bind,
 # ratchet:3, floss:2 on the generated scenes of seeds 20001-20200, which no protocol
 # parameter was tuned on and nobody looked at before the run, beside `paper` seeds 1-24
-# under the same rules. (Seeds 10001-10200 were the held-out set of the protocols before the
-# rope's friction moved into the chain solve; their failures were studied since, so they
-# are no longer held out.) Resumes from the trial lines already in docs/results/held-out/
+# under the same rules. (Seeds 10001-10200 are not held out: their failures were studied
+# during development.) Resumes from the trial lines already in docs/results/held-out/
 # (delete the folder to rerun it); the summaries are rewritten from the lines each time.
 #
 #   scripts/held-out.sh [RUNS]        # RUNS generated scenes from seed 20001 (default 200)
