@@ -6,8 +6,11 @@
 #
 # Each FILE.json is one command's --json output, FILE.json.time its `user system elapsed`
 # seconds (GNU time); trials-paper-{default,dig4,outside}.{jsonl,txt,time} the `paper`
-# trials (seeds 1-24) at the defaults, with a 4 s dig-in, and under the former model; energy-probe.jsonl is the energy probe's output, convergence-tests.txt
-# the measurements the convergence tests print (the prebound tow's among them), and
+# trials (seeds 1-24) at the defaults, with a 4 s dig-in, and under the former model
+# (and each one's -summary.json, `cordon trials merge --json`); capstan-grid.txt the
+# issue's capstan grid per model; energy-probe.jsonl is the energy probe's output,
+# convergence-tests.txt the measurements the convergence tests print (the prebound tow's
+# among them), and
 # perf-tightening-N.txt the flat profile (`perf record`, `perf report --no-children`) of the
 # tightening scene at N segments for 60 s. Then run scripts/convergence_tables.py.
 set -euo pipefail
@@ -37,6 +40,7 @@ trials() { # trials NAME SET... : trials-paper-NAME.{jsonl,time,txt}
         --out "$f.jsonl.tmp" 2>/dev/null
     mv "$f.jsonl.tmp" "$f.jsonl"
     "$C" trials merge "$f.jsonl" >"$f.txt"
+    "$C" trials merge --json "$f.jsonl" >"$f-summary.json"
 }
 trials default
 trials dig4 --set ratchet.dig_in_s=4

@@ -160,26 +160,14 @@ def t_robots():
     for name, what in (("default", "the defaults (dig-in 6 s)"),
                        ("dig4", "dig-in 4 s"),
                        ("outside", "friction outside the solve, dig-in 4 s")):
-        plans = 0
-        skills = {}
-        fails = {}
-        n = 0
-        for line in (RES / f"trials-paper-{name}.jsonl").read_text().splitlines():
-            t = json.loads(line)
-            if "tasks" not in t:
-                continue
-            n += 1
-            plans += bool(t.get("success"))
-            for task in t["tasks"]:
-                ok, tot = skills.get(task["skill"], (0, 0))
-                skills[task["skill"]] = (ok + bool(task["success"]), tot + 1)
-                if not task["success"]:
-                    k = f"{task['skill']}: {task.get('failure_kind') or 'other'}"
-                    fails[k] = fails.get(k, 0) + 1
+        summary = load(f"trials-paper-{name}-summary.json")  # `cordon trials merge --json`
+        skills = {r["skill"]: r for r in summary["reliability"]}
+        fails = sorted(f"{k}: {kind} {n}" for k, r in skills.items()
+                       for kind, n in r["failures_by_kind"].items())
         user, system, elapsed = (RES / f"trials-paper-{name}.time").read_text().split()[:3]
-        sk = lambda k: "{}/{}".format(*skills.get(k, (0, 0)))
-        rows.append([what, f"{plans}/{n}", sk("bind"), sk("ratchet"), sk("floss"),
-                     ", ".join(f"{k} {v}" for k, v in sorted(fails.items())) or "none",
+        sk = lambda k: f"{skills[k]['successes']}/{skills[k]['attempts']}" if k in skills else "0/0"
+        rows.append([what, f"{summary['trials_succeeded']}/{summary['runs']}", sk("bind"),
+                     sk("ratchet"), sk("floss"), ", ".join(fails) or "none",
                      f"{float(elapsed):.0f} s ({float(user) + float(system):.0f} s CPU)"])
     return table(["run", "plans", "bind", "ratchet iterations", "floss strokes",
                   "failures by kind", "24 trials at --jobs 2: wall (CPU)"], rows)

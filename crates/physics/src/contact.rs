@@ -3,9 +3,11 @@
 //!
 //! Friction is bounded by μ·λₙ/h, the normal impulse the projection just applied. Rope
 //! particles that rest on a body (within a quarter of the rope's radius at the start of the
-//! substep) instead carry a friction force that the chain solve sees, bounded by μ times the
-//! chain's own push into the body (≈ T·Δφ per particle), which, node after node around the
-//! wrap, is the capstan law T_high/T_low = e^(μφ): see `rope::update_rope_friction`. Static
+//! substep) instead stick or slide inside the chain solve, a sliding one at the capstan
+//! bound of its own turn, which, node after node around the wrap, is the capstan law
+//! T_high/T_low = e^(μφ): see `rope::solve_chain_velocities` (with
+//! `SolverParams::rope_hold_resting` off, a friction force carried between substeps,
+//! `rope::update_rope_friction`). Static
 //! and kinetic friction share one coefficient for the rope (μ_rope) and for body pairs (the
 //! geometric mean of the two bodies' coefficients).
 //!
@@ -593,7 +595,8 @@ pub(crate) fn solve_body_friction(
 }
 
 /// Coulomb friction of rope particles on bodies, one pass, as for body pairs. Particles resting on a body since the start
-/// of the substep are left to `rope::update_rope_friction`.
+/// of the substep are left to the chain solve's stick and slip (or, with
+/// `SolverParams::rope_hold_resting` off, to `rope::update_rope_friction`).
 fn solve_particle_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
     let inv_h = 1.0 / h;
     for c in &scratch.particle_contacts {

@@ -19,6 +19,9 @@
 //! a Kelvin–Voigt rope, T = EA·(ε + τ·dε/dt), the same material at every substep h. At
 //! rest α̃·λ = −β·C/h, so the stretch is the elastic C = α·T. Impulses from outside the chain on a
 //! particle (its friction on bodies and on the floor) move it with the same stabilised mass.
+//! A particle resting on a body is held in the solve along the rope's normal there, and
+//! sticks to the body (a fixed node) or slides at its capstan bound; up to four solves a
+//! substep settle which (`begin_stick_slip`, `update_stick_slip`).
 //! After positions are predicted one nonlinear Gauss–Seidel sweep removes the remaining
 //! stretch beyond the elastic T/EA. Tension of segment k is −λₖ/h.
 //!
@@ -27,7 +30,9 @@
 
 use crate::model::{Model, RopeEnd, RopeModel};
 use crate::state::State;
-use crate::world::{body_mobility, body_point_velocity, body_shift, perp, Rotations, Scratch};
+use crate::world::{
+    body_impulse, body_mobility, body_point_velocity, body_shift, perp, Rotations, Scratch,
+};
 use crate::DVec2;
 
 /// Per-segment buffers of the chain solve (flat over all ropes).
@@ -71,8 +76,9 @@ pub(crate) struct ChainScratch {
     /// (its mobility in the solve or its velocity), so that the stretch of chain it is on
     /// must be solved again.
     dirty: Vec<bool>,
-    /// Per particle (`rope_hold_resting`): its [`capstan_factor`] from this substep's
-    /// directions, set after the first solve (the later passes do not move the particles).
+    /// Per particle (`rope_hold_resting`): its [`capstan_factor`] (dimensionless) from this
+    /// substep's directions, set after the first solve (the later passes do not move the
+    /// particles).
     capstan: Vec<f64>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
     /// rope's radius of it) after the last contact projection, zero if none; see
@@ -146,6 +152,14 @@ impl ChainScratch {
     /// it too, or the chain's tensions feel that impulse at the wrong size.
     pub fn particle_w(&self, i: usize) -> f64 {
         self.node_w[i]
+    }
+
+    /// Where particle `i` rests on its body (`rest_body`, `rest_local`): the contact
+    /// point's offset from the body's centre in the world frame now, m.
+    #[inline(always)]
+    fn rest_offset(&self, rot: &Rotations, state: &State, i: usize) -> DVec2 {
+        let b = self.rest_body[i];
+        rot.of(b, state.body_angle[b]).rotate(self.rest_local[i])
     }
 }
 
@@ -230,11 +244,7 @@ fn node_kick(
 ) {
     match node {
         Node::Particle(i) => impulse[i - first] += p,
-        Node::Body { body, offset } => {
-            let b = &model.bodies[body];
-            state.body_velocity[body] += p * b.inv_mass;
-            state.body_angular_velocity[body] += b.inv_inertia * geom::cross(offset, p);
-        }
+        Node::Body { body, offset } => body_impulse(model, state, body, p, offset),
         Node::Puller(k) => state.puller_velocity[k] += p * model.pullers[k].inv_mass,
     }
 }
@@ -296,13 +306,8 @@ pub(crate) fn solve_chain_velocities(
             let body = ch.rest_body[i];
             let bm = &model.bodies[body];
             if !bm.is_fixed() {
-                let off = scratch
-                    .rotations
-                    .of(body, state.body_angle[body])
-                    .rotate(ch.rest_local[i]);
-                let p = -f * h;
-                state.body_velocity[body] += p * bm.inv_mass;
-                state.body_angular_velocity[body] += bm.inv_inertia * geom::cross(off, p);
+                let off = ch.rest_offset(&scratch.rotations, state, i);
+                body_impulse(model, state, body, -f * h, off);
             }
         }
         for k in 0..=n {
@@ -430,7 +435,7 @@ fn begin_stick_slip(
             continue;
         }
         let b = ch.rest_body[i];
-        let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
+        let off = ch.rest_offset(rot, state, i);
         let t = perp(nrm);
         let v_body = body_point_velocity(state, b, off);
         // Resting: no speed along the normal relative to the body (the contact
@@ -522,10 +527,19 @@ fn capstan_impulse(
 /// `row − 1` and `row`, from the segments' current directions.
 #[inline(always)]
 fn capstan_factor(ch: &ChainScratch, row: usize, mu: f64) -> f64 {
+    let (own, shared) = node_turn(ch, row);
+    (0.5 * mu * (own + shared)).tanh() * (0.5 * own).cos()
+}
+
+/// The turn the rope takes at the particle between segments `row − 1` and `row`, rad: its
+/// own, between the two segments' directions, and its share of the neighbouring pulley
+/// rows' frictionless turns (half of each; `rope_segment_contact`), which its friction
+/// carries.
+#[inline(always)]
+fn node_turn(ch: &ChainScratch, row: usize) -> (f64, f64) {
     let (u0, u1) = (ch.dir_b[row - 1], ch.dir[row]);
     let shared = 0.5 * (ch.corner_turn[row - 1] + ch.corner_turn[row]);
-    let own = geom::cross(u0, u1).abs().atan2(u0.dot(u1));
-    (0.5 * mu * (own + shared)).tanh() * (0.5 * own).cos()
+    (geom::cross(u0, u1).abs().atan2(u0.dot(u1)), shared)
 }
 
 /// The chain impulse the solve just found on interior node `k` of rope `r` (rows from
@@ -571,7 +585,7 @@ fn update_stick_slip(
                 changed = true;
             }
         } else {
-            let off = rot.of(b, state.body_angle[b]).rotate(ch.rest_local[i]);
+            let off = ch.rest_offset(rot, state, i);
             let vt = (state.particle_velocity[i] - body_point_velocity(state, b, off)).dot(t);
             let after = vt + pull * ch.node_w[i];
             // Friction acts against the sliding: the particle slides along −sign(slide),
@@ -736,6 +750,29 @@ fn set_chain_masses(
     }
 }
 
+/// Inverse mass, 1/kg, of particle `k` of a rope (indices from its first node) along the
+/// unit direction `u` in the chain solve: its stabilised one `w[k]`, without the part along
+/// the normal `held[k]` it is held along, and none at all when it sticks (`stuck[k]`). The
+/// holds apply only under `HOLD` (`SolverParams::rope_hold_resting`).
+#[inline(always)]
+fn particle_mobility<const HOLD: bool>(
+    w: &[f64],
+    held: &[DVec2],
+    stuck: &[bool],
+    k: usize,
+    u: DVec2,
+) -> f64 {
+    if HOLD {
+        if stuck[k] {
+            return 0.0;
+        }
+        let nrm = held[k];
+        w[k] * (1.0 - nrm.dot(u).powi(2))
+    } else {
+        w[k]
+    }
+}
+
 /// One solve of rope `r`'s chain (rows `s0..s0 + n`) with the particles' current
 /// stabilised masses: directions, active rows, diagonal and right-hand side from the
 /// current positions and velocities, then the Thomas sweep. Leaves λ (N·s) in `ch.dp`.
@@ -779,19 +816,7 @@ fn solve_chain_system<const HOLD: bool>(
     let w = &ch.node_w[nodes.clone()];
     let held = &ch.held[nodes.clone()];
     let stuck = &ch.stuck[nodes];
-    // A particle's inverse mass along unit u: held along its body's normal if it is,
-    // none if it sticks to the body.
-    let wu = |k: usize, u: DVec2| {
-        if HOLD {
-            if stuck[k] {
-                return 0.0;
-            }
-            let nrm = held[k];
-            w[k] * (1.0 - nrm.dot(u).powi(2))
-        } else {
-            w[k]
-        }
-    };
+    let wu = |k: usize, u: DVec2| particle_mobility::<HOLD>(w, held, stuck, k, u);
     let rows = s0..s0 + n;
     let dir = &mut ch.dir[rows.clone()];
     let dir_b = &mut ch.dir_b[rows.clone()];
@@ -910,17 +935,7 @@ fn solve_rows<const HOLD: bool>(
     let w = &ch.node_w[nodes.clone()];
     let held = &ch.held[nodes.clone()];
     let stuck = &ch.stuck[nodes];
-    let wu = |k: usize, u: DVec2| {
-        if HOLD {
-            if stuck[k] {
-                return 0.0;
-            }
-            let nrm = held[k];
-            w[k] * (1.0 - nrm.dot(u).powi(2))
-        } else {
-            w[k]
-        }
-    };
+    let wu = |k: usize, u: DVec2| particle_mobility::<HOLD>(w, held, stuck, k, u);
     let rows = s0..s0 + n;
     let dir = &ch.dir[rows.clone()];
     let active = &ch.active[rows.clone()];
@@ -1060,14 +1075,12 @@ fn apply_corner_impulses(
         if b == usize::MAX || ch.corner_turn[row] == 0.0 || !ch.active[row] {
             continue;
         }
-        let bm = &model.bodies[b];
-        if bm.is_fixed() {
+        if model.bodies[b].is_fixed() {
             continue;
         }
         let p = (ch.dir[row] - ch.dir_b[row]) * ch.dp[row];
         let off = rot.of(b, state.body_angle[b]).rotate(ch.corner_local[row]);
-        state.body_velocity[b] += p * bm.inv_mass;
-        state.body_angular_velocity[b] += bm.inv_inertia * geom::cross(off, p);
+        body_impulse(model, state, b, p, off);
     }
 }
 
@@ -1100,14 +1113,9 @@ fn apply_particle_impulses(
             state.particle_velocity[i] += to_particle * ch.node_w[i];
             let b = ch.rest_body[i];
             let bm = &model.bodies[b];
-            let pn = to_body;
             if !bm.is_fixed() {
-                let off = scratch
-                    .rotations
-                    .of(b, state.body_angle[b])
-                    .rotate(ch.rest_local[i]);
-                state.body_velocity[b] += pn * bm.inv_mass;
-                state.body_angular_velocity[b] += bm.inv_inertia * geom::cross(off, pn);
+                let off = ch.rest_offset(&scratch.rotations, state, i);
+                body_impulse(model, state, b, to_body, off);
             }
         }
     }
@@ -1186,10 +1194,6 @@ pub(crate) fn end_substep(scratch: &mut Scratch, h: f64) {
 /// the forces wound up against each other until the wrap gave way at a corner, and the
 /// box twitched at 1-2 cm/s every few seconds.
 pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &Scratch, h: f64) {
-    if model.params.rope_hold_resting {
-        // The friction is inside the chain solve (`begin_stick_slip`).
-        return;
-    }
     let inv_h = 1.0 / h;
     for (ri, r) in model.ropes.iter().enumerate() {
         let n = r.segments;
@@ -1210,11 +1214,8 @@ pub(crate) fn update_rope_friction(model: &Model, state: &mut State, scratch: &S
                 * -inv_h;
             let load = (-pull.dot(nrm)).max(0.0);
             let t = perp(nrm);
-            let off = scratch
-                .rotations
-                .of(b, state.body_angle[b])
-                .rotate(ch.rest_local[i]);
-            let mu = bm.rope_friction.unwrap_or(r.body_friction);
+            let off = ch.rest_offset(&scratch.rotations, state, i);
+            let mu = friction_of(model, r, b);
             let (t, bound) = if model.params.rope_segment_contact {
                 capstan_bound(ch, s0 + k, mu, load, t, inv_h)
             } else {
@@ -1251,7 +1252,7 @@ fn capstan_bound(
 ) -> (DVec2, f64) {
     let (u0, u1) = (ch.dir_b[row - 1], ch.dir[row]);
     let tangent = (u0 + u1).try_normalize().unwrap_or(fallback);
-    let shared = 0.5 * (ch.corner_turn[row - 1] + ch.corner_turn[row]);
+    let (own, shared) = node_turn(ch, row);
     if load <= 0.0 && shared == 0.0 {
         return (tangent, 0.0);
     }
@@ -1259,6 +1260,5 @@ fn capstan_bound(
         (-ch.lambda[row - 1] * inv_h).max(0.0),
         (-ch.lambda[row] * inv_h).max(0.0),
     );
-    let turn = geom::cross(u0, u1).abs().atan2(u0.dot(u1)) + shared;
-    (tangent, (t0 + t1) * (0.5 * mu * turn).tanh())
+    (tangent, (t0 + t1) * (0.5 * mu * (own + shared)).tanh())
 }

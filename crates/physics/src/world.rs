@@ -125,6 +125,14 @@ pub(crate) fn body_shift(model: &Model, state: &mut State, i: usize, p: DVec2, r
     state.body_angle[i] += b.inv_inertia * geom::cross(r, p);
 }
 
+/// Applies a velocity impulse `p` (N·s) at world offset `r` (m) to body `i`.
+#[inline(always)]
+pub(crate) fn body_impulse(model: &Model, state: &mut State, i: usize, p: DVec2, r: DVec2) {
+    let b = &model.bodies[i];
+    state.body_velocity[i] += p * b.inv_mass;
+    state.body_angular_velocity[i] += b.inv_inertia * geom::cross(r, p);
+}
+
 /// Applies a velocity impulse `p` (N·s) at offset `r` to body `i`, and moves its position by
 /// the velocity change times `h` so the substep's positions stay consistent with it.
 #[inline(always)]
@@ -366,7 +374,9 @@ impl World {
     /// Each of the `substeps` substeps of length h runs, in order:
     /// 1. **integrate**: external forces into velocities;
     /// 2. **rope velocities**: the direct (tridiagonal) velocity solve of every rope, with
-    ///    the friction force each particle resting on a body carries (with
+    ///    each particle resting on a body sticking to it or sliding at its capstan bound,
+    ///    settled in up to four solves (`SolverParams::rope_hold_resting`; off, the
+    ///    friction force each resting particle carries instead) (with
     ///    `SolverParams::rope_segment_contact`, segments holding a body's corner wrap it
     ///    as pulley rows of this solve);
     /// 3. **predict** positions from velocities;
@@ -381,8 +391,9 @@ impl World {
     /// 10. **floor friction**: every body's support points and every rope particle, then
     ///     a second pass of the body pairs' friction (their total still within μ·λₙ/h);
     /// 11. **body drives**: robot wheels, force-limited, after the floor;
-    /// 12. **rope friction**: resting rope particles update the friction force they carry
-    ///     (bounded by μ·N), from their sliding on the body as the substep ends;
+    /// 12. **rope friction** (`SolverParams::rope_hold_resting` off): resting rope
+    ///     particles update the friction force they carry (bounded by μ·N), from their
+    ///     sliding on the body as the substep ends;
     /// 13. **tied nodes** follow their anchors.
     ///
     /// Then the step's forces are averaged and the state is checked for numerical trouble.
@@ -418,7 +429,10 @@ impl World {
             );
             self.solve_body_drives(h);
             // From the velocities the substep ends with: a body the floor holds is still.
-            rope::update_rope_friction(&self.model, &mut self.state, &self.scratch, h);
+            // With the friction inside the chain solve there is no force to carry.
+            if !self.model.params.rope_hold_resting {
+                rope::update_rope_friction(&self.model, &mut self.state, &self.scratch, h);
+            }
             rope::end_substep(&mut self.scratch, h);
             self.sync_tied_nodes();
         }
