@@ -80,6 +80,14 @@ pub(crate) struct ChainScratch {
     /// substep's directions, set after the first solve (the later passes do not move the
     /// particles).
     capstan: Vec<f64>,
+    /// Per particle (`rope_hold_resting`): the friction coefficient `capstan` was computed
+    /// for in the last substep, NaN if it was not held then. The directions do not change
+    /// between that substep's solve and the next substep's start, so there the factor is
+    /// reused rather than computed again (its atan2, tanh and cos were a tenth of a trial).
+    capstan_mu: Vec<f64>,
+    /// The particles of the rope being solved that are held in this substep
+    /// (`rope_hold_resting`), in order along it: the stick–slip passes visit only these.
+    held_list: Vec<usize>,
     /// Per particle: the outward normal of the body it rested on (within a quarter of the
     /// rope's radius of it) after the last contact projection, zero if none; see
     /// [`update_rope_friction`].
@@ -127,6 +135,8 @@ impl ChainScratch {
             flipped: vec![false; particles],
             dirty: vec![false; particles],
             capstan: vec![0.0; particles],
+            capstan_mu: vec![f64::NAN; particles],
+            held_list: Vec::with_capacity(particles),
             rest_normal: vec![DVec2::ZERO; particles],
             rest_body: vec![0; particles],
             under_body: vec![usize::MAX; particles],
@@ -328,12 +338,10 @@ pub(crate) fn solve_chain_velocities(
             solve_chain_system::<true>(
                 model, state, ch, r, s0, start, end, alpha, beta, inv_h, corners,
             );
-            for k in 1..n {
-                let i = first + k;
-                if ch.held[i] != DVec2::ZERO {
-                    ch.capstan[i] =
-                        capstan_factor(ch, s0 + k, friction_of(model, r, ch.rest_body[i]));
-                }
+            for &i in &ch.held_list {
+                let mu = friction_of(model, r, ch.rest_body[i]);
+                ch.capstan[i] = capstan_factor(ch, s0 + i - first, mu);
+                ch.capstan_mu[i] = mu;
             }
             for _ in 1..STICK_SLIP_PASSES {
                 let released = release_pulled_off(state, ch, r, s0);
@@ -419,6 +427,7 @@ fn begin_stick_slip(
     h: f64,
 ) {
     let (n, first) = (r.segments, r.first);
+    ch.held_list.clear();
     for k in 0..=n {
         let i = first + k;
         let nrm = if k > 0 && k < n && model.particle_inv_mass[i] > 0.0 {
@@ -427,13 +436,16 @@ fn begin_stick_slip(
             DVec2::ZERO
         };
         ch.held[i] = nrm;
+        if nrm == DVec2::ZERO {
+            ch.stuck[i] = false;
+            ch.capstan_mu[i] = f64::NAN;
+            continue;
+        }
+        // The passes read slide, flipped and dirty of held particles only.
+        ch.held_list.push(i);
         ch.slide[i] = 0.0;
         ch.flipped[i] = false;
         ch.dirty[i] = false;
-        if nrm == DVec2::ZERO {
-            ch.stuck[i] = false;
-            continue;
-        }
         let b = ch.rest_body[i];
         let off = ch.rest_offset(rot, state, i);
         let t = perp(nrm);
@@ -445,7 +457,17 @@ fn begin_stick_slip(
         state.particle_velocity[i] -= nrm * vn;
         let vt = (state.particle_velocity[i] - v_body).dot(t);
         let mu = friction_of(model, r, b);
-        let bound = capstan_impulse(ch, s0 + k, mu, h, |row| ch.tension_prev[row]);
+        let factor = if ch.capstan_mu[i] == mu {
+            ch.capstan[i]
+        } else {
+            capstan_factor(ch, s0 + k, mu)
+        };
+        let bound = capstan_impulse(
+            ch.tension_prev[s0 + k - 1],
+            ch.tension_prev[s0 + k],
+            factor,
+            h,
+        );
         if bound <= 0.0 {
             // Where the rope does not turn (along a face) it has no friction to stick with.
             ch.stuck[i] = false;
@@ -505,22 +527,17 @@ fn friction_of(model: &Model, r: &RopeModel, b: usize) -> f64 {
     model.bodies[b].rope_friction.unwrap_or(r.body_friction)
 }
 
-/// The capstan bound of the particle between segments `row − 1` and `row` as an impulse
-/// along the rope's tangent over the substep, N·s: (T₋ + T₊)·tanh(μ·Δθ/2)·cos(Δθ₀/2)·h,
-/// with the tensions `tension(row)`, N, Δθ the turn the rope takes at the particle (plus
+/// The capstan bound of a particle between two segments as an impulse along the rope's
+/// tangent over the substep, N·s: (T₋ + T₊)·tanh(μ·Δθ/2)·cos(Δθ₀/2)·h, with the
+/// segments' tensions `t_before` and `t_after` (T₋, T₊), N, and `factor` the particle's
+/// [`capstan_factor`] tanh(μ·Δθ/2)·cos(Δθ₀/2): Δθ the turn the rope takes at it (plus
 /// half of each neighbouring pulley row's turn, as in [`capstan_bound`]) and Δθ₀ its own
 /// turn there. The two segments meet the tangent (their bisector) at Δθ₀/2, so an impulse
 /// F along it changes the tension by F/cos(Δθ₀/2): the bound lets T₊ − T₋ reach
 /// (T₋ + T₊)·tanh(μ·Δθ/2), i.e. T₊/T₋ = e^(μ·Δθ), whatever the segment length.
 #[inline(always)]
-fn capstan_impulse(
-    ch: &ChainScratch,
-    row: usize,
-    mu: f64,
-    h: f64,
-    tension: impl Fn(usize) -> f64,
-) -> f64 {
-    (tension(row - 1) + tension(row)).max(0.0) * capstan_factor(ch, row, mu) * h
+fn capstan_impulse(t_before: f64, t_after: f64, factor: f64, h: f64) -> f64 {
+    (t_before + t_after).max(0.0) * factor * h
 }
 
 /// tanh(μ·Δθ/2)·cos(Δθ₀/2) of [`capstan_impulse`] for the particle between segments
@@ -564,8 +581,9 @@ fn update_stick_slip(
 ) -> bool {
     let inv_h = 1.0 / h;
     let mut any = false;
-    for k in 1..r.segments {
-        let i = r.first + k;
+    for j in 0..ch.held_list.len() {
+        let i = ch.held_list[j];
+        let k = i - r.first;
         let nrm = ch.held[i];
         if nrm == DVec2::ZERO {
             continue;
@@ -641,23 +659,26 @@ fn resolve_dirty_stretches(
     let (n, first) = (r.segments, r.first);
     // Stretch [a, b) of rows: from node a (the start, or a stuck particle) to node b (the
     // end, or the next stuck particle).
+    // Only held particles can be stuck or dirty: the boundaries are among them and the end.
     let mut a = 0;
     let mut dirty = false;
-    for node in 0..=n {
+    for j in 0..=ch.held_list.len() {
+        let node = ch.held_list.get(j).map_or(n, |&i| i - first);
         let i = first + node;
-        dirty |= ch.dirty[i];
-        let boundary = node == n || (node > 0 && ch.stuck[i]);
-        if !boundary {
+        let here = node < n && ch.dirty[i];
+        dirty |= here;
+        if node < n && !ch.stuck[i] {
             continue;
         }
         if dirty && node > a {
             solve_rows::<true>(model, state, ch, r, s0, start, end, alpha, a, node);
         }
         // A stuck particle that changed bounds the next stretch too.
-        dirty = ch.dirty[i];
+        dirty = here;
         a = node;
     }
-    for i in first..=first + n {
+    for j in 0..ch.held_list.len() {
+        let i = ch.held_list[j];
         ch.dirty[i] = false;
     }
 }
@@ -668,13 +689,13 @@ fn resolve_dirty_stretches(
 /// stick nor friction.
 fn release_pulled_off(state: &mut State, ch: &mut ChainScratch, r: &RopeModel, s0: usize) -> bool {
     let mut any = false;
-    for k in 1..r.segments {
-        let i = r.first + k;
+    for j in 0..ch.held_list.len() {
+        let i = ch.held_list[j];
         let n = ch.held[i];
         if n == DVec2::ZERO {
             continue;
         }
-        if chain_impulse_on(ch, s0, k).dot(n) > 0.0 {
+        if chain_impulse_on(ch, s0, i - r.first).dot(n) > 0.0 {
             ch.held[i] = DVec2::ZERO;
             ch.stuck[i] = false;
             state.particle_velocity[i] -= perp(n) * (ch.slide[i] * ch.node_w[i]);
