@@ -42,8 +42,8 @@
 //! share in the weights 1/wᵢ). A body none of whose points lies in a patch, or one not
 //! [`crate::BodyDef::on_floor_patches`], is solved exactly as without patches.
 //!
-//! Rope particles: each feels μ_floor·m·g against its velocity, the same way (patches do not
-//! act on them).
+//! Rope particles: each feels μ_floor·m·g against its velocity, the same way, with μ_floor
+//! times the multiplier of the patch it lies in.
 
 use crate::model::{BodyModel, Model};
 use crate::state::State;
@@ -149,13 +149,18 @@ pub(crate) fn solve_floor_friction(
     // its stabilised mass (see `rope`): under tension that mass is several times m, and a
     // bound on the velocity change alone lets the floor hold 3.4× its Coulomb force in
     // tension (a 70 N rope reads up to 71.1 N along it).
+    let patches = &model.floor_patches[..];
     for r in &model.ropes {
         for i in r.first..r.first + r.nodes() {
             if model.particle_inv_mass[i] == 0.0 {
                 continue;
             }
-            let dv_max =
-                r.floor_friction * g * h * model.particle_mass[i] * scratch.chain.particle_w(i);
+            let mu = if patches.is_empty() {
+                r.floor_friction
+            } else {
+                r.floor_friction * crate::FloorPatch::scale_at(patches, state.particle_position[i])
+            };
+            let dv_max = mu * g * h * model.particle_mass[i] * scratch.chain.particle_w(i);
             let v = state.particle_velocity[i];
             let s = v.length();
             let dv = if s <= dv_max { -v } else { -v * (dv_max / s) };

@@ -383,6 +383,68 @@ pub fn spin_down() -> LawRow {
     )
 }
 
+/// The friction multiplier of the patch in [`floor_patch`].
+pub const PATCH_SCALE: f64 = 0.5;
+/// The radius of that patch, centred on the box's start, m: the sliding box (about 2 m in
+/// 2 s) stays on it.
+const PATCH_RADIUS_M: f64 = 10.0;
+
+/// A 10 kg box (μs 0.5, μk 0.4) wholly on a floor patch of multiplier k = [`PATCH_SCALE`]
+/// feels its friction scaled by k: pulled at 0.99·k·μs·m·g it holds still for 2 s (side
+/// condition: drift below 1 µm), and at 1.2·k·μs·m·g it accelerates at (F − k·μk·m·g)/m,
+/// measured from its velocity change over the second 1 s (tolerance 2 %).
+pub fn floor_patch() -> LawRow {
+    let k = PATCH_SCALE;
+    let f_hold = 0.99 * k * MU_S * BOX_MASS * G;
+    let f_slide = 1.2 * k * MU_S * BOX_MASS * G;
+    let expected = (f_slide - k * MU_K * BOX_MASS * G) / BOX_MASS;
+    let on_patch = || {
+        let mut b = WorldBuilder::new();
+        b.add_body(
+            BodyDef::rectangle(0.5, 0.4, BOX_MASS, DVec2::ZERO, 0.0)
+                .with_floor_friction(MU_S, MU_K),
+        );
+        b.add_floor_patch(crate::FloorPatch {
+            centre: DVec2::ZERO,
+            radius: PATCH_RADIUS_M,
+            scale: k,
+        });
+        build(b)
+    };
+    let outcome = (|| {
+        let mut w = on_patch()?;
+        w.set_body_wrench(BOX, DVec2::new(f_hold, 0.0), 0.0);
+        let n = (1.0 / w.model().params.timestep).round() as usize;
+        steps(&mut w, 2 * n)?;
+        let drift = w.state().body_position[0].length();
+        let mut w = on_patch()?;
+        w.set_body_wrench(BOX, DVec2::new(f_slide, 0.0), 0.0);
+        steps(&mut w, n)?;
+        let v1 = w.state().body_velocity[0].x;
+        steps(&mut w, n)?;
+        let v2 = w.state().body_velocity[0].x;
+        let a = (v2 - v1) / (n as f64 * w.model().params.timestep);
+        Ok(Measured::new(
+            a,
+            format!(
+                "10 kg box, μs = {MU_S}, μk = {MU_K}, on a patch of {k} (r = {PATCH_RADIUS_M} m): F = {f_slide:.3} N, a from v(2 s) − v(1 s); at {f_hold:.3} N it drifted {drift:.1e} m in 2 s"
+            ),
+        )
+        .require(drift < 1e-6, || {
+            format!("drifted {drift:e} m at 0.99·k·μs·m·g (≥ 1e-6)")
+        }))
+    })();
+    row(
+        format!(
+            "floor patch ×{k}: held at 0.99·k·μs·m·g, kinetic acceleration (F − k·μk·m·g)/m at F = 1.2·k·μs·m·g (m/s²)"
+        ),
+        expected,
+        0.02,
+        Scale::Relative,
+        outcome,
+    )
+}
+
 /// The friction coefficients of [`capstan`] in [`all`].
 pub const CAPSTAN_MUS: [f64; 2] = [0.1, 0.3];
 /// The wrap angles of [`capstan`] in [`all`], degrees.
@@ -983,7 +1045,8 @@ pub fn determinism() -> LawRow {
 }
 
 /// Every law, in a fixed order: static hold, kinetic acceleration (for each of
-/// [`KINETIC_PULL_FACTORS`]), stopping distance, kinetic hold, spin-down, capstan (for each
+/// [`KINETIC_PULL_FACTORS`]), stopping distance, kinetic hold, spin-down, floor patch,
+/// capstan (for each
 /// of [`CAPSTAN_MUS`] × [`CAPSTAN_ANGLES_DEG`]), sliding wraps ([`SLIDING_WRAPS`]), rope
 /// stretch, rope tension, elastic strain, heavy-box drag, tow through contact, rest, energy,
 /// determinism. About a second in release.
@@ -997,6 +1060,7 @@ pub fn all() -> Vec<LawRow> {
     rows.push(kinetic_stopping_distance());
     rows.push(kinetic_hold());
     rows.push(spin_down());
+    rows.push(floor_patch());
     for mu in CAPSTAN_MUS {
         for phi in CAPSTAN_ANGLES_DEG {
             rows.push(capstan(mu, phi));

@@ -248,6 +248,12 @@ impl World {
         &self.state
     }
 
+    /// The multiplier of the floor's friction at world point `p` (m): that of the first
+    /// [`crate::FloorPatch`] holding it, 1 outside them all (dimensionless).
+    pub fn floor_scale_at(&self, p: DVec2) -> f64 {
+        crate::FloorPatch::scale_at(&self.model.floor_patches, p)
+    }
+
     /// Simulated time, s.
     pub fn time(&self) -> f64 {
         self.state.time

@@ -83,12 +83,12 @@ mod tests {
         };
         let cmd = Command::drive(0.3, 1.0);
         let mut level = 1.0;
-        let full = drive_for(&spec, level, &cmd).0.max_force.x;
+        let full = drive_for(&spec, level, 1.0, &cmd).0.max_force.x;
         // Ten steps of a full-force push at 0.3 m/s for 1 s each.
         for _ in 0..10 {
             level = d.after(level, motor_work_j(full, 0.3, 0.0, 0.0, 0.0, 1.0));
         }
-        let later = drive_for(&spec, level, &cmd).0.max_force.x;
+        let later = drive_for(&spec, level, 1.0, &cmd).0.max_force.x;
         let expected = full * (1.0 - 10.0 * full * 0.3 / 5000.0);
         assert!(later < full, "{later} vs {full}");
         assert!((later - expected).abs() < 1e-9, "{later} vs {expected}");

@@ -87,7 +87,16 @@ impl Robot {
 }
 
 /// The body drive and turning bias torque (N·m) that carry out `cmd` on a robot of `spec`
-/// with `battery` (0–1).
+/// with `battery` (0–1) on floor whose friction multiplier under it is `grip` (1 on the lab's
+/// floor, a [`physics::FloorPatch`]'s scale on one).
+///
+/// The tyres' grip scales with the floor's friction: the drive's limits below were measured
+/// on the lab's floor, where the tyres carry the motor's full force, so at `grip` k < 1 the
+/// forward force, turning torque and holding torque limits are k times theirs (the wheels
+/// slip at k times the force) and the sideways grip is k times `lateral_grip_n`; on rougher
+/// floor (k > 1) the sideways grip grows with k while the motor's limits stay (a rougher
+/// floor does not make the motor stronger). The steering's own friction
+/// (`turn_friction_nm`) is in the gears, not on the floor, and does not change.
 ///
 /// - Forward [`Axis::Velocity`]: the target with a limit of power × battery × full force
 ///   (the motor's net force: the drive train's rolling resistance is the body's floor
@@ -100,8 +109,10 @@ impl Robot {
 ///   by the battery) and a motor torque of power × battery × full torque, so the robot turns
 ///   only when the rope adds enough torque to break away: rotational compliance.
 /// - Sideways: held at the wheels' grip.
-pub fn drive_for(spec: &RobotSpec, battery: f64, cmd: &Command) -> (BodyDrive, f64) {
-    let b = battery.clamp(0.0, 1.0);
+pub fn drive_for(spec: &RobotSpec, battery: f64, grip: f64, cmd: &Command) -> (BodyDrive, f64) {
+    let grip = if grip.is_finite() { grip.max(0.0) } else { 1.0 };
+    // The battery and the tyres' slip both scale the motor's limits.
+    let b = battery.clamp(0.0, 1.0) * grip.min(1.0);
     let (vx, fx) = match cmd.forward {
         Axis::Velocity { target, power } => (target, power.clamp(0.0, 1.0) * b * spec.max_force_n),
         Axis::Bias { power } => (power.signum(), power.abs().min(1.0) * b * spec.max_force_n),
@@ -126,7 +137,7 @@ pub fn drive_for(spec: &RobotSpec, battery: f64, cmd: &Command) -> (BodyDrive, f
         BodyDrive {
             velocity: DVec2::new(finite(vx), 0.0),
             angular_velocity: finite(w),
-            max_force: DVec2::new(finite(fx), spec.lateral_grip_n),
+            max_force: DVec2::new(finite(fx), grip * spec.lateral_grip_n),
             max_torque: finite(tmax),
             frame: physics::DriveFrame::Body,
         },
@@ -199,7 +210,9 @@ impl Rig {
     /// Applies `cmd` to robot `i`'s drive.
     pub fn command(&mut self, i: usize, cmd: Command) {
         let r = &mut self.robots[i];
-        let (drive, bias) = drive_for(&r.spec, r.battery, &cmd);
+        let at = self.world.state().body_position[r.body.index()];
+        let grip = self.world.floor_scale_at(at);
+        let (drive, bias) = drive_for(&r.spec, r.battery, grip, &cmd);
         r.cmd = cmd;
         r.bias_nm = bias;
         self.world.set_body_drive(r.body, Some(drive));
@@ -348,5 +361,42 @@ impl Rig {
                 .iter()
                 .fold(0.0_f64, |a, &b| a.max(b))
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::RobotSpec;
+
+    #[test]
+    fn the_floor_under_a_robot_scales_its_tyres_grip() {
+        let spec = RobotSpec::b14();
+        let cmd = Command {
+            forward: Axis::Velocity {
+                target: 0.3,
+                power: 1.0,
+            },
+            turn: Axis::Velocity {
+                target: 0.5,
+                power: 1.0,
+            },
+        };
+        let (lab, _) = drive_for(&spec, 0.8, 1.0, &cmd);
+        assert_eq!(lab.max_force.x, 0.8 * spec.max_force_n);
+        assert_eq!(lab.max_force.y, spec.lateral_grip_n);
+        assert_eq!(lab.max_torque, 0.8 * spec.max_torque_nm);
+        // Slippery floor: every limit on the floor falls with the grip.
+        let (ice, _) = drive_for(&spec, 0.8, 0.25, &cmd);
+        assert!((ice.max_force.x - 0.25 * lab.max_force.x).abs() < 1e-12);
+        assert!((ice.max_force.y - 0.25 * lab.max_force.y).abs() < 1e-12);
+        assert!((ice.max_torque - 0.25 * lab.max_torque).abs() < 1e-12);
+        // Rough floor: more sideways grip, the motor no stronger.
+        let (rough, _) = drive_for(&spec, 0.8, 3.0, &cmd);
+        assert_eq!(rough.max_force.x, lab.max_force.x);
+        assert_eq!(rough.max_torque, lab.max_torque);
+        assert!((rough.max_force.y - 3.0 * lab.max_force.y).abs() < 1e-9);
+        // Nonsense grip reads as the lab's floor, never as a NaN limit.
+        assert_eq!(drive_for(&spec, 0.8, f64::NAN, &cmd).0, lab);
     }
 }

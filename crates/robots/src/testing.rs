@@ -3,14 +3,28 @@
 use crate::model::RobotSpec;
 use crate::rig::{Rig, Robot};
 use control::{Command, Controller, EventSink, Observation};
-use physics::{DVec2, RopeDef, RopeEnd, WorldBuilder};
+use physics::{DVec2, FloorPatch, RopeDef, RopeEnd, WorldBuilder};
 
 /// Two B14s, Bonnie at (−d/2, 0) facing east and Clyde at (d/2, 0) facing west, tied front
 /// rim to front rim by a straight rope of `slack_m` m more than the gap (40 segments), with
 /// the given batteries; nothing else in the world.
 pub fn two_b14_on_a_rope(d: f64, slack_m: f64, battery: [f64; 2], seed: u64) -> Rig {
+    two_b14_on_a_rope_over(d, slack_m, battery, seed, &[])
+}
+
+/// [`two_b14_on_a_rope`] on a floor with `patches`.
+pub fn two_b14_on_a_rope_over(
+    d: f64,
+    slack_m: f64,
+    battery: [f64; 2],
+    seed: u64,
+    patches: &[FloorPatch],
+) -> Rig {
     let spec = RobotSpec::b14();
     let mut b = WorldBuilder::new();
+    for &p in patches {
+        b.add_floor_patch(p);
+    }
     let bonnie = b.add_body(spec.body_def(DVec2::new(-0.5 * d, 0.0), 0.0));
     let clyde = b.add_body(spec.body_def(DVec2::new(0.5 * d, 0.0), std::f64::consts::PI));
     let rim = spec.front_rim();

@@ -53,8 +53,11 @@
 //!   default the rectangle holding the boxes' and robots' start positions grown by 1 m),
 //!   its radius (`floor.radius_m`, m, in (0, 100]) and its friction multiplier
 //!   (`floor.friction_scale`, in [0, 10]) drawn per patch. A box's support point inside a
-//!   patch has its μs and μk multiplied ([`physics::FloorPatch`]); the robots' rolling
-//!   resistance is not a floor property and the patches leave it alone.
+//!   patch has its μs and μk multiplied ([`physics::FloorPatch`]), a rope particle inside
+//!   one its floor μ, and a robot on one has its tyres' grip scaled ([`robots::drive_for`]:
+//!   below 1 its drive's force and torque limits and sideways grip fall with the
+//!   multiplier; above 1 only the sideways grip grows). The robots' rolling resistance is
+//!   not a floor property and the patches leave it alone.
 //!
 //! The draws come from a ChaCha8 stream of their own, seeded from the scenario's `seed`
 //! (a trial's seed), so they are deterministic and independent of the sensor noise. The

@@ -454,7 +454,8 @@ impl Scenario {
             let spec = robots::RobotSpec::of(r.kind);
             let mut def = spec.body_def(DVec2::new(r.pose[0], r.pose[1]), r.pose[2].to_radians());
             // A robot's floor friction is its drive's rolling resistance, not a property of
-            // the floor (the wheels' grip is inside the drive's force limit).
+            // the floor; the patches reach its tyres through its drive's limits instead
+            // (`robots::drive_for`'s grip).
             def.on_floor_patches = false;
             robot_bodies.push(b.add_body(def));
         }

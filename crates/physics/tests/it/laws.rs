@@ -59,6 +59,13 @@ fn a_spin_down_of_a_disk() {
     check(validation::spin_down());
 }
 
+/// (a) A box wholly on a floor patch holds below k·μs·m·g and slides at (F − k·μk·m·g)/m
+/// above it.
+#[test]
+fn a_floor_patch_scales_the_friction_laws() {
+    check(validation::floor_patch());
+}
+
 /// (a) Sliding and turning couple: a box pulled sideways at a corner, hard enough to move,
 /// both slides and turns; pulled through its centre, it only slides.
 #[test]
@@ -255,7 +262,7 @@ fn validation_rows_are_consistent() {
     assert_eq!(
         rows.len(),
         1 + validation::KINETIC_PULL_FACTORS.len()
-            + 3
+            + 4 // stopping distance, kinetic hold, spin-down, floor patch
             + validation::CAPSTAN_MUS.len() * validation::CAPSTAN_ANGLES_DEG.len()
             + 2 * validation::SLIDING_WRAPS.len() // the default rope and the corrected option
             + 8

@@ -205,3 +205,48 @@ fn a_bodys_own_rope_friction_replaces_the_ropes() {
     assert!(held.abs() < 0.02, "held: fell {held} m");
     assert!(fell > 0.05, "slipped: fell {fell} m");
 }
+
+/// A rope's floor friction follows the patches under it: a 2 m rope (0.1 kg, floor μ 0.3)
+/// dragged along its length by a 1 kg puller at 5 N accelerates at
+/// (F − k·μ·m_rope·g)/(m_puller + m_rope) on a patch of multiplier k under all of it, within
+/// 2 %: frictionless at k = 0, three times the drag at k = 3, the bare floor's at k = 1.
+#[test]
+fn a_rope_on_a_patch_drags_with_the_patch_friction() {
+    let (force, puller_kg, mu) = (5.0, 1.0, 0.3);
+    let accel = |patches: &[FloorPatch]| {
+        let mut b = WorldBuilder::new();
+        let p = b.add_puller(PullerDef {
+            position: DVec2::ZERO,
+            mass: puller_kg,
+            drive: Drive::Force(DVec2::new(-force, 0.0)),
+        });
+        let mut rope = RopeDef::new(vec![DVec2::ZERO, DVec2::new(2.0, 0.0)], 40)
+            .with_ends(RopeEnd::Puller(p), RopeEnd::Free);
+        rope.floor_friction = mu;
+        let rope_kg = rope.linear_density * 2.0;
+        b.add_rope(rope);
+        for &q in patches {
+            b.add_floor_patch(q);
+        }
+        let mut w = b.build().unwrap();
+        let n = (1.0 / w.model().params.timestep).round() as usize;
+        w.step_n(n).unwrap();
+        let v1 = w.state().puller_velocity[0].x;
+        w.step_n(n).unwrap();
+        let v2 = w.state().puller_velocity[0].x;
+        ((v1 - v2) / (n as f64 * w.model().params.timestep), rope_kg)
+    };
+    for k in [0.0, 1.0, 3.0] {
+        let patches = if k == 1.0 {
+            vec![]
+        } else {
+            vec![patch(0.0, 0.0, 100.0, k)]
+        };
+        let (a, rope_kg) = accel(&patches);
+        let expected = (force - k * mu * rope_kg * G) / (puller_kg + rope_kg);
+        assert!(
+            (a - expected).abs() < 0.02 * expected,
+            "k = {k}: {a:.4} m/s² vs {expected:.4}"
+        );
+    }
+}

@@ -4,7 +4,8 @@
 
 use control::signals::StopDetector;
 use control::{Command, Controller, STOP_SIGNAL_RATIO};
-use robots::testing::{two_b14_on_a_rope, Constant};
+use physics::{DVec2, FloorPatch};
+use robots::testing::{two_b14_on_a_rope, two_b14_on_a_rope_over, Constant};
 
 const TOW: f64 = 0.15;
 
@@ -12,7 +13,17 @@ const TOW: f64 = 0.15;
 /// Bonnie's true travel (m), Clyde's observations and the mean of the rope's largest
 /// segment tension over the last 2 s (N).
 fn tow(bonnie: Command, battery: [f64; 2], seconds: f64) -> (f64, Vec<control::Observation>, f64) {
-    let mut rig = two_b14_on_a_rope(2.0, 0.02, battery, 7);
+    tow_over(bonnie, battery, seconds, &[])
+}
+
+/// [`tow`] on a floor with `patches`.
+fn tow_over(
+    bonnie: Command,
+    battery: [f64; 2],
+    seconds: f64,
+    patches: &[FloorPatch],
+) -> (f64, Vec<control::Observation>, f64) {
+    let mut rig = two_b14_on_a_rope_over(2.0, 0.02, battery, 7, patches);
     let x0 = rig.world.state().body_position[0].x;
     let mut b = Constant::new(bonnie);
     let mut c = Constant::new(Command::drive(-TOW, 0.8));
@@ -79,6 +90,36 @@ fn flat_battery_dig_in_is_missed() {
     eprintln!("flat battery dig in: dragged {travel:.3} m");
     assert!(travel > 0.3, "Bonnie held at 30 % battery: {travel:.3} m");
     assert!(!stop_noticed(&seen), "the weak stop signal was noticed");
+}
+
+/// A patch of floor under Bonnie only (x from −3 to 0 m; Clyde starts at +1 m and ends
+/// near +0.1 m), of friction multiplier `k`.
+fn patch_under_bonnie(k: f64) -> [FloorPatch; 1] {
+    [FloorPatch {
+        centre: DVec2::new(-1.5, 0.0),
+        radius: 1.5,
+        scale: k,
+    }]
+}
+
+#[test]
+fn dig_in_on_a_slippery_patch_is_missed() {
+    // On floor that holds her tyres 0.3 times as hard, Bonnie's wheels slip at 0.3 × 150 N
+    // = 45 N, as with a 30 % battery: Clyde's 120 N drags her on.
+    let (travel, seen, _) = tow_over(Command::DORMANT, [1.0, 1.0], 6.0, &patch_under_bonnie(0.3));
+    eprintln!("dig in on a 0.3 patch: dragged {travel:.3} m");
+    assert!(
+        travel > 0.3,
+        "Bonnie held on the slippery patch: {travel:.3} m"
+    );
+    assert!(!stop_noticed(&seen), "the slipping dig-in was noticed");
+    // Rougher floor does not make her motor stronger, and she holds as on the lab's floor.
+    let (travel, seen, _) = tow_over(Command::DORMANT, [1.0, 1.0], 6.0, &patch_under_bonnie(2.0));
+    assert!(
+        travel.abs() < 0.05,
+        "Bonnie was dragged {travel:.3} m on rough floor"
+    );
+    assert!(stop_noticed(&seen), "Clyde did not notice the stop signal");
 }
 
 #[test]
