@@ -83,7 +83,7 @@ pub(crate) struct ChainScratch {
     /// Per particle (`rope_hold_resting`): the friction coefficient `capstan` was computed
     /// for in the last substep, NaN if it was not held then. The directions do not change
     /// between that substep's solve and the next substep's start, so there the factor is
-    /// reused rather than computed again (its atan2, tanh and cos were a tenth of a trial).
+    /// reused rather than computed again (its atan2, tanh and cos were about 8 % of a trial).
     capstan_mu: Vec<f64>,
     /// The particles of the rope being solved that are held in this substep
     /// (`rope_hold_resting`), in order along it: the stick–slip passes visit only these.
