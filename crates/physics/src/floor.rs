@@ -149,18 +149,19 @@ pub(crate) fn solve_floor_friction(
     // its stabilised mass (see `rope`): under tension that mass is several times m, and a
     // bound on the velocity change alone lets the floor hold 3.4× its Coulomb force in
     // tension (a 70 N rope reads up to 71.1 N along it).
-    let patches = &model.floor_patches[..];
     for r in &model.ropes {
         for i in r.first..r.first + r.nodes() {
             if model.particle_inv_mass[i] == 0.0 {
                 continue;
             }
-            let mu = if patches.is_empty() {
-                r.floor_friction
-            } else {
-                r.floor_friction * crate::FloorPatch::scale_at(patches, state.particle_position[i])
-            };
-            let dv_max = mu * g * h * model.particle_mass[i] * scratch.chain.particle_w(i);
+            let scale =
+                crate::FloorPatch::scale_at(&model.floor_patches, state.particle_position[i]);
+            let dv_max = r.floor_friction
+                * scale
+                * g
+                * h
+                * model.particle_mass[i]
+                * scratch.chain.particle_w(i);
             let v = state.particle_velocity[i];
             let s = v.length();
             let dv = if s <= dv_max { -v } else { -v * (dv_max / s) };

@@ -477,8 +477,7 @@ fn begin_stick_slip(
         } else {
             // Sliding: friction against the sliding, at the last substep's bound.
             ch.stuck[i] = false;
-            ch.slide[i] = -vt.signum() * bound;
-            state.particle_velocity[i] += t * (ch.slide[i] * ch.node_w[i]);
+            set_slide(state, ch, i, t, -vt.signum() * bound);
         }
     }
 }
@@ -513,6 +512,14 @@ const ROPE_TURN_FOR_HOLD: f64 = 1e-3;
 /// Relative speed along the body below which a particle that comes to rest on it sticks,
 /// m/s.
 const STICK_SPEED: f64 = 1e-4;
+
+/// Sets held particle `i`'s friction impulse along the body's tangent `t` to `slide` (N·s),
+/// moving it by the change.
+#[inline(always)]
+fn set_slide(state: &mut State, ch: &mut ChainScratch, i: usize, t: DVec2, slide: f64) {
+    state.particle_velocity[i] += t * ((slide - ch.slide[i]) * ch.node_w[i]);
+    ch.slide[i] = slide;
+}
 
 /// Makes particle `i` move with the body along its tangent `t`: takes away its relative
 /// tangential speed `vt` (m/s).
@@ -592,14 +599,13 @@ fn update_stick_slip(
         let pull = chain_impulse_on(ch, s0, k).dot(t);
         let b = ch.rest_body[i];
         let (t0, t1) = (-ch.dp[s0 + k - 1] * inv_h, -ch.dp[s0 + k] * inv_h);
-        let bound = (t0 + t1).max(0.0) * ch.capstan[i] * h;
+        let bound = capstan_impulse(t0, t1, ch.capstan[i], h);
         let mut changed = false;
         if ch.stuck[i] {
             if pull.abs() > bound && !ch.flipped[i] {
                 ch.stuck[i] = false;
                 ch.flipped[i] = true;
-                ch.slide[i] = -pull.signum() * bound;
-                state.particle_velocity[i] += t * (ch.slide[i] * ch.node_w[i]);
+                set_slide(state, ch, i, t, -pull.signum() * bound);
                 changed = true;
             }
         } else {
@@ -616,8 +622,7 @@ fn update_stick_slip(
             if after * sliding <= 0.0 && ch.slide[i] != 0.0 && !ch.flipped[i] {
                 // The friction would turn it back: it sticks.
                 let unfrictioned = vt - ch.slide[i] * ch.node_w[i];
-                state.particle_velocity[i] -= t * (ch.slide[i] * ch.node_w[i]);
-                ch.slide[i] = 0.0;
+                set_slide(state, ch, i, t, 0.0);
                 ch.stuck[i] = true;
                 ch.flipped[i] = true;
                 stick_to_body(state, i, t, unfrictioned);
@@ -625,8 +630,7 @@ fn update_stick_slip(
             } else {
                 let new = -sliding * bound;
                 if (new - ch.slide[i]).abs() > SLIDE_TOLERANCE * ch.slide[i].abs() {
-                    state.particle_velocity[i] += t * ((new - ch.slide[i]) * ch.node_w[i]);
-                    ch.slide[i] = new;
+                    set_slide(state, ch, i, t, new);
                     changed = true;
                 }
             }
@@ -658,8 +662,8 @@ fn resolve_dirty_stretches(
 ) {
     let (n, first) = (r.segments, r.first);
     // Stretch [a, b) of rows: from node a (the start, or a stuck particle) to node b (the
-    // end, or the next stuck particle).
-    // Only held particles can be stuck or dirty: the boundaries are among them and the end.
+    // end, or the next stuck particle). Only held particles can be stuck or dirty, so the
+    // boundaries are among them and the end.
     let mut a = 0;
     let mut dirty = false;
     for j in 0..=ch.held_list.len() {
@@ -698,8 +702,7 @@ fn release_pulled_off(state: &mut State, ch: &mut ChainScratch, r: &RopeModel, s
         if chain_impulse_on(ch, s0, i - r.first).dot(n) > 0.0 {
             ch.held[i] = DVec2::ZERO;
             ch.stuck[i] = false;
-            state.particle_velocity[i] -= perp(n) * (ch.slide[i] * ch.node_w[i]);
-            ch.slide[i] = 0.0;
+            set_slide(state, ch, i, perp(n), 0.0);
             ch.dirty[i] = true;
             any = true;
         }
@@ -771,27 +774,86 @@ fn set_chain_masses(
     }
 }
 
-/// Inverse mass, 1/kg, of particle `k` of a rope (indices from its first node) along the
-/// unit direction `u` in the chain solve: its stabilised one `w[k]`, without the part along
-/// the normal `held[k]` it is held along, and none at all when it sticks (`stuck[k]`). The
-/// holds apply only under `HOLD` (`SolverParams::rope_hold_resting`).
-#[inline(always)]
-fn particle_mobility<const HOLD: bool>(
-    w: &[f64],
-    held: &[DVec2],
-    stuck: &[bool],
-    k: usize,
-    u: DVec2,
-) -> f64 {
-    if HOLD {
-        if stuck[k] {
-            return 0.0;
+/// How one rope's particles move in its chain solve: their stabilised inverse masses,
+/// holds and sticks (`ChainScratch::node_w`, `held`, `stuck`, sliced to the rope's nodes,
+/// node 0 at its first). The holds and sticks apply only under `HOLD`
+/// (`SolverParams::rope_hold_resting`).
+#[derive(Clone, Copy)]
+struct ParticleMobility<'a, const HOLD: bool> {
+    w: &'a [f64],
+    held: &'a [DVec2],
+    stuck: &'a [bool],
+}
+
+impl<'a, const HOLD: bool> ParticleMobility<'a, HOLD> {
+    #[inline(always)]
+    fn new(node_w: &'a [f64], held: &'a [DVec2], stuck: &'a [bool], r: &RopeModel) -> Self {
+        let nodes = r.first..r.first + r.segments + 1;
+        Self {
+            w: &node_w[nodes.clone()],
+            held: &held[nodes.clone()],
+            stuck: &stuck[nodes],
         }
-        let nrm = held[k];
-        w[k] * (1.0 - nrm.dot(u).powi(2))
-    } else {
-        w[k]
     }
+
+    /// Inverse mass, 1/kg, of interior particle `k` along the unit direction `u`: its
+    /// stabilised one, without the part along the normal it is held along, and none at all
+    /// when it sticks.
+    #[inline(always)]
+    fn along(&self, k: usize, u: DVec2) -> f64 {
+        if HOLD {
+            if self.stuck[k] {
+                return 0.0;
+            }
+            let nrm = self.held[k];
+            self.w[k] * (1.0 - nrm.dot(u).powi(2))
+        } else {
+            self.w[k]
+        }
+    }
+
+    /// The off-diagonal, 1/kg, between the row reaching interior particle `k` along `a`
+    /// and the row leaving it along `b`: −W(k) projected on both, nothing through a stuck
+    /// particle and nothing along the normal it is held along.
+    #[inline(always)]
+    fn coupling(&self, k: usize, a: DVec2, b: DVec2) -> f64 {
+        let c = a.dot(b);
+        if HOLD {
+            let nrm = self.held[k];
+            let free = if self.stuck[k] { 0.0 } else { self.w[k] };
+            -free * (c - a.dot(nrm) * b.dot(nrm))
+        } else {
+            -self.w[k] * c
+        }
+    }
+}
+
+/// The diagonal's mobility part, 1/kg, of row `k` of rope `r`'s chain, whose segment
+/// leaves node k along `ua` and reaches node k + 1 along `ub`: its ends `start` and `end`
+/// as tied, its interior particles as [`ParticleMobility::along`].
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn row_mobility<const HOLD: bool>(
+    model: &Model,
+    p: &ParticleMobility<HOLD>,
+    r: &RopeModel,
+    start: Node,
+    end: Node,
+    k: usize,
+    ua: DVec2,
+    ub: DVec2,
+) -> f64 {
+    let wa = if k == 0 {
+        node_mobility(model, p.w, r.first, start, ua)
+    } else {
+        p.along(k, ua)
+    };
+    let wb = if k + 1 == r.segments {
+        node_mobility(model, p.w, r.first, end, ub)
+    } else {
+        p.along(k + 1, ub)
+    };
+    wa + wb
 }
 
 /// One solve of rope `r`'s chain (rows `s0..s0 + n`) with the particles' current
@@ -834,10 +896,7 @@ fn solve_chain_system<const HOLD: bool>(
         &state.particle_position[nodes.clone()],
         &state.particle_velocity[nodes.clone()],
     );
-    let w = &ch.node_w[nodes.clone()];
-    let held = &ch.held[nodes.clone()];
-    let stuck = &ch.stuck[nodes];
-    let wu = |k: usize, u: DVec2| particle_mobility::<HOLD>(w, held, stuck, k, u);
+    let mobility = ParticleMobility::<HOLD>::new(&ch.node_w, &ch.held, &ch.stuck, r);
     let rows = s0..s0 + n;
     let dir = &mut ch.dir[rows.clone()];
     let dir_b = &mut ch.dir_b[rows.clone()];
@@ -894,17 +953,7 @@ fn solve_chain_system<const HOLD: bool>(
         let on = len - r.segment_length > -1e-9 * r.segment_length;
         active[k] = on;
         if on {
-            let wa = if k == 0 {
-                node_mobility(model, w, first, start, ua)
-            } else {
-                wu(k, ua)
-            };
-            let wb = if k + 1 == n {
-                node_mobility(model, w, first, end, ub)
-            } else {
-                wu(k + 1, ub)
-            };
-            diag[k] = wa + wb + alpha;
+            diag[k] = row_mobility(model, &mobility, r, start, end, k, ua, ub) + alpha;
             // Velocity error plus the position error it must close within the substep;
             // with the compliance on the diagonal the steady state is C = α·T (elastic).
             let mut jv = if wrap.is_some() {
@@ -951,12 +1000,8 @@ fn solve_rows<const HOLD: bool>(
     b: usize,
 ) {
     let (n, first) = (r.segments, r.first);
-    let nodes = first..first + n + 1;
-    let vel = &state.particle_velocity[nodes.clone()];
-    let w = &ch.node_w[nodes.clone()];
-    let held = &ch.held[nodes.clone()];
-    let stuck = &ch.stuck[nodes];
-    let wu = |k: usize, u: DVec2| particle_mobility::<HOLD>(w, held, stuck, k, u);
+    let vel = &state.particle_velocity[first..first + n + 1];
+    let mobility = ParticleMobility::<HOLD>::new(&ch.node_w, &ch.held, &ch.stuck, r);
     let rows = s0..s0 + n;
     let dir = &ch.dir[rows.clone()];
     let active = &ch.active[rows.clone()];
@@ -979,17 +1024,7 @@ fn solve_rows<const HOLD: bool>(
             continue;
         }
         let u = dir[k];
-        let wa = if k == 0 {
-            node_mobility(model, w, first, start, u)
-        } else {
-            wu(k, u)
-        };
-        let wb = if k + 1 == n {
-            node_mobility(model, w, first, end, u)
-        } else {
-            wu(k + 1, u)
-        };
-        diag[k] = wa + wb + alpha;
+        diag[k] = row_mobility(model, &mobility, r, start, end, k, u, u) + alpha;
         let jv = u.dot(velocity(k + 1) - velocity(k));
         dp[k] = -jv - bias[k];
     }
@@ -1008,11 +1043,8 @@ fn thomas_sweep<const HOLD: bool>(
     a: usize,
     b: usize,
 ) {
-    let (n, first) = (r.segments, r.first);
-    let nodes = first..first + n + 1;
-    let w = &ch.node_w[nodes.clone()];
-    let held = &ch.held[nodes.clone()];
-    let stuck = &ch.stuck[nodes];
+    let n = r.segments;
+    let mobility = ParticleMobility::<HOLD>::new(&ch.node_w, &ch.held, &ch.stuck, r);
     let rows = s0..s0 + n;
     let dir = &ch.dir[rows.clone()];
     let dir_b = &ch.dir_b[rows.clone()];
@@ -1026,14 +1058,7 @@ fn thomas_sweep<const HOLD: bool>(
     for k in a..b {
         let m = diag[k] - prev_off * prev_c;
         let off = if k + 1 < b && active[k] && active[k + 1] {
-            let c = dir_b[k].dot(dir[k + 1]);
-            if HOLD {
-                let nrm = held[k + 1];
-                let free = if stuck[k + 1] { 0.0 } else { w[k + 1] };
-                -free * (c - dir_b[k].dot(nrm) * dir[k + 1].dot(nrm))
-            } else {
-                -w[k + 1] * c
-            }
+            mobility.coupling(k + 1, dir_b[k], dir[k + 1])
         } else {
             0.0
         };
